@@ -1,0 +1,102 @@
+//! `mm inflate`: sketch → model file plus one JSON line of statistics.
+
+use super::{load_sketch, Args};
+use crate::clock::{Clock, SystemClock};
+use crate::formats::space::Space;
+use crate::formats::{glb, obj};
+use crate::mesh::topology::analyze;
+use crate::mesh::Model;
+use crate::reconstruct::{reconstruct, PartWarning, ReconstructParams};
+use serde_json::{json, Map, Value};
+
+/// Per-part vertex counts by name, for the statistics line.
+pub fn part_vertex_counts(model: &Model) -> Map<String, Value> {
+    let mut counts = vec![0usize; model.parts.len()];
+    for &p in &model.vertex_part {
+        counts[p as usize] += 1;
+    }
+    model
+        .parts
+        .iter()
+        .zip(counts)
+        .filter(|(_, c)| *c > 0)
+        .map(|(p, c)| (p.name.clone(), Value::from(c)))
+        .collect()
+}
+
+/// The statistics object printed by `mm inflate`.
+pub fn statistics(model: &Model, ms: Value, warnings: &[PartWarning]) -> Value {
+    let topo = analyze(model.vertex_count(), &model.faces);
+    json!({
+        "vertices": topo.vertices,
+        "faces": topo.faces,
+        "components": topo.components,
+        "boundary_edges": topo.boundary_edges,
+        "nonmanifold_edges": topo.nonmanifold_edges,
+        "nonmanifold_vertices": topo.nonmanifold_vertices,
+        "misoriented_edges": topo.misoriented_edges,
+        "euler_characteristic": topo.euler_characteristic,
+        "volume_px3": model.volume(),
+        "parts": part_vertex_counts(model),
+        "ms": ms,
+        "warnings": warnings,
+    })
+}
+
+pub fn run(args: &[String]) -> Result<(), String> {
+    let a = Args::parse(args, &["out", "space", "density", "settle"], &[])?;
+    let [input] = a.positional.as_slice() else {
+        return Err(format!("inflate needs one sketch file\n{}", super::USAGE));
+    };
+    let out = a
+        .value("out")
+        .ok_or("inflate needs --out MODEL.obj|MODEL.glb")?;
+    let space = match a.value("space") {
+        None => Space::Export,
+        Some(s) => {
+            Space::parse(s).ok_or(format!("--space must be export or canvas, not \"{s}\""))?
+        }
+    };
+    let settle = a.value("settle").unwrap_or("none");
+    if settle != "none" && settle != "depth" {
+        return Err(format!("--settle must be none or depth, not \"{settle}\""));
+    }
+    let params = match a.number("density")? {
+        Some(d) => ReconstructParams::with_density(d),
+        None => ReconstructParams::default(),
+    };
+    let clock = SystemClock::default();
+    let t0 = clock.now_ms();
+    let sketch = load_sketch(input)?;
+    let parse_ms = clock.now_ms() - t0;
+    let rec = reconstruct(&sketch, &params, &clock).map_err(|e| e.to_string())?;
+    if settle == "depth" {
+        return Err("--settle depth needs the ARAP-L solver, which this build does not have yet; use --settle none".into());
+    }
+    let model = rec.model;
+    let t1 = clock.now_ms();
+    let bytes = if out.ends_with(".glb") {
+        glb::write_glb(&model, space)?
+    } else if out.ends_with(".obj") {
+        obj::write_obj(&model, space).into_bytes()
+    } else {
+        return Err(format!("--out must end in .obj or .glb, not \"{out}\""));
+    };
+    std::fs::write(out, bytes).map_err(|e| format!("cannot write {out}: {e}"))?;
+    let write_ms = clock.now_ms() - t1;
+    let t = rec.times;
+    let ms = json!({
+        "parse": parse_ms,
+        "cleanup": t.cleanup,
+        "triangulation": t.triangulation,
+        "stitching": t.stitching,
+        "laplacian": t.laplacian,
+        "factorisation": t.factorisation,
+        "solve": t.solve,
+        "seam_closing": t.seam_closing,
+        "write": write_ms,
+        "total": parse_ms + t.total(),
+    });
+    println!("{}", statistics(&model, ms, &rec.warnings));
+    Ok(())
+}

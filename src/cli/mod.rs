@@ -1,0 +1,83 @@
+//! The `mm` command line (native only): argument parsing and the subcommands. Kept in the
+//! library so tests can drive it without spawning a process.
+
+pub mod bench;
+pub mod inflate;
+
+/// Runs `mm` with `args` (without the program name). Errors are user-facing messages.
+pub fn run(args: &[String]) -> Result<(), String> {
+    match args.first().map(String::as_str) {
+        Some("inflate") => inflate::run(&args[1..]),
+        Some("bench") => bench::run(&args[1..]),
+        Some("-h") | Some("--help") | Some("help") | None => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown command \"{other}\"\n{USAGE}")),
+    }
+}
+
+pub const USAGE: &str = "usage:
+  mm inflate SKETCH.json --out MODEL.obj|MODEL.glb [--space export|canvas] [--density PX]
+             [--settle none|depth]
+  mm bench [--json] [--runs N] [SKETCH.json]";
+
+/// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.
+pub struct Args {
+    pub positional: Vec<String>,
+    pub options: Vec<(String, Option<String>)>,
+}
+
+impl Args {
+    /// `takes_value` lists the flags that take a value.
+    pub fn parse(args: &[String], takes_value: &[&str], switches: &[&str]) -> Result<Args, String> {
+        let mut out = Args {
+            positional: Vec::new(),
+            options: Vec::new(),
+        };
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            if let Some(name) = a.strip_prefix("--") {
+                if takes_value.contains(&name) {
+                    let v = it.next().ok_or_else(|| format!("--{name} needs a value"))?;
+                    out.options.push((name.to_string(), Some(v.clone())));
+                } else if switches.contains(&name) {
+                    out.options.push((name.to_string(), None));
+                } else {
+                    return Err(format!("unknown option --{name}"));
+                }
+            } else {
+                out.positional.push(a.clone());
+            }
+        }
+        Ok(out)
+    }
+
+    pub fn value(&self, name: &str) -> Option<&str> {
+        self.options
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .and_then(|(_, v)| v.as_deref())
+    }
+
+    pub fn has(&self, name: &str) -> bool {
+        self.options.iter().any(|(n, _)| n == name)
+    }
+
+    pub fn number(&self, name: &str) -> Result<Option<f64>, String> {
+        match self.value(name) {
+            None => Ok(None),
+            Some(v) => match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && x > 0.0 => Ok(Some(x)),
+                _ => Err(format!("--{name} must be a positive number, not \"{v}\"")),
+            },
+        }
+    }
+}
+
+/// Reads and parses a sketch file, with the file name in any message.
+pub fn load_sketch(path: &str) -> Result<crate::sketch::Sketch, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    crate::sketch::format::parse(&text).map_err(|e| format!("{path}: {e}"))
+}

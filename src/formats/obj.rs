@@ -1,0 +1,83 @@
+//! Wavefront OBJ: one vertex list, faces grouped per surface as `g <part>/front|back`.
+
+use super::space::{space_from_model, vertex_normals, Space};
+use crate::mesh::Model;
+use std::fmt::Write;
+
+/// Writes the model in `space`.
+pub fn write_obj(model: &Model, space: Space) -> String {
+    let m = space_from_model(model, space);
+    let positions: Vec<_> = model
+        .positions
+        .iter()
+        .map(|p| m.transform_point3(*p))
+        .collect();
+    let normals = vertex_normals(&positions, &model.faces);
+    let mut s = String::with_capacity(model.positions.len() * 64 + model.faces.len() * 32);
+    let units = match space {
+        Space::Canvas => "canvas px, x right, y down, z into the screen",
+        Space::Export => "metres, +Y up, +Z toward the viewer, centred",
+    };
+    let _ = writeln!(s, "# Monster Mash model ({units})");
+    for p in &positions {
+        let _ = writeln!(s, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
+    }
+    for n in &normals {
+        let _ = writeln!(s, "vn {:.6} {:.6} {:.6}", n.x, n.y, n.z);
+    }
+    for (si, surface) in model.surfaces.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "g {}/{}",
+            model.parts[surface.part].name,
+            surface.side.name()
+        );
+        for (f, _) in model
+            .faces
+            .iter()
+            .zip(&model.face_surface)
+            .filter(|(_, &fs)| fs as usize == si)
+        {
+            let [a, b, c] = f.map(|v| v + 1);
+            let _ = writeln!(s, "f {a}//{a} {b}//{b} {c}//{c}");
+        }
+    }
+    s
+}
+
+/// Vertices, faces and (group name, face count) pairs.
+pub type ObjContents = (Vec<glam::DVec3>, Vec<[u32; 3]>, Vec<(String, usize)>);
+
+/// Reads back the vertices, faces and group names of an OBJ this module wrote (for tests and
+/// round trips; not a general OBJ reader).
+pub fn read_obj(text: &str) -> ObjContents {
+    let mut v = Vec::new();
+    let mut f = Vec::new();
+    let mut groups: Vec<(String, usize)> = Vec::new();
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.filter_map(|t| t.parse().ok()).collect();
+                if c.len() >= 3 {
+                    v.push(glam::DVec3::new(c[0], c[1], c[2]));
+                }
+            }
+            Some("f") => {
+                let idx: Vec<u32> = it
+                    .filter_map(|t| t.split('/').next()?.parse::<u32>().ok())
+                    .map(|i| i - 1)
+                    .collect();
+                if idx.len() == 3 {
+                    f.push([idx[0], idx[1], idx[2]]);
+                    if let Some(g) = groups.last_mut() {
+                        g.1 += 1;
+                    }
+                }
+            }
+            Some("g") => groups.push((it.collect::<Vec<_>>().join(" "), 0)),
+            _ => {}
+        }
+    }
+    (v, f, groups)
+}

@@ -1,0 +1,162 @@
+//! Inflation (paper eqs. 4–7): a Poisson height field over the stitched domain, zero on drawn
+//! contours and free (natural condition) on open seams, turned into a rounded profile by a signed
+//! square root — then the other-side seams are closed.
+//!
+//! Seam closing (modeling notes, "Stitching"): joining the child's other side to the host's other
+//! lip *before* inflating would force one height field through the other and the square root
+//! would bake in a cliff. So the seam stays open for the Poisson solve, and afterwards the depth
+//! is re-solved with each pair held together, keeping the inflated shape's height differences:
+//! minimise `½ (z − z₀)ᵀ L (z − z₀) + ½ κ Σ (z_a − z_b)²` over the free vertices (contours stay
+//! at 0). The pair coupling is a stiff penalty whose entries are part of the pattern from the
+//! start, so the closing re-uses the inflation's symbolic factorisation — only one more numeric
+//! factorisation. The pairs are then merged into single vertices.
+
+pub mod laplacian;
+
+use crate::clock::Clock;
+use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
+use glam::DVec3;
+use laplacian::{half_cot_weights, voronoi_corner_areas};
+
+/// The Poisson right-hand side constant (the reference's `defaultInflationAmount`). For a disk of
+/// radius R the profile is sqrt(c/4)·sqrt(R² − r²) = 0.707·sqrt(R² − r²).
+pub const INFLATION_AMOUNT: f64 = 2.0;
+
+/// Pair penalty relative to the mean diagonal: pairs end up equal to ~1e-6 px.
+const PAIR_STIFFNESS: f64 = 1.0e7;
+
+/// Milliseconds per inflation phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct InflateTimes {
+    pub laplacian: f64,
+    pub factorisation: f64,
+    pub solve: f64,
+    pub seam_closing: f64,
+}
+
+/// Solves the inflated depth of a flat stitched mesh.
+///
+/// - `positions`: vertices (px, z ignored); `faces`: triangles;
+/// - `face_c`: per face the signed Poisson constant (`+c·k²` on front sides, `−c·k²` on back);
+/// - `fixed`: vertices held at height 0 (drawn contours, seam ends);
+/// - `pairs`: vertex pairs to be closed after inflation.
+///
+/// Returns z per vertex in model space (into the screen: front negative), with each pair's two
+/// vertices given the same z.
+pub fn inflate_depth(
+    positions: &[DVec3],
+    faces: &[[u32; 3]],
+    face_c: &[f64],
+    fixed: &[bool],
+    pairs: &[(u32, u32)],
+    clock: &dyn Clock,
+    times: &mut InflateTimes,
+) -> Result<Vec<f64>, SolveError> {
+    let mut t = clock.now_ms();
+    let mut lap = |times: &mut f64| {
+        let now = clock.now_ms();
+        *times += now - t;
+        t = now;
+    };
+    let n = positions.len();
+    let mut unknown = vec![usize::MAX; n];
+    let mut count = 0;
+    for v in 0..n {
+        if !fixed[v] {
+            unknown[v] = count;
+            count += 1;
+        }
+    }
+    let half_w = half_cot_weights(positions, faces);
+    let corner = voronoi_corner_areas(positions, faces);
+    let edges = faces
+        .iter()
+        .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
+        .chain(pairs.iter().copied())
+        .filter_map(|(a, b)| {
+            let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
+            (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
+        });
+    let pattern = SpdPattern::from_edges(count, edges);
+    let mut values = vec![0.0; pattern.nnz()];
+    let mut rhs = vec![0.0; count];
+    for ((f, w), (ca, &c)) in faces.iter().zip(&half_w).zip(corner.iter().zip(face_c)) {
+        for k in 0..3 {
+            let (i, j) = (f[(k + 1) % 3] as usize, f[(k + 2) % 3] as usize);
+            let (ui, uj) = (unknown[i], unknown[j]);
+            if ui != usize::MAX {
+                values[pattern.diagonal(ui)] += w[k];
+            }
+            if uj != usize::MAX {
+                values[pattern.diagonal(uj)] += w[k];
+            }
+            if ui != usize::MAX && uj != usize::MAX {
+                if let Some(e) = pattern.index(ui, uj) {
+                    values[e] -= w[k];
+                }
+            }
+            let uk = unknown[f[k] as usize];
+            if uk != usize::MAX {
+                rhs[uk] += c * ca[k];
+            }
+        }
+    }
+    lap(&mut times.laplacian);
+
+    let mut factor = SpdFactor::analyse(pattern)?;
+    factor.factor(&values)?;
+    lap(&mut times.factorisation);
+    factor.solve_in_place(&mut rhs, 1)?;
+    let mut z = vec![0.0; n];
+    for v in 0..n {
+        if unknown[v] != usize::MAX {
+            let h = rhs[unknown[v]];
+            z[v] = -h.signum() * h.abs().sqrt();
+        }
+    }
+    lap(&mut times.solve);
+
+    let live: Vec<(usize, usize)> = pairs
+        .iter()
+        .filter_map(|&(a, b)| {
+            let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
+            (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
+        })
+        .collect();
+    if !live.is_empty() {
+        let zu: Vec<f64> = (0..n)
+            .filter(|&v| unknown[v] != usize::MAX)
+            .map(|v| z[v])
+            .collect();
+        let mut rhs = vec![0.0; count];
+        factor.pattern().mul_add(&values, &zu, &mut rhs);
+        let mean_diag = (0..count)
+            .map(|i| values[factor.pattern().diagonal(i)])
+            .sum::<f64>()
+            / count as f64;
+        let kappa = PAIR_STIFFNESS * mean_diag.abs().max(1e-9);
+        for &(a, b) in &live {
+            let p = factor.pattern();
+            let (da, db, ab) = (p.diagonal(a), p.diagonal(b), p.index(a, b));
+            values[da] += kappa;
+            values[db] += kappa;
+            if let Some(ab) = ab {
+                values[ab] -= kappa;
+            }
+        }
+        factor.factor(&values)?;
+        factor.solve_in_place(&mut rhs, 1)?;
+        for v in 0..n {
+            if unknown[v] != usize::MAX {
+                z[v] = rhs[unknown[v]];
+            }
+        }
+        for &(a, b) in pairs {
+            let m = 0.5 * (z[a as usize] + z[b as usize]);
+            z[a as usize] = m;
+            z[b as usize] = m;
+        }
+    }
+    lap(&mut times.seam_closing);
+    Ok(z)
+}

@@ -1,0 +1,3 @@
+//! Linear algebra shared by inflation and the solver.
+
+pub mod sparse_spd;

@@ -1,0 +1,266 @@
+//! Stitching (paper Fig. 4): every part side triangulated on its own, then assembled into one
+//! vertex set where shared points are one vertex.
+//!
+//! For a seam (a child's merging run over its host's surface on side S):
+//! - the run's points are constraint chains in the host side's triangulation;
+//! - each inner run point becomes two vertices, *lip A* and *lip B*: host triangles on the side
+//!   of the run away from the child's region use lip A, those under the child use lip B;
+//! - the child's surface on side S ends on lip A, so it continues the host surface;
+//! - the child's other surface ends on its own copies ("other"), paired with lip B in
+//!   `closure_pairs`: inflation sees that seam open (natural boundary), and
+//!   [`crate::inflate::closure`] closes it afterwards.
+//!
+//! The run's two end points are single vertices shared by the host and both child sides.
+
+use super::triangulate::{triangulate_side, Density, TriangulateError};
+use super::{Seam, Surface, VertexRole};
+use crate::clock::Clock;
+use crate::sketch::cleanup::Outline;
+use crate::sketch::merge::Run;
+use crate::sketch::Side;
+use glam::DVec2;
+use std::f64::consts::TAU;
+
+/// The stitched but not yet closed mesh, flat (z = 0), in canvas px.
+#[derive(Debug, Clone, Default)]
+pub struct Assembly {
+    pub positions: Vec<DVec2>,
+    /// Outward in model space: front faces have negative orientation, back faces positive.
+    pub faces: Vec<[u32; 3]>,
+    pub face_surface: Vec<u32>,
+    pub surfaces: Vec<Surface>,
+    /// Height fixed at 0 (drawn contour, seam end points).
+    pub dirichlet: Vec<bool>,
+    pub vertex_part: Vec<u32>,
+    pub vertex_role: Vec<VertexRole>,
+    /// (child's other-side seam vertex, host's lip B vertex), to be merged after inflation.
+    pub closure_pairs: Vec<(u32, u32)>,
+    /// Seams in unmerged ids: `vertices` = ends + lip A, `closed` = ends + other-side copies.
+    pub seams: Vec<Seam>,
+    /// Time spent inside spade (ms), for the benchmark's phase split.
+    pub triangulation_ms: f64,
+}
+
+/// Why stitching failed; the caller drops the offending seam or part and tries again.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StitchError {
+    /// Run `.0` (index into the runs given) could not be cut into its host.
+    Seam(usize),
+    /// Part `.0`'s outline could not be triangulated.
+    Part(usize),
+}
+
+/// For an inner run point: (run index, index within the run).
+type RunPoint = Option<(usize, usize)>;
+
+struct Ids {
+    next: u32,
+    a: Assembly,
+}
+
+impl Ids {
+    fn new_vertex(&mut self, p: DVec2, part: usize, role: VertexRole) -> u32 {
+        let id = self.next;
+        self.next += 1;
+        self.a.positions.push(p);
+        self.a.dirichlet.push(role == VertexRole::Contour);
+        self.a.vertex_part.push(part as u32);
+        self.a.vertex_role.push(role);
+        id
+    }
+}
+
+fn angle(v: DVec2) -> f64 {
+    v.y.atan2(v.x)
+}
+
+/// Whether direction `d` lies in the wedge swept counter-clockwise (raw coordinates) from `from`
+/// to `to`.
+fn in_ccw_wedge(d: DVec2, from: DVec2, to: DVec2) -> bool {
+    let a = (angle(d) - angle(from)).rem_euclid(TAU);
+    let w = (angle(to) - angle(from)).rem_euclid(TAU);
+    a < w
+}
+
+/// Builds every side of every modelled part and stitches the seams in `runs`.
+pub fn assemble(
+    outlines: &[Option<Outline>],
+    runs: &[Run],
+    density: &Density,
+    clock: &dyn Clock,
+) -> Result<Assembly, StitchError> {
+    let mut ids = Ids {
+        next: 0,
+        a: Assembly::default(),
+    };
+    // Per part, loop, point: the shared id (None for inner run points).
+    let mut shared: Vec<Vec<Vec<Option<u32>>>> = Vec::with_capacity(outlines.len());
+    // Per part, loop, point: (run, index in run) for inner run points.
+    let mut run_at: Vec<Vec<Vec<RunPoint>>> = Vec::with_capacity(outlines.len());
+    for (p, o) in outlines.iter().enumerate() {
+        let Some(o) = o else {
+            shared.push(Vec::new());
+            run_at.push(Vec::new());
+            continue;
+        };
+        let mut at: Vec<Vec<RunPoint>> = o.loops.iter().map(|l| vec![None; l.len()]).collect();
+        for (r, run) in runs.iter().enumerate().filter(|(_, r)| r.child == p) {
+            for k in run.start + 1..run.end {
+                at[run.loop_index][k] = Some((r, k - run.start));
+            }
+        }
+        let ids_here = o
+            .loops
+            .iter()
+            .zip(&at)
+            .map(|(l, at)| {
+                l.points
+                    .iter()
+                    .zip(at)
+                    .map(|(&q, a)| {
+                        a.is_none()
+                            .then(|| ids.new_vertex(q, p, VertexRole::Contour))
+                    })
+                    .collect()
+            })
+            .collect();
+        shared.push(ids_here);
+        run_at.push(at);
+    }
+    // Per run: lip A, lip B, other-side copies for the inner points (index i − 1).
+    let mut lips: Vec<[Vec<u32>; 3]> = Vec::with_capacity(runs.len());
+    for run in runs {
+        let pts = run.points(outlines);
+        let mut l = [Vec::new(), Vec::new(), Vec::new()];
+        for &q in &pts[1..pts.len() - 1] {
+            l[0].push(ids.new_vertex(q, run.host, VertexRole::Seam));
+            l[1].push(ids.new_vertex(q, run.host, VertexRole::Seam));
+            l[2].push(ids.new_vertex(q, run.child, VertexRole::Seam));
+        }
+        for (&o, &b) in l[2].iter().zip(&l[1]) {
+            ids.a.closure_pairs.push((o, b));
+        }
+        lips.push(l);
+    }
+
+    for (p, o) in outlines.iter().enumerate() {
+        let Some(o) = o else { continue };
+        // Triangulate once when neither side hosts a seam (the usual case for limbs).
+        let hosted = |side: Side| -> Vec<usize> {
+            runs.iter()
+                .enumerate()
+                .filter(|(_, r)| r.host == p && r.side == side)
+                .map(|(i, _)| i)
+                .collect()
+        };
+        let loops: Vec<&[DVec2]> = o.loops.iter().map(|l| l.points.as_slice()).collect();
+        let (front_runs, back_runs) = (hosted(Side::Front), hosted(Side::Back));
+        let triangulate = |rs: &[usize]| {
+            let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
+            triangulate_side(&loops, &seams, density).map_err(|e| match e {
+                TriangulateError::Outline => StitchError::Part(p),
+                TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
+            })
+        };
+        let t0 = clock.now_ms();
+        let front = triangulate(&front_runs)?;
+        let back = if back_runs.is_empty() && front_runs.is_empty() {
+            front.clone()
+        } else {
+            triangulate(&back_runs)?
+        };
+        ids.a.triangulation_ms += clock.now_ms() - t0;
+        for (side, mesh, rs) in [
+            (Side::Front, &front, &front_runs),
+            (Side::Back, &back, &back_runs),
+        ] {
+            let surface = ids.a.surfaces.len() as u32;
+            ids.a.surfaces.push(Surface { part: p, side });
+            // Local → global for own points and Steiner points; seam points are per face.
+            let mut global = vec![u32::MAX; mesh.points.len()];
+            let mut k0 = 0;
+            for (li, l) in o.loops.iter().enumerate() {
+                for k in 0..l.len() {
+                    global[k0 + k] = match run_at[p][li][k] {
+                        None => shared[p][li][k].unwrap_or(u32::MAX),
+                        Some((r, i)) => {
+                            let which = if runs[r].side == side { 0 } else { 2 };
+                            lips[r][which][i - 1]
+                        }
+                    };
+                }
+                k0 += l.len();
+            }
+            let seam_end = mesh.own
+                + rs.iter()
+                    .map(|&r| runs[r].end - runs[r].start + 1)
+                    .sum::<usize>();
+            for (s, &r) in rs.iter().enumerate() {
+                let run = &runs[r];
+                let off = mesh.seam_offsets[s];
+                let n = run.end - run.start + 1;
+                global[off] = shared[run.child][run.loop_index][run.start].unwrap_or(u32::MAX);
+                global[off + n - 1] =
+                    shared[run.child][run.loop_index][run.end].unwrap_or(u32::MAX);
+            }
+            for (li, g) in global.iter_mut().enumerate().skip(seam_end) {
+                *g = ids.new_vertex(mesh.points[li], p, VertexRole::Interior);
+            }
+            for f in &mesh.faces {
+                let c = (mesh.points[f[0] as usize]
+                    + mesh.points[f[1] as usize]
+                    + mesh.points[f[2] as usize])
+                    / 3.0;
+                let mut t = [0u32; 3];
+                for (corner, &lv) in f.iter().enumerate() {
+                    let lv = lv as usize;
+                    t[corner] = if global[lv] != u32::MAX {
+                        global[lv]
+                    } else {
+                        // An inner seam point hosted here: which lip?
+                        let s = mesh
+                            .seam_offsets
+                            .iter()
+                            .rposition(|&off| off <= lv)
+                            .unwrap_or(0);
+                        let r = rs[s];
+                        let i = lv - mesh.seam_offsets[s];
+                        let pts = runs[r].points(outlines);
+                        let v = pts[i];
+                        let left = in_ccw_wedge(c - v, pts[i + 1] - v, pts[i - 1] - v);
+                        let covered = left == runs[r].interior_left;
+                        lips[r][if covered { 1 } else { 0 }][i - 1]
+                    };
+                }
+                if t.contains(&u32::MAX) {
+                    return Err(StitchError::Part(p));
+                }
+                if side == Side::Front {
+                    t.swap(1, 2);
+                }
+                ids.a.faces.push(t);
+                ids.a.face_surface.push(surface);
+            }
+        }
+    }
+    for (r, run) in runs.iter().enumerate() {
+        let ends = [
+            shared[run.child][run.loop_index][run.start].unwrap_or(u32::MAX),
+            shared[run.child][run.loop_index][run.end].unwrap_or(u32::MAX),
+        ];
+        let with = |inner: &[u32]| {
+            let mut v = vec![ends[0]];
+            v.extend_from_slice(inner);
+            v.push(ends[1]);
+            v
+        };
+        ids.a.seams.push(Seam {
+            child: run.child,
+            host: run.host,
+            side: run.side,
+            vertices: with(&lips[r][0]),
+            closed: with(&lips[r][2]),
+        });
+    }
+    Ok(ids.a)
+}

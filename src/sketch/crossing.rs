@@ -1,0 +1,195 @@
+//! Self-crossing strokes.
+//!
+//! 1. **Overshoot trimming.** The usual crossing is a stroke whose end runs past its start when
+//!    the user closes a shape. If the drawn stroke crosses itself once near both of its ends, the
+//!    two tails beyond that crossing are cut off and the shape is closed there.
+//! 2. **Nonzero winding.** Anything else is split at its crossings into simple loops (each
+//!    crossing point is dropped, so lobes of a figure eight share no vertex). A loop is kept as a
+//!    boundary when the winding number just inside it is nonzero and just outside it is zero, or
+//!    the other way round (a hole). Loops inside a region of the same winding sign vanish.
+//!
+//! spade accepts only constraint edges that meet at end points, so whatever comes out of here is
+//! checked with [`loops_are_simple`].
+
+use super::cleanup::Loop;
+use crate::geometry::polygon::{
+    for_each_overlapping_pair, point_in_polygon, proper_crossing, segments_touch, signed_area,
+};
+use glam::DVec2;
+
+/// Most loops a stroke may be split into before it is called tangled.
+const MAX_SPLITS: usize = 256;
+/// An overshoot's two tails together may hold at most this share of the drawn samples.
+const MAX_OVERSHOOT_SHARE: f64 = 0.3;
+
+fn segments(points: &[DVec2]) -> Vec<(DVec2, DVec2)> {
+    let n = points.len();
+    (0..n).map(|i| (points[i], points[(i + 1) % n])).collect()
+}
+
+fn adjacent(i: usize, j: usize, n: usize) -> bool {
+    i == j || (i + 1) % n == j || (j + 1) % n == i
+}
+
+/// All proper crossings of a closed polyline: (segment i, segment j, point), i < j.
+fn crossings(points: &[DVec2], first_only: bool) -> Vec<(usize, usize, DVec2)> {
+    let n = points.len();
+    let segs = segments(points);
+    let mut out = Vec::new();
+    for_each_overlapping_pair(&segs, 0.0, |i, j| {
+        if !adjacent(i, j, n) {
+            if let Some((_, x)) = proper_crossing(segs[i].0, segs[i].1, segs[j].0, segs[j].1) {
+                out.push((i, j, x));
+                return !first_only;
+            }
+        }
+        true
+    });
+    out
+}
+
+/// Whether the loops are simple and pairwise disjoint, with no two non-adjacent edges closer
+/// than `tol` px.
+pub fn loops_are_simple(loops: &[Loop], tol: f64) -> bool {
+    let mut segs = Vec::new();
+    let mut owner = Vec::new();
+    for (li, l) in loops.iter().enumerate() {
+        let n = l.len();
+        for (k, s) in segments(&l.points).into_iter().enumerate() {
+            segs.push(s);
+            owner.push((li, k, n));
+        }
+    }
+    let mut ok = true;
+    for_each_overlapping_pair(&segs, tol, |a, b| {
+        let (la, ka, n) = owner[a];
+        let (lb, kb, _) = owner[b];
+        if la == lb && adjacent(ka, kb, n) {
+            return true;
+        }
+        if segments_touch(segs[a].0, segs[a].1, segs[b].0, segs[b].1, tol) {
+            ok = false;
+            return false;
+        }
+        true
+    });
+    ok
+}
+
+/// Resolves self-crossings of a closed, resampled stroke into boundary loops.
+pub fn resolve(ring: Loop, notes: &mut Vec<String>) -> Result<Vec<Loop>, String> {
+    let found = crossings(&ring.points, false);
+    if found.is_empty() {
+        return Ok(vec![ring]);
+    }
+    let ring = match trim_overshoot(&ring, &found) {
+        Some(trimmed) => {
+            notes.push("the stroke overshot its start; the overshoot was trimmed".into());
+            if crossings(&trimmed.points, true).is_empty() {
+                return Ok(vec![trimmed]);
+            }
+            trimmed
+        }
+        None => ring,
+    };
+    let mut pieces = Vec::new();
+    let mut budget = MAX_SPLITS;
+    split(ring, &mut pieces, &mut budget);
+    if budget == 0 {
+        return Err(format!("more than {MAX_SPLITS} self-crossings"));
+    }
+    pieces.retain(|l| l.len() >= 3 && signed_area(&l.points).abs() > 0.0);
+    let kept = keep_nonzero_boundaries(pieces);
+    if kept.is_empty() {
+        return Err("its loops cancel out (zero winding everywhere)".into());
+    }
+    if !loops_are_simple(&kept, 0.0) {
+        return Err("it retraces itself along a line".into());
+    }
+    if kept.len() > 1 {
+        notes.push(format!(
+            "the self-crossing stroke was split into {} loops (nonzero winding)",
+            kept.len()
+        ));
+    }
+    Ok(kept)
+}
+
+/// Cuts both tails at the crossing nearest the ends of the drawn stroke, if that crossing is
+/// between a segment near the start and one near the end.
+fn trim_overshoot(ring: &Loop, found: &[(usize, usize, DVec2)]) -> Option<Loop> {
+    let n = ring.len();
+    // Drawn samples are 0..=last_drawn; with a closing segment both stroke ends are flagged
+    // `closing`, so the stroke's last point is the first flagged sample after 0.
+    let last_drawn = if ring.closing[0] {
+        (1..n).find(|&i| ring.closing[i]).unwrap_or(n - 1)
+    } else {
+        n - 1
+    };
+    let best = found
+        .iter()
+        .filter(|(i, j, _)| *i < last_drawn && *j < last_drawn)
+        .min_by_key(|(i, j, _)| i + (last_drawn - 1 - j))?;
+    let (i, j, x) = *best;
+    let tails = i + (last_drawn - 1 - j);
+    if tails as f64 > MAX_OVERSHOOT_SHARE * last_drawn as f64 {
+        return None;
+    }
+    let mut points = vec![x];
+    points.extend_from_slice(&ring.points[i + 1..=j]);
+    let closing = vec![false; points.len()];
+    Some(Loop { points, closing })
+}
+
+/// Splits at any crossing, dropping the crossing point so the two loops share no vertex.
+fn split(l: Loop, out: &mut Vec<Loop>, budget: &mut usize) {
+    if *budget == 0 {
+        out.push(l);
+        return;
+    }
+    let Some(&(i, j, _)) = crossings(&l.points, true).first() else {
+        out.push(l);
+        return;
+    };
+    *budget -= 1;
+    let a = Loop {
+        points: l.points[i + 1..=j].to_vec(),
+        closing: l.closing[i + 1..=j].to_vec(),
+    };
+    let mut b_points = l.points[j + 1..].to_vec();
+    b_points.extend_from_slice(&l.points[..=i]);
+    let mut b_closing = l.closing[j + 1..].to_vec();
+    b_closing.extend_from_slice(&l.closing[..=i]);
+    split(a, out, budget);
+    split(
+        Loop {
+            points: b_points,
+            closing: b_closing,
+        },
+        out,
+        budget,
+    );
+}
+
+/// Keeps the loops across which the nonzero-winding region begins or ends.
+fn keep_nonzero_boundaries(pieces: Vec<Loop>) -> Vec<Loop> {
+    let orient: Vec<i32> = pieces
+        .iter()
+        .map(|l| signed_area(&l.points).signum() as i32)
+        .collect();
+    let mut kept = Vec::new();
+    for (i, l) in pieces.iter().enumerate() {
+        let probe = l.points[0];
+        let outside: i32 = pieces
+            .iter()
+            .enumerate()
+            .filter(|(j, o)| *j != i && point_in_polygon(probe, &o.points))
+            .map(|(j, _)| orient[j])
+            .sum();
+        let inside = outside + orient[i];
+        if (inside != 0) != (outside != 0) {
+            kept.push(l.clone());
+        }
+    }
+    kept
+}

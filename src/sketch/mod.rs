@@ -1,0 +1,85 @@
+//! The sketch layer: what the user drew, independent of how (strokes, depth order, pins), the
+//! interchange format, and stroke clean-up into outlines with merging boundaries.
+//!
+//! All coordinates are canvas pixels: x right, y down, origin top-left.
+
+pub mod cleanup;
+pub mod crossing;
+pub mod format;
+pub mod merge;
+
+use glam::DVec2;
+
+/// Which of a part's two surfaces: the one facing the viewer or the one facing away.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Front,
+    Back,
+}
+
+impl Side {
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Front => "front",
+            Side::Back => "back",
+        }
+    }
+    pub fn other(self) -> Side {
+        match self {
+            Side::Front => Side::Back,
+            Side::Back => Side::Front,
+        }
+    }
+}
+
+/// One drawn part. `points` is the stroke as drawn (canvas px); the stroke is closed by a straight
+/// segment from its last point back to its first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartStroke {
+    pub name: String,
+    pub points: Vec<DVec2>,
+    /// Thickness factor (1 = the default inflation).
+    pub inflation: f64,
+}
+
+/// A control pin as the interchange format states it (canvas px).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PinSpec {
+    pub name: Option<String>,
+    /// Where the user pressed on the settled model.
+    pub at: DVec2,
+    /// Where the pin is dragged to (xy; depth stays free).
+    pub to: Option<DVec2>,
+    /// Bind to the back-most surface under `at` instead of the front-most.
+    pub side: Side,
+    /// Bind to this part's surface rather than whichever is front-most.
+    pub part: Option<String>,
+}
+
+/// A whole drawing: parts listed back to front (index 0 is the farthest from the viewer).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sketch {
+    /// The drawing area the user saw (px). Points may lie outside it.
+    pub canvas: DVec2,
+    pub parts: Vec<PartStroke>,
+    pub pins: Vec<PinSpec>,
+}
+
+impl Sketch {
+    /// The same sketch scaled about the origin by `s` (canvas and pins too).
+    pub fn scaled(&self, s: f64) -> Sketch {
+        let mut out = self.clone();
+        out.canvas *= s;
+        for p in &mut out.parts {
+            for q in &mut p.points {
+                *q *= s;
+            }
+        }
+        for pin in &mut out.pins {
+            pin.at *= s;
+            pin.to = pin.to.map(|t| t * s);
+        }
+        out
+    }
+}

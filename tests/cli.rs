@@ -1,0 +1,215 @@
+//! The `mm` command line, run as a process: outputs, statistics line, exit codes.
+
+use monster_mash::formats::obj::read_obj;
+use monster_mash::mesh::topology::analyze;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn mm(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mm"))
+        .args(args)
+        .output()
+        .expect("mm runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mm-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/quadruped.json");
+
+#[test]
+fn inflate_writes_a_closed_obj_with_named_groups_and_a_statistics_line() {
+    let out = tmp("q.obj");
+    let (code, stdout, stderr) = mm(&[
+        "inflate",
+        FIXTURE,
+        "--out",
+        out.to_str().unwrap(),
+        "--space",
+        "canvas",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let stats: serde_json::Value = serde_json::from_str(stdout.trim()).expect("one JSON line");
+    for key in [
+        "vertices",
+        "faces",
+        "components",
+        "boundary_edges",
+        "nonmanifold_edges",
+        "parts",
+        "ms",
+        "warnings",
+    ] {
+        assert!(stats.get(key).is_some(), "missing {key}: {stats}");
+    }
+    assert_eq!(stats["components"], 1);
+    assert_eq!(stats["boundary_edges"], 0);
+    assert!(stats["ms"]["total"].as_f64().unwrap() > 0.0);
+    assert_eq!(stats["parts"].as_object().unwrap().len(), 6);
+
+    let text = std::fs::read_to_string(&out).unwrap();
+    let (v, f, groups) = read_obj(&text);
+    assert_eq!(v.len() as u64, stats["vertices"].as_u64().unwrap());
+    let topo = analyze(v.len(), &f);
+    assert!(topo.is_clean(), "{topo:?}");
+    assert_eq!(topo.euler_characteristic, 2);
+    let names: Vec<&str> = groups.iter().map(|(g, _)| g.as_str()).collect();
+    for part in [
+        "backLegL",
+        "backLegR",
+        "body",
+        "frontLegL",
+        "frontLegR",
+        "head",
+    ] {
+        assert!(
+            names.contains(&format!("{part}/front").as_str()),
+            "{names:?}"
+        );
+        assert!(
+            names.contains(&format!("{part}/back").as_str()),
+            "{names:?}"
+        );
+    }
+    // Canvas space: the model lies where it was drawn, front toward −z.
+    let min_z = v.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    let max_z = v.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
+    assert!(min_z < -20.0 && max_z > 20.0, "{min_z} {max_z}");
+    assert!(v
+        .iter()
+        .all(|p| p.x > 200.0 && p.x < 800.0 && p.y > 150.0 && p.y < 650.0));
+}
+
+#[test]
+fn inflate_writes_glb_in_export_space() {
+    let out = tmp("q.glb");
+    let (code, _, stderr) = mm(&["inflate", FIXTURE, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let bytes = std::fs::read(&out).unwrap();
+    let gltf = gltf::Gltf::from_slice(&bytes).expect("valid glb");
+    let names: Vec<String> = gltf
+        .nodes()
+        .filter_map(|n| n.name().map(String::from))
+        .collect();
+    assert_eq!(names.len(), 12, "{names:?}");
+    assert!(names.contains(&"body/front".to_string()));
+    let mesh = gltf.meshes().next().unwrap();
+    let prim = mesh.primitives().next().unwrap();
+    let pos = prim.get(&gltf::Semantic::Positions).unwrap();
+    assert!(pos.count() > 6000);
+    assert_eq!(
+        prim.indices().unwrap().data_type(),
+        gltf::accessor::DataType::U32,
+        "32-bit indices"
+    );
+    // Export space: metres, centred.
+    let (min, max) = (pos.min().unwrap(), pos.max().unwrap());
+    for k in 0..3 {
+        let (lo, hi) = (min[k].as_f64().unwrap(), max[k].as_f64().unwrap());
+        assert!((lo + hi).abs() < 1e-3, "axis {k} not centred: {lo} {hi}");
+        assert!(hi < 3.0, "axis {k} not in metres: {hi}");
+    }
+}
+
+#[test]
+fn bad_input_exits_non_zero_with_a_message() {
+    let bad = tmp("bad.json");
+    std::fs::write(&bad, "{ not json").unwrap();
+    let nan = tmp("nan.json");
+    std::fs::write(
+        &nan,
+        r#"{"format":"monster-mash-sketch","version":1,"parts":[{"points":[[1e999,1],[2,2],[3,1]]}]}"#,
+    )
+    .unwrap();
+    let version = tmp("v9.json");
+    std::fs::write(
+        &version,
+        r#"{"format":"monster-mash-sketch","version":9,"parts":[]}"#,
+    )
+    .unwrap();
+    let degenerate = tmp("degenerate.json");
+    std::fs::write(
+        &degenerate,
+        r#"{"format":"monster-mash-sketch","version":1,"parts":[{"name":"dot","points":[[5,5],[5,5],[5,5]]}]}"#,
+    )
+    .unwrap();
+    let o = tmp("never.obj");
+    let o = o.to_str().unwrap();
+    for (file, expect) in [
+        ("/nonexistent/sketch.json", "cannot read"),
+        (bad.to_str().unwrap(), "could not be read"),
+        (nan.to_str().unwrap(), "non-finite"),
+        (version.to_str().unwrap(), "version 9"),
+        (degenerate.to_str().unwrap(), "dot"),
+    ] {
+        let (code, stdout, stderr) = mm(&["inflate", file, "--out", o]);
+        assert_ne!(code, 0, "{file}");
+        assert!(stderr.contains(expect), "{file}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(stdout.is_empty());
+    }
+    let (code, _, stderr) = mm(&["inflate", FIXTURE, "--out", o, "--density", "-3"]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("positive"), "{stderr}");
+}
+
+#[test]
+fn one_degenerate_part_is_a_warning_not_a_failure() {
+    let s = tmp("partly.json");
+    std::fs::write(
+        &s,
+        r#"{"format":"monster-mash-sketch","version":1,"parts":[
+            {"name":"dot","points":[[5,5],[5,5]]},
+            {"name":"blob","points":[[100,100],[200,100],[200,200],[100,200]]}]}"#,
+    )
+    .unwrap();
+    let o = tmp("partly.obj");
+    let (code, stdout, stderr) =
+        mm(&["inflate", s.to_str().unwrap(), "--out", o.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let stats: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let w = stats["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1);
+    assert_eq!(w[0]["part"], "dot");
+    assert_eq!(w[0]["index"], 0);
+}
+
+#[test]
+fn bench_prints_json_rows_for_three_sizes() {
+    let (code, stdout, stderr) = mm(&["bench", "--json", "--runs", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let rows: Vec<serde_json::Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json row"))
+        .collect();
+    let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    for n in [
+        "inflate/total@default",
+        "inflate/total@x0.5",
+        "inflate/total@x1.4",
+        "inflate/triangulation@default",
+        "inflate/seam_closing@default",
+    ] {
+        assert!(names.contains(&n), "{names:?}");
+    }
+    for r in &rows {
+        for k in ["vertices", "runs", "min_ms", "median_ms", "max_ms"] {
+            assert!(r.get(k).is_some(), "{r}");
+        }
+    }
+    let v = |n: &str| {
+        rows.iter().find(|r| r["name"] == n).unwrap()["vertices"]
+            .as_u64()
+            .unwrap()
+    };
+    assert!(v("inflate/total@x0.5") < v("inflate/total@default"));
+    assert!(v("inflate/total@default") < v("inflate/total@x1.4"));
+}

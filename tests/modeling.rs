@@ -1,0 +1,477 @@
+//! The modeling core, checked by properties: topology, analytic shape, symmetry, scale,
+//! silhouette, and robustness to bad and random input.
+
+mod common;
+
+use common::*;
+use glam::DVec2;
+use monster_mash::clock::NoClock;
+use monster_mash::mesh::topology::analyze;
+use monster_mash::mesh::VertexRole;
+use monster_mash::reconstruct::{reconstruct, ReconstructError, ReconstructParams};
+use monster_mash::sketch::{format, Side};
+
+#[test]
+fn quadruped_is_one_closed_genus_zero_surface_at_reference_density() {
+    let rec = model(&quadruped());
+    let m = &rec.model;
+    let topo = analyze(m.vertex_count(), &m.faces);
+    assert_eq!(topo.components, 1, "{topo:?}");
+    assert_eq!(topo.euler_characteristic, 2, "{topo:?}");
+    assert_eq!(topo.boundary_edges, 0);
+    assert_eq!(topo.nonmanifold_edges, 0);
+    assert_eq!(topo.nonmanifold_vertices, 0);
+    assert!(
+        (6000..=7500).contains(&m.vertex_count()),
+        "{} vertices",
+        m.vertex_count()
+    );
+    assert!(m.volume() > 0.0);
+    assert!(rec.warnings.is_empty(), "{:?}", rec.warnings);
+    assert_clean(m, "quadruped");
+    // Five open parts stitched to the body; the head is one of them.
+    assert_eq!(m.seams.len(), 5);
+    assert!(m.attachments.is_empty());
+    // Every part has both surfaces.
+    for (i, p) in m.parts.iter().enumerate() {
+        for side in [Side::Front, Side::Back] {
+            assert!(m.surface_index(i, side).is_some(), "{} {side:?}", p.name);
+        }
+    }
+}
+
+#[test]
+fn quadruped_front_silhouette_matches_the_drawing() {
+    let s = quadruped();
+    let m = model(&s).model;
+    let r = Raster::front_view(&m, DVec2::ZERO, 1000, 800);
+    let drawn = drawn_union(&s, DVec2::ZERO, 1000, 800);
+    let score = iou(&r.covered(), &drawn);
+    assert!(score >= 0.98, "IoU {score}");
+}
+
+#[test]
+fn front_surfaces_face_the_viewer_and_backs_face_away() {
+    let m = model(&quadruped()).model;
+    let (mut front_down, mut back_up) = (0usize, 0usize);
+    let mut counts = [0usize; 2];
+    for (f, &s) in m.faces.iter().zip(&m.face_surface) {
+        let [a, b, c] = f.map(|i| m.positions[i as usize]);
+        let nz = (b - a).cross(c - a).z;
+        match m.surfaces[s as usize].side {
+            Side::Front => {
+                counts[0] += 1;
+                front_down += usize::from(nz < 0.0);
+            }
+            Side::Back => {
+                counts[1] += 1;
+                back_up += usize::from(nz > 0.0);
+            }
+        }
+    }
+    // Model space has z into the screen: front normals point to −z.
+    assert_eq!(front_down, counts[0]);
+    assert_eq!(back_up, counts[1]);
+}
+
+fn blob() -> monster_mash::sketch::Sketch {
+    sketch(vec![part(
+        "blob",
+        ellipse(DVec2::new(500.0, 400.0), DVec2::new(180.0, 120.0), 240),
+    )])
+}
+
+fn blob_with_legs() -> monster_mash::sketch::Sketch {
+    let body = ellipse(DVec2::new(500.0, 350.0), DVec2::new(200.0, 110.0), 300);
+    sketch(vec![
+        part("farLeg", limb(DVec2::new(380.0, 380.0), 50.0, 200.0)),
+        part("body", body),
+        part("nearLeg", limb(DVec2::new(560.0, 390.0), 50.0, 200.0)),
+    ])
+}
+
+fn own_sketches() -> Vec<(&'static str, monster_mash::sketch::Sketch)> {
+    let overlapping = sketch(vec![
+        part(
+            "a",
+            ellipse(DVec2::new(400.0, 400.0), DVec2::new(150.0, 100.0), 200),
+        ),
+        part(
+            "b",
+            ellipse(DVec2::new(520.0, 420.0), DVec2::new(120.0, 140.0), 200),
+        ),
+        part(
+            "eye",
+            ellipse(DVec2::new(380.0, 380.0), DVec2::new(20.0, 20.0), 40),
+        ),
+    ]);
+    // A figure eight: one stroke crossing itself once in the middle.
+    let eight: Vec<DVec2> = (0..400)
+        .map(|i| {
+            let t = i as f64 / 400.0 * std::f64::consts::TAU;
+            DVec2::new(500.0 + 200.0 * t.sin(), 400.0 + 120.0 * (2.0 * t).sin())
+        })
+        .collect();
+    // A circle whose end runs on past its start and crosses the start's tail.
+    let overshoot: Vec<DVec2> = (0..=400)
+        .map(|i| {
+            let deg = -20.0 + i as f64;
+            let dr = if deg < 20.0 {
+                10.0 - 15.0 * (deg + 20.0) / 40.0
+            } else if deg < 60.0 {
+                -5.0 + 5.0 * (deg - 20.0) / 40.0
+            } else {
+                0.0
+            };
+            let t = deg.to_radians();
+            DVec2::new(
+                500.0 + (120.0 + dr) * t.cos(),
+                400.0 + (120.0 + dr) * t.sin(),
+            )
+        })
+        .collect();
+    let tiny = sketch(vec![
+        part(
+            "body",
+            ellipse(DVec2::new(500.0, 400.0), DVec2::new(150.0, 100.0), 200),
+        ),
+        part(
+            "tiny",
+            ellipse(DVec2::new(800.0, 100.0), DVec2::new(5.0, 4.0), 12),
+        ),
+    ]);
+    let off_canvas = sketch(vec![part(
+        "offside",
+        ellipse(DVec2::new(-40.0, 700.0), DVec2::new(150.0, 160.0), 200),
+    )]);
+    let ten = sketch(
+        (0..10)
+            .map(|i| {
+                let c = DVec2::new(150.0 + 75.0 * i as f64, 300.0 + 40.0 * (i % 3) as f64);
+                part(
+                    &format!("p{i}"),
+                    ellipse(c, DVec2::new(70.0, 90.0 - 4.0 * i as f64), 120),
+                )
+            })
+            .collect(),
+    );
+    vec![
+        ("blob", blob()),
+        ("blob+legs", blob_with_legs()),
+        ("quadruped", quadruped()),
+        ("overlapping closed parts", overlapping),
+        ("figure eight", sketch(vec![part("eight", eight)])),
+        ("overshoot", sketch(vec![part("loop", overshoot)])),
+        ("tiny part", tiny),
+        ("off canvas", off_canvas),
+        ("ten parts", ten),
+    ]
+}
+
+#[test]
+fn every_sketch_gives_closed_oriented_manifold_components() {
+    for (name, s) in own_sketches() {
+        let rec = model(&s);
+        assert_clean(&rec.model, name);
+    }
+}
+
+#[test]
+fn legs_are_stitched_into_one_surface_with_the_body() {
+    let rec = model(&blob_with_legs());
+    let topo = analyze(rec.model.vertex_count(), &rec.model.faces);
+    assert_eq!(topo.components, 1, "{topo:?}");
+    assert_eq!(topo.euler_characteristic, 2);
+    let m = &rec.model;
+    // The near leg grows out of the body's front, the far leg out of its back.
+    let by_child: Vec<_> = m
+        .seams
+        .iter()
+        .map(|s| (m.parts[s.child].name.as_str(), s.side))
+        .collect();
+    assert!(by_child.contains(&("nearLeg", Side::Front)), "{by_child:?}");
+    assert!(by_child.contains(&("farLeg", Side::Back)), "{by_child:?}");
+}
+
+#[test]
+fn closed_part_lying_on_another_is_its_own_component_with_anchors() {
+    let s = sketch(vec![
+        part(
+            "head",
+            ellipse(DVec2::new(400.0, 400.0), DVec2::new(150.0, 120.0), 240),
+        ),
+        part(
+            "eye",
+            ellipse(DVec2::new(360.0, 370.0), DVec2::new(25.0, 20.0), 60),
+        ),
+    ]);
+    let m = model(&s).model;
+    let topo = analyze(m.vertex_count(), &m.faces);
+    assert_eq!(topo.components, 2);
+    assert_eq!(m.attachments.len(), 1);
+    let a = &m.attachments[0];
+    assert_eq!((a.part, a.host, a.host_side), (1, 0, Side::Front));
+    let contour = (0..m.vertex_count())
+        .filter(|&v| m.vertex_part[v] == 1 && m.vertex_role[v] == VertexRole::Contour)
+        .count();
+    assert_eq!(
+        a.anchors.len(),
+        contour,
+        "every eye contour vertex is anchored"
+    );
+    for &(v, f, w) in &a.anchors {
+        assert_eq!(
+            m.face_surface[f as usize] as usize,
+            m.surface_index(0, Side::Front).unwrap()
+        );
+        let tri = m.faces[f as usize].map(|i| m.positions[i as usize].truncate());
+        let p = tri[0] * w[0] + tri[1] * w[1] + tri[2] * w[2];
+        assert!(p.distance(m.positions[v as usize].truncate()) < 1e-6);
+    }
+}
+
+#[test]
+fn tiny_and_degenerate_parts_are_reported_and_the_rest_is_modelled() {
+    let s = sketch(vec![
+        part(
+            "body",
+            ellipse(DVec2::new(500.0, 400.0), DVec2::new(150.0, 100.0), 200),
+        ),
+        part("dot", vec![DVec2::new(10.0, 10.0), DVec2::new(10.0, 10.0)]),
+        part(
+            "line",
+            vec![
+                DVec2::new(0.0, 0.0),
+                DVec2::new(50.0, 50.0),
+                DVec2::new(100.0, 100.0),
+            ],
+        ),
+        part(
+            "speck",
+            ellipse(DVec2::new(800.0, 100.0), DVec2::new(1.5, 1.5), 10),
+        ),
+    ]);
+    let rec = model(&s);
+    let names: Vec<_> = rec
+        .warnings
+        .iter()
+        .map(|w| (w.index, w.part.as_str()))
+        .collect();
+    assert_eq!(names, vec![(1, "dot"), (2, "line"), (3, "speck")]);
+    assert!(rec.warnings[0].message.contains("distinct point"));
+    assert!(rec.warnings[1].message.contains("no area"));
+    assert!(rec.warnings[2].message.contains("too small"));
+    assert!(rec.model.vertex_part.iter().all(|&p| p == 0));
+    assert_clean(&rec.model, "with degenerate parts");
+}
+
+#[test]
+fn all_parts_degenerate_is_an_error_not_a_panic() {
+    let s = sketch(vec![part("dot", vec![DVec2::ZERO; 5])]);
+    match reconstruct(&s, &ReconstructParams::default(), &NoClock) {
+        Err(ReconstructError::NothingToModel(w)) => assert_eq!(w.len(), 1),
+        other => panic!("expected NothingToModel, got {other:?}"),
+    }
+    let empty = sketch(vec![]);
+    assert!(reconstruct(&empty, &ReconstructParams::default(), &NoClock).is_err());
+}
+
+/// Disk of radius R: the front is −sqrt(c/4)·sqrt(R² − r²) (c = 2), and the whole pillow's
+/// volume is 2 · 0.707 · (2/3)πR³.
+fn disk_errors(edge: f64) -> (f64, f64) {
+    let r0 = 150.0;
+    let c = DVec2::new(500.0, 400.0);
+    let s = sketch(vec![part("disk", ellipse(c, DVec2::splat(r0), 600))]);
+    let rec = reconstruct(&s, &ReconstructParams::with_density(edge), &NoClock).unwrap();
+    let m = rec.model;
+    let k = (monster_mash::inflate::INFLATION_AMOUNT / 4.0).sqrt();
+    let analytic_volume = 2.0 * k * 2.0 / 3.0 * std::f64::consts::PI * r0.powi(3);
+    let vol_err = (m.volume() - analytic_volume).abs() / analytic_volume;
+    let mut err = 0.0;
+    let mut n = 0;
+    for p in &m.positions {
+        let r = p.truncate().distance(c);
+        if r < 0.8 * r0 {
+            let expect = k * (r0 * r0 - r * r).sqrt();
+            err += (p.z.abs() - expect).abs() / (k * r0);
+            n += 1;
+        }
+    }
+    (vol_err, err / n as f64)
+}
+
+#[test]
+fn disk_inflates_to_the_analytic_profile_and_converges() {
+    let (vol_default, prof_default) = disk_errors(12.0);
+    assert!(vol_default < 0.02, "volume error {vol_default}");
+    assert!(prof_default < 0.02, "profile error {prof_default}");
+    let (vol_coarse, _) = disk_errors(30.0);
+    let (vol_fine, _) = disk_errors(6.0);
+    assert!(
+        vol_fine < vol_default && vol_default < vol_coarse,
+        "volume error should fall with density: {vol_coarse} {vol_default} {vol_fine}"
+    );
+}
+
+#[test]
+fn mirrored_sketch_gives_mirrored_model() {
+    let s = blob_with_legs();
+    let mut mirrored = s.clone();
+    for p in &mut mirrored.parts {
+        for q in &mut p.points {
+            q.x = 1000.0 - q.x;
+        }
+    }
+    let a = model(&s).model;
+    let b = model(&mirrored).model;
+    let rel = (a.volume() - b.volume()).abs() / a.volume();
+    assert!(rel < 0.005, "volumes differ by {rel}");
+    let ra = Raster::front_view(&a, DVec2::ZERO, 1000, 800);
+    let rb = Raster::front_view(&b, DVec2::ZERO, 1000, 800);
+    let (mut diff, mut n) = (0.0, 0);
+    for y in 0..800 {
+        for x in 0..1000 {
+            let (da, db) = (ra.depth[y * 1000 + x], rb.depth[y * 1000 + (999 - x)]);
+            if da.is_finite() && db.is_finite() {
+                diff += (da - db).abs();
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 10_000);
+    assert!(
+        diff / (n as f64) < 0.3,
+        "mean depth difference {} px",
+        diff / n as f64
+    );
+}
+
+#[test]
+fn scaling_the_sketch_scales_the_model() {
+    let s = blob_with_legs();
+    let base = ReconstructParams::default();
+    let a = reconstruct(&s, &base, &NoClock).unwrap().model;
+    for scale in [0.5, 2.0] {
+        let b = reconstruct(&s.scaled(scale), &base.scaled(scale), &NoClock)
+            .unwrap()
+            .model;
+        let vr = b.volume() / a.volume();
+        assert!(
+            (vr / scale.powi(3) - 1.0).abs() < 0.01,
+            "volume ratio {vr} for {scale}"
+        );
+        let za = a.positions.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
+        let zb = b.positions.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
+        assert!(
+            (zb / za / scale - 1.0).abs() < 0.01,
+            "depth ratio {} for {scale}",
+            zb / za
+        );
+    }
+}
+
+#[test]
+fn inflation_factor_scales_thickness() {
+    let mut s = blob();
+    let a = model(&s).model;
+    s.parts[0].inflation = 1.5;
+    let b = model(&s).model;
+    let za = a.positions.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
+    let zb = b.positions.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
+    assert!((zb / za - 1.5).abs() < 1e-6, "{za} {zb}");
+}
+
+#[test]
+fn self_crossing_strokes_are_resolved_with_a_note() {
+    for (name, s) in own_sketches() {
+        if name == "figure eight" || name == "overshoot" {
+            let rec = model(&s);
+            assert!(
+                rec.warnings
+                    .iter()
+                    .any(|w| w.message.contains("cross") || w.message.contains("overshot")),
+                "{name}: {:?}",
+                rec.warnings
+            );
+            let topo = analyze(rec.model.vertex_count(), &rec.model.faces);
+            let expected = if name == "figure eight" { 2 } else { 1 };
+            assert_eq!(topo.components, expected, "{name}");
+        }
+    }
+}
+
+#[test]
+fn random_strokes_never_panic_and_always_give_clean_output() {
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    for case in 0..60 {
+        let parts = 1 + (rng.next_u64() % 5) as usize;
+        let mut ps = Vec::new();
+        for k in 0..parts {
+            let c = DVec2::new(rng.range(100.0, 900.0), rng.range(100.0, 700.0));
+            let n = 3 + (rng.next_u64() % 60) as usize;
+            let size = rng.range(2.0, 250.0);
+            let wobble = rng.range(0.0, 1.5);
+            let open = rng.range(0.0, 1.0);
+            let pts: Vec<DVec2> = (0..n)
+                .map(|i| {
+                    let t = i as f64 / n as f64 * std::f64::consts::TAU * (1.0 - 0.5 * open);
+                    let r = size * (1.0 + wobble * rng.range(-0.5, 0.5));
+                    c + DVec2::new(r * t.cos(), r * t.sin())
+                })
+                .collect();
+            ps.push(part(&format!("r{k}"), pts));
+        }
+        let s = sketch(ps);
+        match reconstruct(&s, &ReconstructParams::default(), &NoClock) {
+            Ok(rec) => {
+                if std::env::var("MM_DUMP").is_ok() {
+                    std::fs::write(format!("/tmp/case{case}.json"), format::to_json(&s)).unwrap();
+                }
+                assert_clean(&rec.model, &format!("random case {case}"))
+            }
+            Err(ReconstructError::NothingToModel(_)) => {}
+            Err(e) => panic!("random case {case}: {e}"),
+        }
+    }
+}
+
+#[test]
+fn bad_files_are_rejected_with_clear_messages() {
+    let cases = [
+        ("not json", "the sketch file could not be read"),
+        (
+            r#"{"format":"something-else","version":1,"parts":[]}"#,
+            "not a Monster Mash sketch",
+        ),
+        (
+            r#"{"format":"monster-mash-sketch","version":7,"parts":[]}"#,
+            "version 7",
+        ),
+        (
+            r#"{"format":"monster-mash-sketch","version":1,"parts":[{"points":[[1e999,0],[1,1],[0,1]]}]}"#,
+            "non-finite",
+        ),
+        (
+            r#"{"format":"monster-mash-sketch","version":1,"parts":[{"name":"a","points":[]},{"name":"a","points":[]}]}"#,
+            "unique",
+        ),
+        (
+            r#"{"format":"monster-mash-sketch","version":1,"parts":[{"points":"x"}]}"#,
+            "could not be read",
+        ),
+    ];
+    for (text, expect) in cases {
+        let err = format::parse(text).expect_err(text).to_string();
+        assert!(err.contains(expect), "{text}: {err}");
+    }
+}
+
+#[test]
+fn sketch_format_round_trips() {
+    let s = quadruped();
+    let back = format::parse(&format::to_json(&s)).unwrap();
+    assert_eq!(s, back);
+    assert_eq!(s.parts.len(), 6);
+    assert_eq!(s.parts[2].name, "body");
+    assert_eq!(s.pins.len(), 6);
+}
