@@ -142,10 +142,23 @@ pub fn triangulate_side(
         }
     }
 
+    let mut inner = inner_faces(&cdt);
+    let interior_exists = cdt.num_vertices() > seam_end || seams.iter().any(|s| s.len() > 2);
+    if !interior_exists {
+        // A tiny part with no interior vertex would inflate flat: add its largest triangle's
+        // centroid.
+        if let Some(&f) = inner
+            .iter()
+            .max_by(|&&a, &&b| face_area(&cdt, a).total_cmp(&face_area(&cdt, b)))
+        {
+            let c = centroid(&cdt, f);
+            let _ = cdt.insert(p2(c));
+            inner = inner_faces(&cdt);
+        }
+    }
     // No interior edge may join two boundary points: front and back share those points, so the
     // edge would belong to four triangles. Split such chords at their midpoints.
     for _pass in 0..8 {
-        let inner = inner_faces(&cdt);
         let mut splits = Vec::new();
         for &f in &inner {
             let face = cdt.face(f);
@@ -163,20 +176,7 @@ pub fn triangulate_side(
         for p in splits {
             let _ = cdt.insert(p2(p));
         }
-    }
-    let mut inner = inner_faces(&cdt);
-    let interior_exists = cdt.num_vertices() > seam_end || seams.iter().any(|s| s.len() > 2);
-    if !interior_exists {
-        // A tiny part with no interior vertex would inflate flat: add its largest triangle's
-        // centroid.
-        if let Some(&f) = inner
-            .iter()
-            .max_by(|&&a, &&b| face_area(&cdt, a).total_cmp(&face_area(&cdt, b)))
-        {
-            let c = centroid(&cdt, f);
-            let _ = cdt.insert(p2(c));
-            inner = inner_faces(&cdt);
-        }
+        inner = inner_faces(&cdt);
     }
 
     let points: Vec<DVec2> = cdt
