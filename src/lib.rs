@@ -22,3 +22,4 @@ pub mod linalg;
 pub mod mesh;
 pub mod reconstruct;
 pub mod sketch;
+pub mod solver;

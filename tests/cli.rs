@@ -183,8 +183,86 @@ fn one_degenerate_part_is_a_warning_not_a_failure() {
 }
 
 #[test]
+fn pose_drags_pins_and_reports_every_frame() {
+    let out = tmp("posed.obj");
+    let (code, stdout, stderr) = mm(&[
+        "pose",
+        FIXTURE,
+        "--out",
+        out.to_str().unwrap(),
+        "--space",
+        "canvas",
+        "--frames",
+        "12",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let lines: Vec<serde_json::Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json line"))
+        .collect();
+    assert_eq!(
+        lines.len(),
+        12 + 1 + 1,
+        "frames 0..=12 and the statistics line"
+    );
+    for (f, l) in lines[..13].iter().enumerate() {
+        assert_eq!(l["frame"], f);
+        for k in [
+            "ms",
+            "max_violation_px",
+            "active_constraints",
+            "numeric_factorizations",
+            "energy",
+        ] {
+            assert!(l.get(k).is_some(), "{l}");
+        }
+        let expected = if f == 0 { 1 } else { 0 };
+        assert_eq!(l["numeric_factorizations"], expected, "frame {f}");
+        assert!(l["max_violation_px"].as_f64().unwrap() < 0.01, "{l}");
+    }
+    let stats = &lines[13];
+    assert_eq!(stats["components"], 1);
+    assert_eq!(stats["boundary_edges"], 0);
+    assert_eq!(stats["pins"], 6);
+    let (v, _, _) = read_obj(&std::fs::read_to_string(&out).unwrap());
+    // The head pin went from (300, 250) to (220, 190): something is now left of x = 230.
+    assert!(v.iter().any(|p| p.x < 230.0), "nothing moved left");
+}
+
+#[test]
+fn inflate_settles_depth_by_default() {
+    let out = tmp("settled.obj");
+    let (code, stdout, stderr) = mm(&[
+        "inflate",
+        FIXTURE,
+        "--out",
+        out.to_str().unwrap(),
+        "--space",
+        "canvas",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let stats: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(stats["settle"]["converged"], true, "{stats}");
+    assert!(stats["settle"]["max_violation_px"].as_f64().unwrap() < 1e-6);
+    assert!(stats["settle"]["active_constraints"].as_u64().unwrap() > 50);
+    let (code, stdout, _) = mm(&[
+        "inflate",
+        FIXTURE,
+        "--out",
+        out.to_str().unwrap(),
+        "--settle",
+        "none",
+    ]);
+    assert_eq!(code, 0);
+    let stats: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert!(stats["settle"].is_null());
+}
+
+#[test]
 fn bench_prints_json_rows_for_three_sizes() {
     let (code, stdout, stderr) = mm(&["bench", "--json", "--runs", "1"]);
+    // Whole-frame rows are marked by "frame" in their names.
+    assert!(stdout.contains("\"solver/frame@"));
     assert_eq!(code, 0, "{stderr}");
     let rows: Vec<serde_json::Value> = stdout
         .lines()

@@ -119,6 +119,117 @@ pub fn modeling_rows(text: &str, runs: usize) -> Result<Vec<Row>, String> {
     Ok(rows)
 }
 
+/// Runs the solver benchmark: settle after inflate, then a scripted drag of the fixture's pins
+/// (back and forth, so the active set keeps changing) with whole frames of 4 xy iterations plus
+/// the layering update and depth QP, and per-phase times per frame.
+pub fn solver_rows(text: &str, frames: usize) -> Result<Vec<Row>, String> {
+    use crate::solver::pins::{bind, pick_grid, targets};
+    use crate::solver::{ArapL, Budget, SolverParams};
+    let clock = SystemClock::default();
+    let mut rows = Vec::new();
+    for (label, scale) in [("default", 1.0), ("x0.5", 0.5), ("x1.4", 1.4)] {
+        let sketch = format::parse(text)
+            .map_err(|e| e.to_string())?
+            .scaled(scale);
+        let mut settle = Vec::new();
+        let mut whole = Vec::new();
+        let mut solver = None;
+        for _ in 0..3 {
+            let t0 = clock.now_ms();
+            let rec = reconstruct(&sketch, &ReconstructParams::default(), &clock)
+                .map_err(|e| e.to_string())?;
+            let t1 = clock.now_ms();
+            let mut s =
+                ArapL::new(rec.model, SolverParams::default()).map_err(|e| e.to_string())?;
+            s.settle(60, 0.01, &clock).map_err(|e| e.to_string())?;
+            let t2 = clock.now_ms();
+            settle.push(t2 - t1);
+            whole.push(t2 - t0);
+            solver = Some(s);
+        }
+        let Some(mut solver) = solver else { continue };
+        let vertices = solver.rest.vertex_count();
+        rows.push(Row {
+            name: format!("solver/settle@{label}"),
+            vertices,
+            samples: settle,
+        });
+        rows.push(Row {
+            name: format!("inflate+settle/total@{label}"),
+            vertices,
+            samples: whole,
+        });
+        let m = solver.posed_model();
+        let grid = pick_grid(&m);
+        let bound: Vec<_> = sketch
+            .pins
+            .iter()
+            .filter_map(|p| bind(&m, &grid, p).ok().map(|b| (b, p)))
+            .collect();
+        let mut frame_ms = Vec::new();
+        let mut phases: [(&str, Vec<f64>); 5] = [
+            ("rotation_fit", Vec::new()),
+            ("rhs", Vec::new()),
+            ("back_substitution", Vec::new()),
+            ("correspondence", Vec::new()),
+            ("active_set", Vec::new()),
+        ];
+        let warmup = 10;
+        for f in 0..frames + warmup {
+            // 0 → 1 → 0 … along each pin's drag, 40 frames a sweep.
+            let phase = (f % 80) as f64 / 40.0;
+            let t = if phase <= 1.0 { phase } else { 2.0 - phase };
+            let pins: Vec<_> = bound
+                .iter()
+                .map(|(b, p)| {
+                    let to = p.to.unwrap_or(p.at);
+                    (*b, Some(b.point.truncate() + (to - p.at) * t))
+                })
+                .collect();
+            let (tg, _) = targets(&solver.rest.model, &pins);
+            solver.set_pins(&tg).map_err(|e| e.to_string())?;
+            let _ = solver.take_times();
+            let t0 = clock.now_ms();
+            solver
+                .step(
+                    Budget {
+                        ms: f64::INFINITY,
+                        iterations: Some(4),
+                    },
+                    &clock,
+                )
+                .map_err(|e| e.to_string())?;
+            let dt = clock.now_ms() - t0;
+            let pt = solver.take_times();
+            if f >= warmup {
+                frame_ms.push(dt);
+                for (p, v) in phases.iter_mut().zip([
+                    pt.rotation_fit,
+                    pt.rhs,
+                    pt.back_substitution,
+                    pt.correspondence,
+                    pt.active_set,
+                ]) {
+                    p.1.push(v);
+                }
+            }
+        }
+        for (name, samples) in phases {
+            rows.push(Row {
+                name: format!("solver/{name}@{label}"),
+                vertices,
+                samples,
+            });
+        }
+        rows.push(Row {
+            name: format!("solver/frame@{label}"),
+            vertices,
+            samples: frame_ms,
+        });
+    }
+    Ok(rows)
+}
+
 pub fn run(args: &[String]) -> Result<(), String> {
     let a = Args::parse(args, &["runs"], &["json"])?;
     let runs = a.number("runs")?.map(|r| r as usize).unwrap_or(15).max(1);
@@ -128,7 +239,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
         None => QUADRUPED.to_string(),
     };
-    let rows = modeling_rows(&text, runs)?;
+    let mut rows = modeling_rows(&text, runs)?;
+    rows.extend(solver_rows(&text, (runs * 4).max(20))?);
     print_rows(&rows, a.has("json"));
     Ok(())
 }

@@ -7,6 +7,7 @@ use crate::formats::{glb, obj};
 use crate::mesh::topology::analyze;
 use crate::mesh::Model;
 use crate::reconstruct::{reconstruct, PartWarning, ReconstructParams};
+use crate::solver::{ArapL, SolverParams};
 use serde_json::{json, Map, Value};
 
 /// Per-part vertex counts by name, for the statistics line.
@@ -43,6 +44,31 @@ pub fn statistics(model: &Model, ms: Value, warnings: &[PartWarning]) -> Value {
     })
 }
 
+/// Puts the inflated model in its drawn depth order with ARAP-L (no pins): depth QP frames
+/// until the layering holds and nothing moves.
+pub fn settle_depth(
+    model: Model,
+    params: SolverParams,
+    clock: &dyn Clock,
+) -> Result<(ArapL, Value), String> {
+    let mut solver =
+        ArapL::new(model, params).map_err(|e| format!("the depth solver could not start: {e}"))?;
+    let (frames, last) = solver
+        .settle(SETTLE_FRAMES, SETTLE_TOLERANCE, clock)
+        .map_err(|e| format!("settling the depth order failed: {e}"))?;
+    let info = json!({
+        "frames": frames,
+        "max_violation_px": last.max_violation,
+        "active_constraints": last.active_constraints,
+        "converged": last.converged,
+    });
+    Ok((solver, info))
+}
+
+/// Most frames `settle_depth` takes, and the mean displacement (px) that counts as at rest.
+pub const SETTLE_FRAMES: usize = 60;
+pub const SETTLE_TOLERANCE: f64 = 0.01;
+
 pub fn run(args: &[String]) -> Result<(), String> {
     let a = Args::parse(args, &["out", "space", "density", "settle"], &[])?;
     let [input] = a.positional.as_slice() else {
@@ -57,7 +83,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             Space::parse(s).ok_or(format!("--space must be export or canvas, not \"{s}\""))?
         }
     };
-    let settle = a.value("settle").unwrap_or("none");
+    let settle = a.value("settle").unwrap_or("depth");
     if settle != "none" && settle != "depth" {
         return Err(format!("--settle must be none or depth, not \"{settle}\""));
     }
@@ -70,10 +96,16 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let sketch = load_sketch(input)?;
     let parse_ms = clock.now_ms() - t0;
     let rec = reconstruct(&sketch, &params, &clock).map_err(|e| e.to_string())?;
+    let mut model = rec.model;
+    let mut settle_ms = 0.0;
+    let mut settle_info = Value::Null;
     if settle == "depth" {
-        return Err("--settle depth needs the ARAP-L solver, which this build does not have yet; use --settle none".into());
+        let t = clock.now_ms();
+        let (solver, info) = settle_depth(model, SolverParams::default(), &clock)?;
+        model = solver.posed_model();
+        settle_ms = clock.now_ms() - t;
+        settle_info = info;
     }
-    let model = rec.model;
     let t1 = clock.now_ms();
     let bytes = if out.ends_with(".glb") {
         glb::write_glb(&model, space)?
@@ -94,9 +126,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "factorisation": t.factorisation,
         "solve": t.solve,
         "seam_closing": t.seam_closing,
+        "settle": settle_ms,
         "write": write_ms,
-        "total": parse_ms + t.total(),
+        "total": parse_ms + t.total() + settle_ms,
     });
-    println!("{}", statistics(&model, ms, &rec.warnings));
+    let mut stats = statistics(&model, ms, &rec.warnings);
+    stats["settle"] = settle_info;
+    println!("{stats}");
     Ok(())
 }

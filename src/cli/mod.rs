@@ -3,12 +3,14 @@
 
 pub mod bench;
 pub mod inflate;
+pub mod pose;
 
 /// Runs `mm` with `args` (without the program name). Errors are user-facing messages.
 pub fn run(args: &[String]) -> Result<(), String> {
     match args.first().map(String::as_str) {
         Some("inflate") => inflate::run(&args[1..]),
         Some("bench") => bench::run(&args[1..]),
+        Some("pose") => pose::run(&args[1..]),
         Some("-h") | Some("--help") | Some("help") | None => {
             println!("{USAGE}");
             Ok(())
@@ -20,6 +22,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
 pub const USAGE: &str = "usage:
   mm inflate SKETCH.json --out MODEL.obj|MODEL.glb [--space export|canvas] [--density PX]
              [--settle none|depth]
+  mm pose SKETCH.json --out POSED.obj|POSED.glb [--space export|canvas]
+          [--rotations planar|full] [--frames N] [--density PX]
   mm bench [--json] [--runs N] [SKETCH.json]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.

@@ -145,6 +145,17 @@ impl SpdFactor {
         })
     }
 
+    /// A second factor over the same pattern sharing this one's symbolic analysis (no numeric
+    /// factorisation yet).
+    pub fn share_symbolic(&self) -> SpdFactor {
+        SpdFactor {
+            pattern: self.pattern.clone(),
+            symbolic: self.symbolic.clone(),
+            llt: None,
+            numeric_count: 0,
+        }
+    }
+
     pub fn pattern(&self) -> &SpdPattern {
         &self.pattern
     }

@@ -1,0 +1,197 @@
+//! The solver layer: ARAP-L (paper §3.3), as two halves that can run apart.
+//!
+//! - [`xy::XySolver`]: ARAP with hard pins, planar rotations by default (full 3D as an option);
+//! - [`z::ZSolver`]: depth with the layering inequalities, given the latest xy;
+//! - [`ArapL`]: both in one thread, for the command line and tests.
+//!
+//! Each has `step(budget, clock) -> StepReport`. The clock is the caller's (never
+//! `Instant::now()` here: it panics on wasm32). Positions are model-space px.
+
+pub mod depth_qp;
+pub mod layering;
+pub mod pins;
+pub mod rest;
+pub mod rotations;
+pub mod xy;
+pub mod z;
+
+use crate::clock::Clock;
+use crate::linalg::sparse_spd::SolveError;
+use crate::mesh::Model;
+use glam::{DVec2, DVec3};
+pub use rest::{RestModel, SolverParams};
+use serde::Serialize;
+use std::sync::Arc;
+
+/// How much one step may do: a time budget (ms on the caller's clock) and optionally a fixed
+/// iteration count (overriding the per-frame default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    pub ms: f64,
+    pub iterations: Option<usize>,
+}
+
+impl Budget {
+    pub fn ms(ms: f64) -> Budget {
+        Budget {
+            ms,
+            iterations: None,
+        }
+    }
+}
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StepReport {
+    pub iterations: usize,
+    /// ARAP energy after the step (px²).
+    pub energy: f64,
+    /// Worst layering violation, margin included (px; 0 when all hold).
+    pub max_violation: f64,
+    pub active_constraints: usize,
+    /// Numeric factorisations done during this step.
+    pub numeric_factorizations: usize,
+    /// Mean vertex displacement caused by the step (px).
+    pub displacement: f64,
+    /// The depth QP converged with every row considered.
+    pub converged: bool,
+    pub ms: f64,
+}
+
+/// Milliseconds spent per solver phase, accumulated until reset (for the benchmark).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PhaseTimes {
+    pub rotation_fit: f64,
+    pub rhs: f64,
+    pub back_substitution: f64,
+    pub correspondence: f64,
+    pub active_set: f64,
+}
+
+/// The combined solver: xy then z, one thread.
+pub struct ArapL {
+    pub rest: Arc<RestModel>,
+    pub xy: xy::XySolver,
+    pub z: z::ZSolver,
+}
+
+impl ArapL {
+    pub fn new(model: Model, params: SolverParams) -> Result<ArapL, SolveError> {
+        let rest = Arc::new(RestModel::new(model, params));
+        let symbolic = rest.analyse()?;
+        Ok(ArapL {
+            xy: xy::XySolver::new(Arc::clone(&rest), &symbolic)?,
+            z: z::ZSolver::new(Arc::clone(&rest), &symbolic)?,
+            rest,
+        })
+    }
+
+    /// Pins: (vertex, target). xy targets always; z targets only for xyz pins (`Some`).
+    pub fn set_pins(&mut self, pins: &[(u32, DVec2, Option<f64>)]) -> Result<(), SolveError> {
+        let xy: Vec<(u32, DVec2)> = pins.iter().map(|&(v, t, _)| (v, t)).collect();
+        let z: Vec<(u32, f64)> = pins
+            .iter()
+            .filter_map(|&(v, _, z)| z.map(|z| (v, z)))
+            .collect();
+        self.xy.set_pins(&xy)?;
+        self.z.set_pins(&z)
+    }
+
+    /// One frame: xy iterations, then the layering update and the depth QP.
+    pub fn step(&mut self, budget: Budget, clock: &dyn Clock) -> Result<StepReport, SolveError> {
+        let start = clock.now_ms();
+        let rxy = self.xy.step(
+            Budget {
+                ms: budget.ms * 0.5,
+                iterations: budget.iterations,
+            },
+            clock,
+        )?;
+        self.z.set_xy(&self.xy.xy);
+        if self.rest.params.full_rotations {
+            self.z.set_rotations(Some(self.xy.full_rotations()));
+        }
+        let remaining = (start + budget.ms - clock.now_ms()).max(0.0);
+        let rz = self.z.step(
+            Budget {
+                ms: remaining,
+                iterations: None,
+            },
+            clock,
+        )?;
+        if self.rest.params.full_rotations {
+            self.xy.set_z(&self.z.z);
+        }
+        Ok(StepReport {
+            iterations: rxy.iterations,
+            energy: rxy.energy
+                + if self.rest.params.full_rotations {
+                    0.0
+                } else {
+                    rz.energy
+                },
+            max_violation: rz.max_violation,
+            active_constraints: rz.active_constraints,
+            numeric_factorizations: rxy.numeric_factorizations + rz.numeric_factorizations,
+            displacement: rxy.displacement + rz.displacement,
+            converged: rz.converged,
+            ms: clock.now_ms() - start,
+        })
+    }
+
+    /// Phase times of both halves since the last call, then resets them.
+    pub fn take_times(&mut self) -> PhaseTimes {
+        let (a, b) = (
+            std::mem::take(&mut self.xy.times),
+            std::mem::take(&mut self.z.times),
+        );
+        PhaseTimes {
+            rotation_fit: a.rotation_fit,
+            rhs: a.rhs + b.rhs,
+            back_substitution: a.back_substitution + b.back_substitution,
+            correspondence: b.correspondence,
+            active_set: b.active_set,
+        }
+    }
+
+    /// Current positions (model space px).
+    pub fn positions(&self) -> Vec<DVec3> {
+        self.xy
+            .xy
+            .iter()
+            .zip(&self.z.z)
+            .map(|(p, &z)| p.extend(z))
+            .collect()
+    }
+
+    /// The model at the current positions.
+    pub fn posed_model(&self) -> Model {
+        let mut m = self.rest.model.clone();
+        m.positions = self.positions();
+        m
+    }
+
+    /// Steps until the depth order holds and nothing moves (mean displacement below
+    /// `tolerance` px), at most `max_frames`. Returns the frames taken and the last report.
+    /// With no pins and planar rotations xy stays at rest (a fixed point), so only depth steps.
+    pub fn settle(
+        &mut self,
+        max_frames: usize,
+        tolerance: f64,
+        clock: &dyn Clock,
+    ) -> Result<(usize, StepReport), SolveError> {
+        let mut last = StepReport::default();
+        let depth_only = self.xy.pin_count() == 0 && !self.rest.params.full_rotations;
+        for frame in 0..max_frames {
+            last = if depth_only {
+                self.z.step(Budget::ms(f64::INFINITY), clock)?
+            } else {
+                self.step(Budget::ms(f64::INFINITY), clock)?
+            };
+            if last.converged && last.displacement < tolerance {
+                return Ok((frame + 1, last));
+            }
+        }
+        Ok((max_frames, last))
+    }
+}

@@ -1,0 +1,286 @@
+//! What the solver precomputes once per mesh: the rest shape, cotangent weights of the inflated
+//! rest mesh, the system pattern (with the attachment couplings) and its symbolic analysis, and
+//! the per-vertex data the layering constraints use.
+
+use crate::geometry::triangle_grid::barycentric;
+use crate::inflate::laplacian::{half_cot_weights, vertex_areas, voronoi_corner_areas};
+use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
+use crate::mesh::{Model, VertexRole};
+use glam::{DVec2, DVec3};
+
+/// Solver constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverParams {
+    /// Proximal weight toward the current iterate, relative to the Laplacian's mean diagonal and
+    /// scaled by vertex area (the notes' εM; the reference's 1 − rigidity = 0.001).
+    pub proximal: f64,
+    /// The same for depth. Much smaller: depth should reach the constrained optimum within a
+    /// frame (depth live), while xy keeps the reference's soft, "inflatable toy" dynamics.
+    pub depth_proximal: f64,
+    /// Stiffness of the attachment equalities (closed parts lying on a host), relative to the
+    /// mean diagonal: they hold to ~1e-6 px.
+    pub attachment_stiffness: f64,
+    /// Depth separation kept between layers (px), against z-fighting.
+    pub margin: f64,
+    /// Distance from a seam end over which the margin fades in (px).
+    pub margin_falloff: f64,
+    /// xy local/global iterations per frame.
+    pub xy_iterations: usize,
+    /// Active-set iterations allowed per depth solve.
+    pub qp_iterations: usize,
+    /// Use full 3D rotations in the local step instead of rotations about the view axis.
+    pub full_rotations: bool,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        SolverParams {
+            proximal: 1.0e-3,
+            depth_proximal: 1.0e-6,
+            attachment_stiffness: 1.0e6,
+            margin: 0.5,
+            margin_falloff: 12.0,
+            xy_iterations: 4,
+            qp_iterations: 40,
+            full_rotations: false,
+        }
+    }
+}
+
+/// An equality row `x_v = Σ w_k x_{t_k}` tying a lying-on part's contour vertex to its host.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttachRow {
+    pub vertex: u32,
+    pub host: [u32; 3],
+    pub weights: [f64; 3],
+}
+
+/// Rest data shared (read-only) by the xy and z solvers, e.g. through an `Arc` across threads.
+#[derive(Debug, Clone)]
+pub struct RestModel {
+    pub model: Model,
+    pub params: SolverParams,
+    /// Rest positions (model space px).
+    pub rest: Vec<DVec3>,
+    /// Neighbour lists (CSR) with the symmetric cotangent weight w_ij ≥ 0 per neighbour.
+    pub adj_ptr: Vec<u32>,
+    pub adj: Vec<u32>,
+    pub adj_w: Vec<f64>,
+    /// Per vertex: the regulariser weight (εM)_ii, for xy and for depth.
+    pub prox: Vec<f64>,
+    pub prox_z: Vec<f64>,
+    /// Pattern over all vertices: mesh edges plus attachment couplings.
+    pub pattern: SpdPattern,
+    /// L + εM + attachment penalties, lower-CSC values over `pattern` (xy, then depth).
+    pub base_values: Vec<f64>,
+    pub base_values_z: Vec<f64>,
+    /// Per vertex: value positions of every off-diagonal entry in its row and column, with the
+    /// other vertex (to zero a pinned vertex's couplings).
+    pub couplings: Vec<Vec<(u32, usize)>>,
+    pub attach_rows: Vec<AttachRow>,
+    /// (contour vertex, part) for every drawn-contour vertex: the layering constraints' subjects.
+    pub contour: Vec<(u32, u32)>,
+    /// Per vertex: margin scale in [0, 1], 0 at seam ends rising over `margin_falloff` px.
+    pub margin_scale: Vec<f64>,
+    /// Per part: the part it is attached to by equalities (no layering against it), if any.
+    pub attached_to: Vec<Option<u32>>,
+}
+
+impl RestModel {
+    pub fn new(model: Model, params: SolverParams) -> RestModel {
+        let n = model.vertex_count();
+        let rest = model.positions.clone();
+        let half = half_cot_weights(&rest, &model.faces);
+        let corner = voronoi_corner_areas(&rest, &model.faces);
+        let area = vertex_areas(n, &model.faces, &corner);
+        // Symmetric weights, clamped at 0: obtuse 3D triangles near the contour would otherwise
+        // make the system indefinite.
+        let mut pairs: Vec<(u32, u32, f64)> = Vec::with_capacity(model.faces.len() * 6);
+        for (f, w) in model.faces.iter().zip(&half) {
+            for k in 0..3 {
+                let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                pairs.push((i, j, w[k]));
+                pairs.push((j, i, w[k]));
+            }
+        }
+        pairs.sort_unstable_by_key(|p| (p.0, p.1));
+        let mut adj_ptr = vec![0u32; n + 1];
+        let mut adj = Vec::new();
+        let mut adj_w = Vec::new();
+        let mut k = 0;
+        for v in 0..n as u32 {
+            while k < pairs.len() && pairs[k].0 == v {
+                let j = pairs[k].1;
+                let mut w = 0.0;
+                while k < pairs.len() && pairs[k].0 == v && pairs[k].1 == j {
+                    w += pairs[k].2;
+                    k += 1;
+                }
+                adj.push(j);
+                adj_w.push(w.max(0.0));
+            }
+            adj_ptr[v as usize + 1] = adj.len() as u32;
+        }
+        let mut attach_rows = Vec::new();
+        let mut attached_to = vec![None; model.parts.len()];
+        for a in &model.attachments {
+            attached_to[a.part] = Some(a.host as u32);
+            for &(v, f, w) in &a.anchors {
+                attach_rows.push(AttachRow {
+                    vertex: v,
+                    host: model.faces[f as usize],
+                    weights: w,
+                });
+            }
+        }
+        let mut edges: Vec<(usize, usize)> = Vec::new();
+        for v in 0..n {
+            for k in adj_ptr[v]..adj_ptr[v + 1] {
+                edges.push((v, adj[k as usize] as usize));
+            }
+        }
+        for r in &attach_rows {
+            let vs = [r.vertex, r.host[0], r.host[1], r.host[2]];
+            for a in 0..4 {
+                for b in 0..a {
+                    edges.push((vs[a] as usize, vs[b] as usize));
+                }
+            }
+        }
+        let pattern = SpdPattern::from_edges(n, edges.iter().copied());
+        let mut values = vec![0.0; pattern.nnz()];
+        for v in 0..n {
+            for k in adj_ptr[v]..adj_ptr[v + 1] {
+                let (j, w) = (adj[k as usize] as usize, adj_w[k as usize]);
+                values[pattern.diagonal(v)] += w;
+                if j < v {
+                    if let Some(e) = pattern.index(v, j) {
+                        values[e] -= w;
+                    }
+                }
+            }
+        }
+        let mean_diag = (0..n).map(|v| values[pattern.diagonal(v)]).sum::<f64>() / n.max(1) as f64;
+        let mean_area = area.iter().sum::<f64>() / n.max(1) as f64;
+        let mean_diag = if mean_diag > 0.0 { mean_diag } else { 1.0 };
+        let scaled = |eps: f64| -> Vec<f64> {
+            area.iter()
+                .map(|a| eps * mean_diag * (a / mean_area.max(1e-12)).max(1e-3))
+                .collect()
+        };
+        let (prox, prox_z) = (scaled(params.proximal), scaled(params.depth_proximal));
+        let kappa = params.attachment_stiffness * mean_diag;
+        for r in &attach_rows {
+            let vs = [r.vertex, r.host[0], r.host[1], r.host[2]];
+            let cs = [1.0, -r.weights[0], -r.weights[1], -r.weights[2]];
+            for a in 0..4 {
+                for b in 0..=a {
+                    if let Some(e) = pattern.index(vs[a] as usize, vs[b] as usize) {
+                        values[e] += kappa * cs[a] * cs[b];
+                    }
+                }
+            }
+        }
+        let mut values_z = values.clone();
+        for v in 0..n {
+            values[pattern.diagonal(v)] += prox[v];
+            values_z[pattern.diagonal(v)] += prox_z[v];
+        }
+        let mut couplings: Vec<Vec<(u32, usize)>> = vec![Vec::new(); n];
+        for (i, j) in edges {
+            if i != j {
+                if let Some(e) = pattern.index(i, j) {
+                    couplings[i].push((j as u32, e));
+                    couplings[j].push((i as u32, e));
+                }
+            }
+        }
+        for c in &mut couplings {
+            c.sort_unstable();
+            c.dedup();
+        }
+        let contour: Vec<(u32, u32)> = (0..n)
+            .filter(|&v| model.vertex_role[v] == VertexRole::Contour)
+            .map(|v| (v as u32, model.vertex_part[v]))
+            .collect();
+        let ends: Vec<DVec2> = model
+            .seams
+            .iter()
+            .flat_map(|s| {
+                [s.vertices[0], s.vertices[s.vertices.len() - 1]]
+                    .map(|v| rest[v as usize].truncate())
+            })
+            .collect();
+        let margin_scale = (0..n)
+            .map(|v| {
+                let p = rest[v].truncate();
+                let d = ends
+                    .iter()
+                    .map(|e| e.distance(p))
+                    .fold(f64::INFINITY, f64::min);
+                (d / params.margin_falloff.max(1e-9)).clamp(0.0, 1.0)
+            })
+            .collect();
+        RestModel {
+            model,
+            params,
+            rest,
+            adj_ptr,
+            adj,
+            adj_w,
+            prox,
+            prox_z,
+            pattern,
+            base_values: values,
+            base_values_z: values_z,
+            couplings,
+            attach_rows,
+            contour,
+            margin_scale,
+            attached_to,
+        }
+    }
+
+    /// The symbolic analysis of the system pattern, shared by the xy and z factors.
+    pub fn analyse(&self) -> Result<SpdFactor, SolveError> {
+        SpdFactor::analyse(self.pattern.clone())
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.rest.len()
+    }
+
+    /// Neighbours of `v` with their weights.
+    pub fn neighbours(&self, v: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let (a, b) = (self.adj_ptr[v] as usize, self.adj_ptr[v + 1] as usize);
+        self.adj[a..b]
+            .iter()
+            .zip(&self.adj_w[a..b])
+            .map(|(&j, &w)| (j as usize, w))
+    }
+
+    /// System values (xy, or depth with `depth`) with `pinned` vertices eliminated (identity
+    /// rows, zero couplings).
+    pub fn pinned_values(&self, pinned: &[bool], depth: bool) -> Vec<f64> {
+        let mut values = if depth {
+            self.base_values_z.clone()
+        } else {
+            self.base_values.clone()
+        };
+        for v in 0..pinned.len() {
+            if pinned[v] {
+                for &(_, e) in &self.couplings[v] {
+                    values[e] = 0.0;
+                }
+                values[self.pattern.diagonal(v)] = 1.0;
+            }
+        }
+        values
+    }
+
+    /// Barycentric weights of a rest point in face `f` (xy).
+    pub fn rest_barycentric(&self, f: u32, p: DVec2) -> Option<[f64; 3]> {
+        let t = self.model.faces[f as usize].map(|i| self.rest[i as usize].truncate());
+        barycentric(p, t[0], t[1], t[2])
+    }
+}

@@ -1,0 +1,191 @@
+//! The z half, "ARAP-L" proper: depth that keeps the rest mesh's depth differentials (rotations
+//! about the view axis leave them unchanged) subject to the layering inequalities, with the
+//! attachments' z rows as stiff couplings and xyz pins (if any) as hard constraints. Given the
+//! latest xy it rebuilds the layering rows and solves the depth QP.
+
+use super::depth_qp::{DepthQp, QpReport};
+use super::layering::{LayerRow, LayerSearch};
+use super::rest::RestModel;
+use super::{Budget, PhaseTimes, StepReport};
+use crate::clock::Clock;
+use crate::linalg::sparse_spd::{SolveError, SpdFactor};
+use glam::{DQuat, DVec2};
+use std::sync::Arc;
+
+/// The z solver. Depth is model-space px (into the screen).
+pub struct ZSolver {
+    rest: Arc<RestModel>,
+    factor: SpdFactor,
+    pinned: Vec<bool>,
+    targets: Vec<(u32, f64)>,
+    pub xy: Vec<DVec2>,
+    pub z: Vec<f64>,
+    rotations: Option<Vec<DQuat>>,
+    search: LayerSearch,
+    rows: Vec<LayerRow>,
+    qp: DepthQp,
+    factorizations: usize,
+    /// Factorisations already reported by a step.
+    reported: usize,
+    pub last: QpReport,
+    pub times: PhaseTimes,
+}
+
+impl ZSolver {
+    /// A solver over `rest`; `symbolic` is a factor whose symbolic analysis of `rest.pattern`
+    /// can be shared (the analysis is the expensive part of setting up).
+    pub fn new(rest: Arc<RestModel>, symbolic: &SpdFactor) -> Result<ZSolver, SolveError> {
+        let n = rest.vertex_count();
+        let mut factor = symbolic.share_symbolic();
+        let pinned = vec![false; n];
+        factor.factor(&rest.pinned_values(&pinned, true))?;
+        Ok(ZSolver {
+            xy: rest.rest.iter().map(|p| p.truncate()).collect(),
+            z: rest.rest.iter().map(|p| p.z).collect(),
+            search: LayerSearch::new(&rest),
+            rest,
+            factor,
+            pinned,
+            targets: Vec::new(),
+            rotations: None,
+            rows: Vec::new(),
+            qp: DepthQp::default(),
+            factorizations: 0,
+            reported: 0,
+            last: QpReport::default(),
+            times: PhaseTimes::default(),
+        })
+    }
+
+    /// Depth pins (xyz pins only; xy pins leave depth free). Re-factorises only when the set
+    /// changes, which also drops the cached inverse block.
+    pub fn set_pins(&mut self, pins: &[(u32, f64)]) -> Result<(), SolveError> {
+        let n = self.rest.vertex_count();
+        let mut pinned = vec![false; n];
+        for &(v, _) in pins {
+            if (v as usize) < n {
+                pinned[v as usize] = true;
+            }
+        }
+        if pinned != self.pinned {
+            self.factor
+                .factor(&self.rest.pinned_values(&pinned, true))?;
+            self.factorizations += 1;
+            self.pinned = pinned;
+            self.qp.invalidate();
+        }
+        self.targets = pins
+            .iter()
+            .copied()
+            .filter(|(v, t)| (*v as usize) < n && t.is_finite())
+            .collect();
+        Ok(())
+    }
+
+    /// The latest xy from the xy solver.
+    pub fn set_xy(&mut self, xy: &[DVec2]) {
+        if xy.len() == self.xy.len() {
+            self.xy.copy_from_slice(xy);
+        }
+    }
+
+    /// Rotations for full 3D mode (from the xy solver's local step); `None` for planar.
+    pub fn set_rotations(&mut self, r: Option<&[DQuat]>) {
+        self.rotations = r.map(|r| r.to_vec());
+    }
+
+    pub fn numeric_factorizations(&self) -> usize {
+        self.factorizations
+    }
+
+    pub fn reset(&mut self) {
+        self.xy = self.rest.rest.iter().map(|p| p.truncate()).collect();
+        self.z = self.rest.rest.iter().map(|p| p.z).collect();
+    }
+
+    /// The current layering rows (after the last step).
+    pub fn rows(&self) -> &[LayerRow] {
+        &self.rows
+    }
+
+    /// One depth solve: layering rows on the current xy, then the QP, within the budget.
+    pub fn step(&mut self, budget: Budget, clock: &dyn Clock) -> Result<StepReport, SolveError> {
+        let start = clock.now_ms();
+        let deadline = start + budget.ms;
+        let rest = Arc::clone(&self.rest);
+        let n = rest.vertex_count();
+        let mut r = vec![0.0; n];
+        for i in 0..n {
+            let pi = rest.rest[i];
+            let mut b = 0.0;
+            for (j, w) in rest.neighbours(i) {
+                let e = pi - rest.rest[j];
+                b += match &self.rotations {
+                    Some(rot) => 0.5 * w * (rot[i] * e + rot[j] * e).z,
+                    None => w * e.z,
+                };
+            }
+            r[i] = b + rest.prox_z[i] * self.z[i];
+        }
+        for &(p, t) in &self.targets {
+            for &(i, e) in &rest.couplings[p as usize] {
+                if !self.pinned[i as usize] {
+                    r[i as usize] -= rest.base_values_z[e] * t;
+                }
+            }
+        }
+        for &(p, t) in &self.targets {
+            r[p as usize] = t;
+        }
+        let t1 = clock.now_ms();
+        self.times.rhs += t1 - start;
+        self.factor.solve_in_place(&mut r, 1)?;
+        let z0 = r;
+        let t2 = clock.now_ms();
+        self.times.back_substitution += t2 - t1;
+        self.search.rows(&rest, &self.xy, &self.z, &mut self.rows);
+        let t3 = clock.now_ms();
+        self.times.correspondence += t3 - t2;
+        let (z, qp) = self.qp.solve(
+            &self.rows,
+            &z0,
+            &self.factor,
+            budget.iterations.unwrap_or(rest.params.qp_iterations),
+            clock,
+            deadline,
+        )?;
+        self.times.active_set += clock.now_ms() - t3;
+        let displacement = z
+            .iter()
+            .zip(&self.z)
+            .map(|(a, b)| (a - b).abs())
+            .sum::<f64>()
+            / n.max(1) as f64;
+        self.z = z;
+        self.last = qp;
+        Ok(StepReport {
+            iterations: qp.iterations,
+            energy: self.energy(),
+            max_violation: qp.max_violation,
+            active_constraints: qp.active,
+            numeric_factorizations: self.factorizations
+                - std::mem::replace(&mut self.reported, self.factorizations),
+            displacement,
+            converged: qp.converged,
+            ms: clock.now_ms() - start,
+        })
+    }
+
+    /// Depth part of the ARAP energy: Σ_i Σ_j w_ij ((z_i − z_j) − (p_i − p_j)_z)² (planar).
+    pub fn energy(&self) -> f64 {
+        let rest = &self.rest;
+        let mut e = 0.0;
+        for i in 0..rest.vertex_count() {
+            for (j, w) in rest.neighbours(i) {
+                let d = (self.z[i] - self.z[j]) - (rest.rest[i].z - rest.rest[j].z);
+                e += w * d * d;
+            }
+        }
+        e
+    }
+}

@@ -1,0 +1,473 @@
+//! ARAP-L: fixed points, rigid motions, monotone energy, depth order after settling and posing,
+//! the split solver on two threads, scripted drags, and bad pins.
+
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+
+use common::*;
+use glam::{DVec2, DVec3};
+use monster_mash::clock::{FakeClock, NoClock};
+use monster_mash::mesh::Model;
+use monster_mash::sketch::{PinSpec, Side, Sketch};
+use monster_mash::solver::pins::{bind, pick_grid, targets, PinError};
+use monster_mash::solver::xy::XySolver;
+use monster_mash::solver::z::ZSolver;
+use monster_mash::solver::{ArapL, Budget, RestModel, SolverParams};
+use std::sync::{mpsc, Arc};
+
+const BIG: Budget = Budget {
+    ms: f64::INFINITY,
+    iterations: None,
+};
+
+fn blob_model() -> Model {
+    model(&sketch(vec![part(
+        "blob",
+        ellipse(DVec2::new(500.0, 400.0), DVec2::new(160.0, 110.0), 200),
+    )]))
+    .model
+}
+
+fn settled(s: &Sketch) -> ArapL {
+    let mut solver = ArapL::new(model(s).model, SolverParams::default()).unwrap();
+    let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+    assert!(last.converged, "{last:?}");
+    solver
+}
+
+fn pin_spec(at: DVec2, to: Option<DVec2>) -> PinSpec {
+    PinSpec {
+        name: None,
+        at,
+        to,
+        side: Side::Front,
+        part: None,
+    }
+}
+
+/// Binds pins on the solver's current model and sets their targets.
+fn set_pins(solver: &mut ArapL, pins: &[(DVec2, DVec2)]) {
+    let m = solver.posed_model();
+    let grid = pick_grid(&m);
+    let bound: Vec<_> = pins
+        .iter()
+        .map(|&(at, to)| {
+            (
+                bind(&m, &grid, &pin_spec(at, None)).expect("on mesh"),
+                Some(to),
+            )
+        })
+        .collect();
+    let (t, conflicts) = targets(&solver.rest.model, &bound);
+    assert!(conflicts.is_empty());
+    solver.set_pins(&t).unwrap();
+}
+
+#[test]
+fn rest_pose_is_a_fixed_point_with_zero_energy() {
+    let mut solver = ArapL::new(blob_model(), SolverParams::default()).unwrap();
+    let before = solver.positions();
+    let r = solver.step(BIG, &NoClock).unwrap();
+    let after = solver.positions();
+    let moved = before
+        .iter()
+        .zip(&after)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(moved < 1e-6, "moved {moved} px");
+    assert!(r.energy < 1e-9, "energy {}", r.energy);
+    assert_eq!(r.active_constraints, 0);
+}
+
+#[test]
+fn moving_all_pins_rigidly_moves_the_mesh_rigidly() {
+    let mut solver = ArapL::new(blob_model(), SolverParams::default()).unwrap();
+    let (angle, shift) = (0.3f64, DVec2::new(40.0, -25.0));
+    let centre = DVec2::new(500.0, 400.0);
+    let motion = |p: DVec2| {
+        let d = p - centre;
+        centre
+            + shift
+            + DVec2::new(
+                angle.cos() * d.x - angle.sin() * d.y,
+                angle.sin() * d.x + angle.cos() * d.y,
+            )
+    };
+    // Three single-vertex pins spread over the blob, moved by the rigid motion.
+    let rest: Vec<DVec3> = solver.rest.rest.clone();
+    let pick = |at: DVec2| {
+        (0..rest.len())
+            .min_by(|&a, &b| {
+                rest[a]
+                    .truncate()
+                    .distance(at)
+                    .total_cmp(&rest[b].truncate().distance(at))
+            })
+            .unwrap() as u32
+    };
+    let pins: Vec<(u32, DVec2, Option<f64>)> = [
+        DVec2::new(420.0, 380.0),
+        DVec2::new(590.0, 400.0),
+        DVec2::new(500.0, 470.0),
+    ]
+    .iter()
+    .map(|&a| {
+        let v = pick(a);
+        (v, motion(rest[v as usize].truncate()), None)
+    })
+    .collect();
+    solver.set_pins(&pins).unwrap();
+    for _ in 0..200 {
+        solver.step(BIG, &NoClock).unwrap();
+    }
+    let rest = &solver.rest.rest;
+    let now = solver.positions();
+    let worst = rest
+        .iter()
+        .zip(&now)
+        .map(|(r, p)| motion(r.truncate()).distance(p.truncate()))
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 0.05,
+        "largest deviation from the rigid motion {worst} px"
+    );
+    let r = solver.step(BIG, &NoClock).unwrap();
+    assert!(r.energy < 1e-3, "energy {}", r.energy);
+}
+
+#[test]
+fn energy_does_not_increase_at_fixed_constraints() {
+    let mut solver = settled(&quadruped());
+    set_pins(
+        &mut solver,
+        &[
+            (DVec2::new(300.0, 250.0), DVec2::new(230.0, 200.0)),
+            (DVec2::new(500.0, 340.0), DVec2::new(500.0, 340.0)),
+        ],
+    );
+    let mut last = f64::INFINITY;
+    for i in 0..40 {
+        let e = solver.xy.iterate().unwrap();
+        assert!(
+            e <= last * (1.0 + 1e-9) + 1e-9,
+            "iteration {i}: {e} > {last}"
+        );
+        last = e;
+    }
+}
+
+/// Share of pixels covered by two or more parts where the visible part is the one drawn in front
+/// (the highest sketch index among the parts whose surfaces cover the pixel).
+fn depth_order_agreement(m: &Model) -> (f64, usize) {
+    let (w, h) = (1000usize, 800usize);
+    let r = Raster::front_view(m, DVec2::ZERO, w, h);
+    let mut cover: Vec<u64> = vec![0; w * h];
+    for part in 0..m.parts.len() {
+        let faces: Vec<[u32; 3]> = m
+            .faces
+            .iter()
+            .zip(&m.face_surface)
+            .filter(|(_, &s)| m.surfaces[s as usize].part == part)
+            .map(|(f, _)| *f)
+            .collect();
+        let one = Model {
+            positions: m.positions.clone(),
+            face_surface: vec![0; faces.len()],
+            faces,
+            ..Default::default()
+        };
+        let covered = Raster::front_view(&one, DVec2::ZERO, w, h).covered();
+        for (c, &hit) in cover.iter_mut().zip(&covered) {
+            if hit {
+                *c |= 1 << part;
+            }
+        }
+    }
+    let (mut agree, mut total) = (0usize, 0usize);
+    for i in 0..w * h {
+        if cover[i].count_ones() >= 2 && r.surface[i] != u32::MAX {
+            total += 1;
+            let visible = m.surfaces[r.surface[i] as usize].part as u32;
+            let front = 63 - cover[i].leading_zeros();
+            agree += usize::from(visible == front);
+        }
+    }
+    (agree as f64 / total.max(1) as f64, total)
+}
+
+#[test]
+fn settled_quadruped_holds_every_layering_row_and_shows_the_drawn_order() {
+    let solver = settled(&quadruped());
+    let z = &solver.z.z;
+    let worst = solver
+        .z
+        .rows()
+        .iter()
+        .map(|r| r.violation(z))
+        .fold(0.0, f64::max);
+    assert!(worst <= 1e-6, "worst violation {worst} px");
+    assert!(!solver.z.rows().is_empty());
+    let m = solver.posed_model();
+    assert_clean(&m, "settled quadruped");
+    let (agreement, pixels) = depth_order_agreement(&m);
+    assert!(pixels > 5000, "{pixels} overlap pixels");
+    assert!(
+        agreement >= 0.97,
+        "depth order agrees on {agreement} of {pixels} pixels"
+    );
+    // Without settling the legs are rooted at z = 0 and the body hides the front legs' tops.
+    let (unsettled, _) = depth_order_agreement(&model(&quadruped()).model);
+    assert!(unsettled < agreement, "{unsettled} vs {agreement}");
+}
+
+fn drag(
+    solver: &mut ArapL,
+    at: DVec2,
+    to: DVec2,
+    frames: usize,
+    clock: &FakeClock,
+) -> Vec<(f64, usize)> {
+    let m = solver.posed_model();
+    let grid = pick_grid(&m);
+    let b = bind(&m, &grid, &pin_spec(at, None)).unwrap();
+    let anchor = bind(&m, &grid, &pin_spec(DVec2::new(500.0, 340.0), None)).unwrap();
+    let mut log = Vec::new();
+    for f in 0..=frames {
+        let t = f as f64 / frames as f64;
+        let (targets, _) = targets(
+            &solver.rest.model,
+            &[
+                (b, Some(b.point.truncate() + (to - at) * t)),
+                (anchor, None),
+            ],
+        );
+        solver.set_pins(&targets).unwrap();
+        let r = solver.step(Budget::ms(16.0), clock).unwrap();
+        clock.advance(16.0);
+        log.push((r.max_violation, r.numeric_factorizations));
+    }
+    log
+}
+
+#[test]
+fn scripted_drag_keeps_depth_order_every_frame_without_refactorising() {
+    let mut solver = settled(&quadruped());
+    let clock = FakeClock::new();
+    let log = drag(
+        &mut solver,
+        DVec2::new(300.0, 250.0),
+        DVec2::new(220.0, 190.0),
+        30,
+        &clock,
+    );
+    assert_eq!(log[0].1, 1, "frame 0 factorises for the new pin set");
+    for (f, &(violation, factorizations)) in log.iter().enumerate() {
+        assert!(violation < 0.01, "frame {f}: violation {violation} px");
+        if f > 0 {
+            assert_eq!(factorizations, 0, "frame {f} re-factorised");
+        }
+    }
+    solver.settle(300, 0.01, &NoClock).unwrap();
+    let m = solver.posed_model();
+    assert_clean(&m, "posed quadruped");
+    let (agreement, pixels) = depth_order_agreement(&m);
+    assert!(
+        agreement >= 0.95,
+        "posed depth order agrees on {agreement} of {pixels} pixels"
+    );
+    // The head moved toward the target.
+    let head = m.parts.iter().position(|p| p.name == "head").unwrap();
+    let c: DVec3 = (0..m.vertex_count())
+        .filter(|&v| m.vertex_part[v] as usize == head)
+        .map(|v| m.positions[v])
+        .sum::<DVec3>();
+    let n = m
+        .vertex_part
+        .iter()
+        .filter(|&&p| p as usize == head)
+        .count() as f64;
+    let centre = (c / n).truncate();
+    assert!(centre.x < 290.0 && centre.y < 250.0, "head centre {centre}");
+}
+
+#[test]
+fn split_solvers_on_two_threads_converge_to_the_combined_answer() {
+    let s = quadruped();
+    let pins = [
+        (DVec2::new(300.0, 250.0), DVec2::new(250.0, 210.0)),
+        (DVec2::new(500.0, 340.0), DVec2::new(510.0, 345.0)),
+    ];
+    // Combined, one thread.
+    let mut combined = settled(&s);
+    set_pins(&mut combined, &pins);
+    for _ in 0..150 {
+        combined.step(BIG, &NoClock).unwrap();
+    }
+    let expect = combined.positions();
+
+    // Split: the same settled start and pins, xy and z on their own threads.
+    let start = settled(&s);
+    let mut pinned = settled(&s);
+    set_pins(&mut pinned, &pins);
+    let xy_targets: Vec<(u32, DVec2)> = {
+        let m = start.posed_model();
+        let grid = pick_grid(&m);
+        let bound: Vec<_> = pins
+            .iter()
+            .map(|&(at, to)| (bind(&m, &grid, &pin_spec(at, None)).unwrap(), Some(to)))
+            .collect();
+        targets(&start.rest.model, &bound)
+            .0
+            .into_iter()
+            .map(|(v, t, _)| (v, t))
+            .collect()
+    };
+    let rest: Arc<RestModel> = Arc::clone(&start.rest);
+    let symbolic = rest.analyse().unwrap();
+    let mut xy = XySolver::new(Arc::clone(&rest), &symbolic).unwrap();
+    let mut z = ZSolver::new(Arc::clone(&rest), &symbolic).unwrap();
+    xy.xy = start.xy.xy.clone();
+    z.z = start.z.z.clone();
+    xy.set_pins(&xy_targets).unwrap();
+    let (to_z, from_xy) = mpsc::channel::<Vec<DVec2>>();
+    let xy_thread = std::thread::spawn(move || {
+        let mut rng = Rng(7);
+        for _ in 0..150 {
+            xy.step(BIG, &NoClock).unwrap();
+            std::thread::sleep(std::time::Duration::from_micros(rng.next_u64() % 1500));
+            let _ = to_z.send(xy.xy.clone());
+        }
+        xy.xy
+    });
+    let z_thread = std::thread::spawn(move || {
+        let mut rng = Rng(11);
+        let mut latest = None;
+        loop {
+            // Take whatever is newest, as a worker would.
+            let mut done = false;
+            loop {
+                match from_xy.try_recv() {
+                    Ok(v) => latest = Some(v),
+                    Err(mpsc::TryRecvError::Empty) => break,
+                    Err(mpsc::TryRecvError::Disconnected) => {
+                        done = true;
+                        break;
+                    }
+                }
+            }
+            if let Some(v) = latest.take() {
+                z.set_xy(&v);
+                z.step(BIG, &NoClock).unwrap();
+            }
+            if done {
+                z.step(BIG, &NoClock).unwrap();
+                return z.z;
+            }
+            std::thread::sleep(std::time::Duration::from_micros(rng.next_u64() % 2500));
+        }
+    });
+    let xy_final = xy_thread.join().unwrap();
+    let z_final = z_thread.join().unwrap();
+    let worst = expect
+        .iter()
+        .zip(xy_final.iter().zip(&z_final))
+        .map(|(e, (p, &zz))| e.distance(p.extend(zz)))
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 0.05,
+        "split and combined differ by up to {worst} px"
+    );
+}
+
+#[test]
+fn full_rotations_pose_without_breaking_the_surface() {
+    let params = SolverParams {
+        full_rotations: true,
+        ..Default::default()
+    };
+    let mut solver = ArapL::new(model(&quadruped()).model, params).unwrap();
+    solver.settle(60, 0.01, &NoClock).unwrap();
+    set_pins(
+        &mut solver,
+        &[(DVec2::new(300.0, 250.0), DVec2::new(250.0, 210.0))],
+    );
+    for _ in 0..30 {
+        let r = solver.step(BIG, &NoClock).unwrap();
+        assert!(r.energy.is_finite());
+    }
+    assert_clean(&solver.posed_model(), "full rotations");
+}
+
+#[test]
+fn bad_pins_give_clear_results() {
+    let solver = settled(&quadruped());
+    let m = solver.posed_model();
+    let grid = pick_grid(&m);
+    let off = bind(&m, &grid, &pin_spec(DVec2::new(5.0, 5.0), None));
+    assert!(matches!(off, Err(PinError::OffMesh(_))), "{off:?}");
+    let mut named = pin_spec(DVec2::new(300.0, 250.0), None);
+    named.part = Some("tail".into());
+    assert!(matches!(
+        bind(&m, &grid, &named),
+        Err(PinError::NotOnPart(_))
+    ));
+    named.part = Some("head".into());
+    assert!(bind(&m, &grid, &named).is_ok());
+    // Two pins on the same spot pulled apart conflict; the first wins.
+    let a = bind(&m, &grid, &pin_spec(DVec2::new(500.0, 340.0), None)).unwrap();
+    let (t, conflicts) = targets(
+        &solver.rest.model,
+        &[
+            (a, Some(DVec2::new(450.0, 340.0))),
+            (a, Some(DVec2::new(560.0, 340.0))),
+        ],
+    );
+    assert_eq!(conflicts, vec![(0, 1)]);
+    assert_eq!(t.len(), 3);
+    let mut s2 = solver;
+    s2.set_pins(&t).unwrap();
+    let r = s2.step(BIG, &NoClock).unwrap();
+    assert!(r.energy.is_finite() && s2.positions().iter().all(|p| p.is_finite()));
+}
+
+#[test]
+fn a_mesh_with_no_interior_vertices_does_not_break_the_solver() {
+    // A tetrahedron-like closed surface: four vertices, all on the "contour".
+    let m = Model {
+        positions: vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(10.0, 0.0, 0.0),
+            DVec3::new(0.0, 10.0, 0.0),
+            DVec3::new(0.0, 0.0, 10.0),
+        ],
+        faces: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        face_surface: vec![0; 4],
+        surfaces: vec![monster_mash::mesh::Surface {
+            part: 0,
+            side: Side::Front,
+        }],
+        parts: vec![monster_mash::mesh::ModelPart {
+            name: "t".into(),
+            sketch_index: 0,
+            inflation: 1.0,
+        }],
+        vertex_part: vec![0; 4],
+        vertex_role: vec![monster_mash::mesh::VertexRole::Contour; 4],
+        ..Default::default()
+    };
+    let mut solver = ArapL::new(m, SolverParams::default()).unwrap();
+    solver.set_pins(&[(0, DVec2::new(5.0, 5.0), None)]).unwrap();
+    for _ in 0..10 {
+        let r = solver.step(BIG, &NoClock).unwrap();
+        assert!(r.energy.is_finite());
+    }
+    assert!(solver.positions().iter().all(|p| p.is_finite()));
+    // Every vertex pinned: nothing left to solve, still fine.
+    let all: Vec<_> = (0..4)
+        .map(|v| (v, DVec2::new(v as f64, 1.0), None))
+        .collect();
+    solver.set_pins(&all).unwrap();
+    solver.step(BIG, &NoClock).unwrap();
+    assert_eq!(solver.positions()[2].truncate(), DVec2::new(2.0, 1.0));
+}
