@@ -471,3 +471,51 @@ fn a_mesh_with_no_interior_vertices_does_not_break_the_solver() {
     solver.step(BIG, &NoClock).unwrap();
     assert_eq!(solver.positions()[2].truncate(), DVec2::new(2.0, 1.0));
 }
+
+#[test]
+fn xyz_pins_hold_depth_too_and_xy_pins_leave_it_free() {
+    let mut solver = settled(&quadruped());
+    let rest = solver.positions();
+    // Front-most body points near two spots.
+    let front_near = |c: DVec2| {
+        (0..rest.len())
+            .filter(|&v| rest[v].truncate().distance(c) < 6.0)
+            .min_by(|&a, &b| rest[a].z.total_cmp(&rest[b].z))
+            .unwrap() as u32
+    };
+    let (a, b) = (
+        front_near(DVec2::new(470.0, 330.0)),
+        front_near(DVec2::new(560.0, 330.0)),
+    );
+    let (pa, pb) = (rest[a as usize], rest[b as usize]);
+    solver
+        .set_pins(&[
+            (a, pa.truncate(), Some(pa.z)),
+            (b, pb.truncate(), Some(pb.z - 15.0)),
+        ])
+        .unwrap();
+    for _ in 0..20 {
+        solver.step(BIG, &NoClock).unwrap();
+    }
+    let now = solver.positions();
+    assert!((now[a as usize].z - pa.z).abs() < 1e-6);
+    assert!(
+        (now[b as usize].z - (pb.z - 15.0)).abs() < 1e-6,
+        "{}",
+        now[b as usize].z
+    );
+    // Depth is free again once b is an xy pin: it relaxes back toward the settled relief.
+    solver
+        .set_pins(&[(a, pa.truncate(), Some(pa.z)), (b, pb.truncate(), None)])
+        .unwrap();
+    for _ in 0..20 {
+        solver.step(BIG, &NoClock).unwrap();
+    }
+    let free = solver.positions()[b as usize];
+    assert!(
+        (free.z - pb.z).abs() < 1.0,
+        "z {} vs settled {}",
+        free.z,
+        pb.z
+    );
+}

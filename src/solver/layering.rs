@@ -14,7 +14,7 @@
 //! layering against that host.
 
 use super::rest::RestModel;
-use crate::geometry::triangle_grid::TriangleGrid;
+use crate::geometry::triangle_grid::{barycentric, TriangleGrid};
 use crate::sketch::Side;
 use glam::DVec2;
 
@@ -79,24 +79,32 @@ impl LayerSearch {
             // Best (part, face, weights, depth) behind and in front.
             let mut behind: Option<(u32, u32, [f64; 3], f64)> = None;
             let mut front: Option<(u32, u32, [f64; 3], f64)> = None;
-            for (f, w) in self.grid.locate_all(p, xy, &m.faces, 1e-9) {
-                let surface = &m.surfaces[m.face_surface[f as usize] as usize];
-                let q = surface.part as u32;
-                if q == part
+            for &f in self.grid.candidates(p) {
+                // Cheap rejections first: most candidates are the vertex's own part.
+                let (q, side) = rest.face_owner[f as usize];
+                let useful = (q < part && side == Side::Front) || (q > part && side == Side::Back);
+                if !useful
                     || rest.attached_to[part as usize] == Some(q)
                     || rest.attached_to[q as usize] == Some(part)
                 {
                     continue;
                 }
                 let t = m.faces[f as usize];
-                if t.iter()
-                    .any(|&u| u == v || rest.neighbours(v as usize).any(|(j, _)| j as u32 == u))
-                {
+                let corners = t.map(|u| xy[u as usize]);
+                let Some(w) = barycentric(p, corners[0], corners[1], corners[2]) else {
+                    continue;
+                };
+                if w.iter().any(|&x| x < -1e-9) {
+                    continue;
+                }
+                let near =
+                    |u: u32| u == v || rest.neighbours(v as usize).any(|(j, _)| j as u32 == u);
+                if t.iter().any(|&u| near(u)) {
                     continue;
                 }
                 let depth =
                     w[0] * z[t[0] as usize] + w[1] * z[t[1] as usize] + w[2] * z[t[2] as usize];
-                if q < part && surface.side == Side::Front {
+                if q < part {
                     let better = match behind {
                         None => true,
                         Some((bq, _, _, bz)) => q > bq || (q == bq && depth < bz),
@@ -104,7 +112,7 @@ impl LayerSearch {
                     if better {
                         behind = Some((q, f, w, depth));
                     }
-                } else if q > part && surface.side == Side::Back {
+                } else {
                     let better = match front {
                         None => true,
                         Some((fq, _, _, fz)) => q < fq || (q == fq && depth > fz),

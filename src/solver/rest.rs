@@ -6,6 +6,7 @@ use crate::geometry::triangle_grid::barycentric;
 use crate::inflate::laplacian::{half_cot_weights, vertex_areas, voronoi_corner_areas};
 use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
 use crate::mesh::{Model, VertexRole};
+use crate::sketch::Side;
 use glam::{DVec2, DVec3};
 
 /// Solver constants.
@@ -84,6 +85,8 @@ pub struct RestModel {
     pub margin_scale: Vec<f64>,
     /// Per part: the part it is attached to by equalities (no layering against it), if any.
     pub attached_to: Vec<Option<u32>>,
+    /// Per face: (part, side) of the surface it belongs to.
+    pub face_owner: Vec<(u32, Side)>,
 }
 
 impl RestModel {
@@ -221,7 +224,16 @@ impl RestModel {
                 (d / params.margin_falloff.max(1e-9)).clamp(0.0, 1.0)
             })
             .collect();
+        let face_owner = model
+            .face_surface
+            .iter()
+            .map(|&s| {
+                let surface = &model.surfaces[s as usize];
+                (surface.part as u32, surface.side)
+            })
+            .collect();
         RestModel {
+            face_owner,
             model,
             params,
             rest,
