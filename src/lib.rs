@@ -21,5 +21,9 @@ pub mod inflate;
 pub mod linalg;
 pub mod mesh;
 pub mod reconstruct;
+#[cfg(target_arch = "wasm32")]
+pub mod render;
 pub mod sketch;
 pub mod solver;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

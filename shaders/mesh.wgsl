@@ -1,0 +1,54 @@
+// Model surface: a procedural matcap (our own: soft key light, fill, rim) tinted per part, with a
+// darkened silhouette band for a subtle outline. Written to the WebGL2 downlevel limits.
+
+struct Uniforms {
+    clip_from_model: mat4x4<f32>,
+    view_from_model: mat4x4<f32>,
+    // x: outline strength, y: alpha, z, w: unused
+    params: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal_view: vec3<f32>,
+    @location(1) color: vec3<f32>,
+};
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    out.clip = u.clip_from_model * vec4<f32>(v.position, 1.0);
+    out.normal_view = (u.view_from_model * vec4<f32>(v.normal, 0.0)).xyz;
+    out.color = v.color;
+    return out;
+}
+
+@fragment
+fn fs_main(v: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var n = normalize(v.normal_view);
+    if (!front) {
+        n = -n;
+    }
+    // View space: x right, y up, z toward the viewer.
+    let key = normalize(vec3<f32>(-0.45, 0.6, 0.66));
+    let diffuse = max(dot(n, key), 0.0);
+    let fill = 0.5 + 0.5 * n.y;
+    let h = normalize(key + vec3<f32>(0.0, 0.0, 1.0));
+    let spec = pow(max(dot(n, h), 0.0), 40.0);
+    let facing = clamp(n.z, 0.0, 1.0);
+    let rim = pow(1.0 - facing, 3.0);
+    var c = v.color * (0.28 + 0.62 * diffuse + 0.18 * fill) + vec3<f32>(0.35) * spec;
+    c = c + vec3<f32>(0.10, 0.12, 0.16) * rim;
+    // Outline: darken where the surface turns away from the viewer.
+    let edge = smoothstep(0.0, 0.22, facing);
+    c = mix(c * (1.0 - u.params.x), c, edge);
+    return vec4<f32>(c, u.params.y);
+}

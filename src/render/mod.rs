@@ -1,0 +1,416 @@
+//! Rendering with wgpu: WebGPU where the browser offers an adapter, WebGL2 otherwise (decided
+//! once per page, before the canvas hands out a context). Two pipelines: the model surface
+//! (`shaders/mesh.wgsl`) and a 2D overlay (`shaders/overlay.wgsl`) for strokes, pins and
+//! trajectories, all on the GPU.
+
+use glam::Mat4;
+
+/// One model vertex: position (model px), outward normal, colour.
+pub const MESH_FLOATS: usize = 9;
+/// One overlay vertex: clip-space xy and RGBA.
+pub const OVERLAY_FLOATS: usize = 6;
+
+fn bytes(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|f| f.to_le_bytes()).collect()
+}
+
+fn index_bytes(v: &[u32]) -> Vec<u8> {
+    v.iter().flat_map(|f| f.to_le_bytes()).collect()
+}
+
+/// The GPU side of the page.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    mesh_pipeline: wgpu::RenderPipeline,
+    overlay_pipeline: wgpu::RenderPipeline,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    depth: wgpu::TextureView,
+    mesh_vertices: Option<wgpu::Buffer>,
+    mesh_indices: Option<wgpu::Buffer>,
+    index_count: u32,
+    overlay: Option<wgpu::Buffer>,
+    overlay_count: u32,
+    /// "webgpu" or "webgl2".
+    pub backend: &'static str,
+}
+
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+
+fn depth_view(device: &wgpu::Device, w: u32, h: u32) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("depth"),
+            size: wgpu::Extent3d {
+                width: w.max(1),
+                height: h.max(1),
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+        .create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+impl Renderer {
+    /// Sets up on `canvas`. `force_webgl` skips WebGPU (`?backend=webgl2`).
+    pub async fn new(
+        canvas: web_sys::HtmlCanvasElement,
+        force_webgl: bool,
+    ) -> Result<Renderer, String> {
+        let (w, h) = (canvas.width().max(1), canvas.height().max(1));
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = if force_webgl {
+            wgpu::Backends::GL
+        } else {
+            wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL
+        };
+        // Probes WebGPU without touching the canvas: a canvas that handed out a webgpu context
+        // can never give a webgl2 one.
+        let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+            .map_err(|e| format!("no drawing surface: {e}"))?;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                compatible_surface: Some(&surface),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| format!("no graphics adapter: {e}"))?;
+        let backend = match adapter.get_info().backend {
+            wgpu::Backend::BrowserWebGpu => "webgpu",
+            _ => "webgl2",
+        };
+        let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("monster-mash"),
+                required_limits: limits,
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| format!("no graphics device: {e}"))?;
+        let caps = surface.get_capabilities(&adapter);
+        // One explicit, non-sRGB format on both backends so colours match.
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| {
+                matches!(
+                    f,
+                    wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Bgra8Unorm
+                )
+            })
+            .or_else(|| caps.formats.first().copied())
+            .ok_or("the surface supports no format")?;
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: w,
+            height: h,
+            present_mode: wgpu::PresentMode::Fifo,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&device, &config);
+
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("uniforms"),
+            size: 144,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("uniforms"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
+        });
+        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+        });
+        let overlay_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("overlay"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/overlay.wgsl").into()),
+        });
+        let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let blend = Some(wgpu::BlendState::ALPHA_BLENDING);
+        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&mesh_layout),
+            vertex: wgpu::VertexState {
+                module: &mesh_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: (MESH_FLOATS * 4) as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &mesh_attrs,
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &mesh_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        let overlay_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("overlay"),
+            bind_group_layouts: &[],
+            immediate_size: 0,
+        });
+        let overlay_attrs = wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4];
+        let overlay_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("overlay"),
+            layout: Some(&overlay_layout),
+            vertex: wgpu::VertexState {
+                module: &overlay_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: (OVERLAY_FLOATS * 4) as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &overlay_attrs,
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &overlay_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        let depth = depth_view(&device, w, h);
+        Ok(Renderer {
+            device,
+            queue,
+            surface,
+            config,
+            mesh_pipeline,
+            overlay_pipeline,
+            uniforms,
+            bind_group,
+            depth,
+            mesh_vertices: None,
+            mesh_indices: None,
+            index_count: 0,
+            overlay: None,
+            overlay_count: 0,
+            backend,
+        })
+    }
+
+    /// Resizes the drawing buffer (device pixels).
+    pub fn resize(&mut self, w: u32, h: u32) {
+        let (w, h) = (w.max(1), h.max(1));
+        if (w, h) == (self.config.width, self.config.height) {
+            return;
+        }
+        self.config.width = w;
+        self.config.height = h;
+        self.surface.configure(&self.device, &self.config);
+        self.depth = depth_view(&self.device, w, h);
+    }
+
+    /// Replaces the mesh topology (`indices`) and vertices (`MESH_FLOATS` per vertex).
+    pub fn set_mesh(&mut self, vertices: &[f32], indices: &[u32]) {
+        if indices.is_empty() {
+            self.mesh_vertices = None;
+            self.mesh_indices = None;
+            self.index_count = 0;
+            return;
+        }
+        let vb = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("mesh vertices"),
+            size: (vertices.len() * 4).max(4) as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.queue.write_buffer(&vb, 0, &bytes(vertices));
+        let ib = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("mesh indices"),
+            size: (indices.len() * 4) as u64,
+            usage: wgpu::BufferUsages::INDEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.queue.write_buffer(&ib, 0, &index_bytes(indices));
+        self.mesh_vertices = Some(vb);
+        self.mesh_indices = Some(ib);
+        self.index_count = indices.len() as u32;
+    }
+
+    /// Updates the vertices in place (same count as `set_mesh`).
+    pub fn update_mesh(&mut self, vertices: &[f32]) {
+        if let Some(vb) = &self.mesh_vertices {
+            if (vertices.len() * 4) as u64 == vb.size() {
+                self.queue.write_buffer(vb, 0, &bytes(vertices));
+            }
+        }
+    }
+
+    /// Replaces the overlay triangles (`OVERLAY_FLOATS` per vertex, clip space).
+    pub fn set_overlay(&mut self, vertices: &[f32]) {
+        let count = (vertices.len() / OVERLAY_FLOATS) as u32;
+        let needed = (vertices.len() * 4) as u64;
+        let reuse = self.overlay.as_ref().is_some_and(|b| b.size() >= needed);
+        if !reuse && needed > 0 {
+            self.overlay = Some(self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("overlay"),
+                size: needed.next_power_of_two().max(4096),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let (Some(b), true) = (&self.overlay, needed > 0) {
+            self.queue.write_buffer(b, 0, &bytes(vertices));
+        }
+        self.overlay_count = count;
+    }
+
+    /// Draws a frame: background, the mesh (if `mesh_alpha` > 0) and the overlay.
+    pub fn render(
+        &mut self,
+        clip_from_model: Mat4,
+        view_from_model: Mat4,
+        background: [f64; 3],
+        mesh_alpha: f32,
+    ) -> Result<(), String> {
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            wgpu::CurrentSurfaceTexture::Lost | wgpu::CurrentSurfaceTexture::Outdated => {
+                self.surface.configure(&self.device, &self.config);
+                return Ok(());
+            }
+            _ => return Ok(()),
+        };
+        let mut u = Vec::with_capacity(36);
+        u.extend_from_slice(&clip_from_model.to_cols_array());
+        u.extend_from_slice(&view_from_model.to_cols_array());
+        u.extend_from_slice(&[0.55, mesh_alpha, 0.0, 0.0]);
+        self.queue.write_buffer(&self.uniforms, 0, &bytes(&u));
+        let view = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: background[0],
+                            g: background[1],
+                            b: background[2],
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if let (Some(vb), Some(ib), true) =
+                (&self.mesh_vertices, &self.mesh_indices, mesh_alpha > 0.0)
+            {
+                pass.set_pipeline(&self.mesh_pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_vertex_buffer(0, vb.slice(..));
+                pass.set_index_buffer(ib.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..self.index_count, 0, 0..1);
+            }
+            if let (Some(ob), true) = (&self.overlay, self.overlay_count > 0) {
+                pass.set_pipeline(&self.overlay_pipeline);
+                pass.set_vertex_buffer(0, ob.slice(..));
+                pass.draw(0..self.overlay_count, 0..1);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        self.queue.present(frame);
+        Ok(())
+    }
+}

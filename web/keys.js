@@ -1,0 +1,32 @@
+// One key table drives both the handler and the shortcut sheet (`?`).
+const ctrl = (e) => e.ctrlKey || e.metaKey;
+export const KEYS = [
+  { keys: '1', what: 'Draw mode', command: 'draw', match: (e) => e.key === '1' && !ctrl(e) },
+  { keys: '2', what: 'Inflate mode', command: 'inflate', match: (e) => e.key === '2' && !ctrl(e) },
+  { keys: '3', what: 'Animate mode', command: 'animate', match: (e) => e.key === '3' && !ctrl(e) },
+  { keys: 'Ctrl+Z', what: 'Undo', command: 'undo', match: (e) => ctrl(e) && !e.shiftKey && e.key.toLowerCase() === 'z' },
+  { keys: 'Ctrl+Shift+Z, Ctrl+Y', what: 'Redo', command: 'redo', match: (e) => ctrl(e) && ((e.shiftKey && e.key.toLowerCase() === 'z') || e.key.toLowerCase() === 'y') },
+  { keys: 'Delete, Backspace', what: 'Delete selected parts or pins (the last part if none is selected)', command: 'delete', match: (e) => e.key === 'Delete' || e.key === 'Backspace' },
+  { keys: 'Ctrl+A', what: 'Select all', command: 'selectAll', match: (e) => ctrl(e) && e.key.toLowerCase() === 'a' },
+  { keys: 'Esc', what: 'Cancel the stroke / deselect', command: 'deselect', match: (e) => e.key === 'Escape' },
+  { keys: 'D', what: 'Duplicate the selected parts behind everything (symmetric parts)', command: 'duplicate', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'd' },
+  { keys: 'PgUp', what: 'Move selected parts one layer nearer', command: 'layerUp', match: (e) => e.key === 'PageUp' },
+  { keys: 'PgDn', what: 'Move selected parts one layer farther', command: 'layerDown', match: (e) => e.key === 'PageDown' },
+  { keys: 'Home', what: 'Move selected parts to the front', command: 'layerFront', match: (e) => e.key === 'Home' },
+  { keys: 'End', what: 'Move selected parts to the back', command: 'layerBack', match: (e) => e.key === 'End' },
+  { keys: 'B (or hold Alt, or right button)', what: 'Draw behind', command: 'behind', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'b' },
+  { keys: 'K', what: 'Pins on the back surface', command: 'backPins', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'k' },
+  { keys: 'V (or middle button)', what: 'Rotate the view by dragging', command: 'rotate', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'v' },
+  { keys: 'R', what: 'Reset pose', command: 'resetPose', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'r' },
+  { keys: 'F', what: 'Fit the drawing area to the window', command: 'fit', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'f' },
+  { keys: '0', what: 'Reset the view', command: 'resetView', match: (e) => !ctrl(e) && e.key === '0' },
+  { keys: 'Ctrl+O', what: 'Open a sketch', command: 'open', match: (e) => ctrl(e) && e.key.toLowerCase() === 'o' },
+  { keys: 'Ctrl+S', what: 'Save the sketch', command: 'save', match: (e) => ctrl(e) && e.key.toLowerCase() === 's' },
+  { keys: '?', what: 'Show or hide this sheet', command: 'help', match: (e) => e.key === '?' },
+];
+
+export function shortcutSheet() {
+  const esc = (s) => s.replace(/&/g, '&amp;').replace(/</g, '&lt;');
+  const rows = KEYS.map((k) => `<tr><td>${k.keys.split(', ').map((x) => `<kbd>${esc(x)}</kbd>`).join(' ')}</td><td>${esc(k.what)}</td></tr>`).join('');
+  return `<h2>Keyboard shortcuts</h2><table>${rows}</table>`;
+}

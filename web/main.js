@@ -1,0 +1,711 @@
+// The page: input, modes, document and history, workers, frame composition. Geometry, solving
+// and drawing live in wasm (the core and the wgpu renderer); this file translates events.
+import init, { Scene, installPanicHook } from '../dist/pkg/monster_mash.js';
+import { KEYS, shortcutSheet } from './keys.js';
+import { exampleSketch } from './example.js';
+
+const params = new URLSearchParams(location.search);
+const TEST = params.has('test');
+const FORCE_WEBGL = params.get('backend') === 'webgl2';
+const PANIC = params.get('panic');
+const STORAGE_KEY = 'monster-mash/sketch-v1';
+const AREA = { w: 1000, h: 800 };
+
+const canvas = document.getElementById('view');
+const $ = (id) => document.getElementById(id);
+
+// ---------------------------------------------------------------- state
+const state = {
+  mode: 'draw',
+  doc: { parts: [], pins: [] },  // parts back to front: {name, points, inflation}; pins: {name, at, to, side, part?}
+  selected: new Set(),           // part indices (draw) or pin indices (animate)
+  behind: false,
+  backPins: false,
+  rotateTool: false,
+  view: { scale: 1, ox: 0, oy: 0, yaw: 0, pitch: 0 },
+  stroke: null,                  // {points, pressures, pointerType, behind}
+  built: null,                   // {generation, sketchJson, mesh}
+  generation: 0,
+  xy: null, z: null, dirtyPositions: false,
+  bindings: [],                  // per pin: {face, verts, corners, point} on the current model
+  drags: new Map(),              // pointerId → {pin, temporary}
+  pulls: [],                     // inflate-mode temporary pins
+  lastError: null,
+  stats: { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 },
+  image: null,
+};
+const history = { undo: [], redo: [] };
+let scene = null;
+
+// ---------------------------------------------------------------- messages
+let messageTimer = 0;
+function showMessage(text, ms = 6000) {
+  const el = $('message');
+  el.textContent = text;
+  el.hidden = false;
+  clearTimeout(messageTimer);
+  messageTimer = setTimeout(() => { el.hidden = true; }, ms);
+}
+function fail(text) {
+  state.lastError = text;
+  showMessage(text);
+}
+function setStatus(text) { $('status').textContent = text; }
+
+// ---------------------------------------------------------------- document & history
+function snapshot() { return JSON.stringify(state.doc); }
+function sketchJson(doc = state.doc) {
+  return JSON.stringify({
+    format: 'monster-mash-sketch', version: 1, canvas: { width: AREA.w, height: AREA.h },
+    parts: doc.parts.map((p) => ({ name: p.name, points: p.points, ...(p.inflation !== 1 ? { inflation: p.inflation } : {}) })),
+    pins: doc.pins.map((p) => ({ name: p.name, at: p.at, to: p.to, ...(p.side === 'back' ? { side: 'back' } : {}) })),
+  });
+}
+function autosave() {
+  try { localStorage.setItem(STORAGE_KEY, sketchJson()); } catch (_) { /* storage full or denied */ }
+}
+/** Applies an edit as one undoable step. */
+function edit(fn) {
+  history.undo.push(snapshot());
+  if (history.undo.length > 500) history.undo.shift();
+  history.redo.length = 0;
+  fn(state.doc);
+  afterEdit();
+}
+function afterEdit() {
+  state.selected = new Set([...state.selected].filter((i) => i < (state.mode === 'animate' ? state.doc.pins.length : state.doc.parts.length)));
+  autosave();
+  if (state.mode !== 'draw') rebuildIfNeeded();
+  requestDraw();
+}
+function undo() {
+  if (!history.undo.length) return;
+  history.redo.push(snapshot());
+  state.doc = JSON.parse(history.undo.pop());
+  afterEdit();
+}
+function redo() {
+  if (!history.redo.length) return;
+  history.undo.push(snapshot());
+  state.doc = JSON.parse(history.redo.pop());
+  afterEdit();
+}
+function uniqueName(base) {
+  const names = new Set(state.doc.parts.map((p) => p.name));
+  let i = state.doc.parts.length;
+  while (names.has(`${base}-${i}`)) i++;
+  return `${base}-${i}`;
+}
+/** Parses an interchange-format file; throws with a user-facing message. */
+function parseSketch(text) {
+  let v;
+  try { v = JSON.parse(text); } catch (e) { throw new Error(`This file is not valid JSON (${e.message}).`); }
+  if (!v || v.format !== 'monster-mash-sketch') throw new Error('This is not a Monster Mash sketch file.');
+  if (v.version !== 1) throw new Error(`Sketch format version ${v.version} is not supported.`);
+  if (!Array.isArray(v.parts)) throw new Error('The sketch has no list of parts.');
+  const finite = (q) => Array.isArray(q) && q.length === 2 && q.every(Number.isFinite);
+  const parts = v.parts.map((p, i) => {
+    if (!p || !Array.isArray(p.points) || !p.points.every(finite)) throw new Error(`Part ${i} has invalid points.`);
+    return { name: typeof p.name === 'string' ? p.name : `part-${i}`, points: p.points, inflation: Number.isFinite(p.inflation) ? p.inflation : 1 };
+  });
+  const pins = (Array.isArray(v.pins) ? v.pins : []).filter((p) => p && finite(p.at)).map((p, i) => ({
+    name: typeof p.name === 'string' ? p.name : `pin-${i}`, at: p.at, to: finite(p.to) ? p.to : p.at, side: p.side === 'back' ? 'back' : 'front',
+  }));
+  return { parts, pins };
+}
+
+// ---------------------------------------------------------------- view transforms
+function cssSize() { return { w: canvas.clientWidth || innerWidth, h: canvas.clientHeight || innerHeight }; }
+function fitView() {
+  const { w, h } = cssSize();
+  const top = 56;
+  const s = Math.min((w - 24) / AREA.w, (h - top - 16) / AREA.h);
+  state.view.scale = s;
+  state.view.ox = (w - AREA.w * s) / 2;
+  state.view.oy = top + (h - top - 16 - AREA.h * s) / 2;
+  requestDraw();
+}
+function clientFromSketch(x, y) {
+  const r = canvas.getBoundingClientRect();
+  return { x: r.left + state.view.ox + x * state.view.scale, y: r.top + state.view.oy + y * state.view.scale };
+}
+function sketchFromClient(cx, cy) {
+  const r = canvas.getBoundingClientRect();
+  return { x: (cx - r.left - state.view.ox) / state.view.scale, y: (cy - r.top - state.view.oy) / state.view.scale };
+}
+function clipFromSketch2d(x, y) {
+  const { w, h } = cssSize();
+  return [((state.view.ox + x * state.view.scale) / w) * 2 - 1, 1 - ((state.view.oy + y * state.view.scale) / h) * 2];
+}
+// Column-major 4×4 helpers.
+function mul(a, b) {
+  const o = new Array(16).fill(0);
+  for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) o[c * 4 + r] += a[k * 4 + r] * b[c * 4 + k];
+  return o;
+}
+function translate(x, y, z) { return [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, x, y, z, 1]; }
+function rotation(yaw, pitch) {
+  // Model space: x right, y down, z into the screen.
+  const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
+  const ry = [cy, 0, -sy, 0, 0, 1, 0, 0, sy, 0, cy, 0, 0, 0, 0, 1];
+  const rx = [1, 0, 0, 0, 0, cp, sp, 0, 0, -sp, cp, 0, 0, 0, 0, 1];
+  return mul(rx, ry);
+}
+function modelCentre() {
+  const b = state.built?.mesh?.positions;
+  if (!b) return [AREA.w / 2, AREA.h / 2];
+  let x = 0, y = 0; const n = b.length / 3;
+  for (let i = 0; i < n; i++) { x += b[3 * i]; y += b[3 * i + 1]; }
+  return [x / n, y / n];
+}
+/** clip_from_model: rotate about the model centre, then the 2D view fit, depth into [0, 1]. */
+function matrices() {
+  const { w, h } = cssSize();
+  const [cx, cy] = modelCentre();
+  const rot = mul(translate(cx, cy, 0), mul(rotation(state.view.yaw, state.view.pitch), translate(-cx, -cy, 0)));
+  const s = state.view.scale;
+  const ortho = [2 * s / w, 0, 0, 0, 0, -2 * s / h, 0, 0, 0, 0, 1 / 8000, 0, 2 * state.view.ox / w - 1, 1 - 2 * state.view.oy / h, 0.5, 1];
+  const clip = mul(ortho, rot);
+  const flip = [1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1];
+  const view = mul(flip, rotation(state.view.yaw, state.view.pitch));
+  return { clip, view, rot };
+}
+
+// ---------------------------------------------------------------- overlay (strokes, pins)
+function pushLine(out, a, b, widthPx, color) {
+  const { w, h } = cssSize();
+  const pa = clipFromSketch2d(a[0], a[1]), pb = clipFromSketch2d(b[0], b[1]);
+  const dx = (pb[0] - pa[0]) * w, dy = (pb[1] - pa[1]) * h;
+  const len = Math.hypot(dx, dy) || 1;
+  const nx = (-dy / len) * widthPx / w, ny = (dx / len) * widthPx / h;
+  const v = [[pa[0] + nx, pa[1] + ny], [pa[0] - nx, pa[1] - ny], [pb[0] + nx, pb[1] + ny], [pb[0] - nx, pb[1] - ny]];
+  for (const i of [0, 1, 2, 2, 1, 3]) out.push(v[i][0], v[i][1], ...color);
+}
+function pushDisc(out, c, radiusPx, color) {
+  const { w, h } = cssSize();
+  const p = clipFromSketch2d(c[0], c[1]);
+  const n = 16;
+  for (let i = 0; i < n; i++) {
+    const a0 = (i / n) * 2 * Math.PI, a1 = ((i + 1) / n) * 2 * Math.PI;
+    out.push(p[0], p[1], ...color,
+      p[0] + Math.cos(a0) * radiusPx * 2 / w, p[1] + Math.sin(a0) * radiusPx * 2 / h, ...color,
+      p[0] + Math.cos(a1) * radiusPx * 2 / w, p[1] + Math.sin(a1) * radiusPx * 2 / h, ...color);
+  }
+}
+function overlayVertices() {
+  const out = [];
+  if (state.mode === 'draw') {
+    const border = [[0, 0], [AREA.w, 0], [AREA.w, AREA.h], [0, AREA.h]];
+    for (let i = 0; i < 4; i++) pushLine(out, border[i], border[(i + 1) % 4], 0.5, [0.7, 0.7, 0.75, 1]);
+    state.doc.parts.forEach((p, i) => {
+      const sel = state.selected.has(i);
+      const color = sel ? [0.1, 0.3, 0.95, 1] : [0.12, 0.12, 0.14, 1];
+      const pts = p.points;
+      for (let k = 0; k + 1 < pts.length; k++) pushLine(out, pts[k], pts[k + 1], 1.5, color);
+      if (pts.length > 2) pushLine(out, pts[pts.length - 1], pts[0], 1.2, sel ? [0.1, 0.7, 0.2, 1] : [0.2, 0.65, 0.3, 0.55]);
+    });
+    const s = state.stroke;
+    if (s) for (let k = 0; k + 1 < s.points.length; k++) pushLine(out, s.points[k], s.points[k + 1], 1.5, s.behind ? [0.55, 0.55, 0.6, 1] : [0.12, 0.12, 0.14, 1]);
+  } else if (state.mode === 'animate') {
+    state.doc.pins.forEach((p, i) => {
+      const sel = state.selected.has(i);
+      pushDisc(out, p.to, sel ? 9 : 8, [0.05, 0.05, 0.05, 1]);
+      pushDisc(out, p.to, 6, p.side === 'back' ? [0.95, 0.55, 0.2, 1] : [0.9, 0.15, 0.15, 1]);
+    });
+  }
+  return new Float32Array(out);
+}
+
+// ---------------------------------------------------------------- workers
+let xyWorker = null, zWorker = null;
+function startWorkers() {
+  xyWorker?.terminate(); zWorker?.terminate();
+  xyWorker = new Worker(new URL('./worker-xy.js', import.meta.url), { type: 'module' });
+  zWorker = new Worker(new URL('./worker-z.js', import.meta.url), { type: 'module' });
+  const channel = new MessageChannel();
+  xyWorker.postMessage({ type: 'port', port: channel.port1 }, [channel.port1]);
+  zWorker.postMessage({ type: 'port', port: channel.port2 }, [channel.port2]);
+  for (const [name, w] of [['xy', xyWorker], ['z', zWorker]]) {
+    w.onmessage = (e) => onWorkerMessage(name, e.data);
+    w.onerror = (e) => workerCrashed(name, e.message || 'the worker failed to load');
+    w.onmessageerror = () => workerCrashed(name, 'a message could not be read');
+  }
+  state.built = null;
+}
+function workerCrashed(name, message) {
+  state.lastError = `${name} worker: ${message}`;
+  $('recovery-text').textContent = `The ${name === 'xy' ? 'pose' : 'depth'} solver stopped: ${message}`;
+  $('recovery').hidden = false;
+  autosave();
+}
+function onWorkerMessage(name, m) {
+  if (m.type === 'panic') return workerCrashed(name, m.message);
+  if (m.type === 'error') {
+    if (m.generation !== undefined && m.generation !== state.generation) return;
+    fail(`Could not build the model: ${m.message}`);
+    setStatus('');
+    return;
+  }
+  if (m.generation !== state.generation) return;
+  if (m.type === 'built') {
+    state.built = { generation: m.generation, mesh: m.mesh };
+    state.xy = null; state.z = null;
+    scene.setModel(m.mesh.positions, m.mesh.indices, m.mesh.facePart);
+    state.bindings = [];
+    if (m.mesh.warnings.length) showMessage(m.mesh.warnings.join('\n'));
+    setStatus(`${m.mesh.positions.length / 3} vertices`);
+  } else if (m.type === 'xy') {
+    state.xy = m.xy;
+    state.stats.xyFps = m.stats.fps;
+    state.stats.xyMs = m.stats.msMedian;
+    state.dirtyPositions = true;
+  } else if (m.type === 'z') {
+    state.z = m.z;
+    state.stats.zFps = m.stats.fps;
+    state.stats.maxViolation = m.report.maxViolation ?? 0;
+    state.stats.zStaleness = performance.now() - m.xyTime;
+    state.dirtyPositions = true;
+    if (!state.bindings.length && state.doc.pins.length) bindPins();
+  }
+  requestDraw();
+}
+let builtJson = null;
+function rebuildIfNeeded() {
+  const json = sketchJson({ parts: state.doc.parts, pins: [] });
+  if (json === builtJson) { sendPins(); return; }
+  builtJson = json;
+  state.generation++;
+  state.bindings = [];
+  if (!state.doc.parts.length) { scene.clearModel(); state.built = null; return; }
+  setStatus('Inflating…');
+  xyWorker.postMessage({ type: 'build', generation: state.generation, sketch: json });
+  zWorker.postMessage({ type: 'build', generation: state.generation, sketch: json });
+}
+
+// ---------------------------------------------------------------- pins
+function currentPositions() { return scene.positions(); }
+/** Binds every pin to the surface under its `at` point on the current (settled) model. */
+function bindPins() {
+  state.bindings = state.doc.pins.map((p) => bindAt(p.at, p.side === 'back'));
+  sendPins();
+}
+function bindAt(at, back) {
+  const hit = scene.pick(at[0], at[1], back);
+  if (!hit) return null;
+  const face = hit[0];
+  const verts = Array.from(scene.faceVertices(face));
+  const pos = currentPositions();
+  const corners = verts.map((v) => [pos[3 * v], pos[3 * v + 1]]);
+  return { face, verts, corners, point: [...at] };
+}
+function sendPins() {
+  if (!xyWorker || !state.built) return;
+  const flat = [];
+  const add = (b, to) => { if (!b) return; b.verts.forEach((v, k) => flat.push(v, b.corners[k][0] + to[0] - b.point[0], b.corners[k][1] + to[1] - b.point[1])); };
+  if (state.mode === 'animate') state.doc.pins.forEach((p, i) => add(state.bindings[i], p.to));
+  if (state.mode === 'inflate') state.pulls.forEach((p) => add(p.binding, p.to));
+  xyWorker.postMessage({ type: 'pins', generation: state.generation, pins: flat });
+}
+function pinUnder(sx, sy) {
+  let best = -1, bestD = 20 / state.view.scale;
+  state.doc.pins.forEach((p, i) => { const d = Math.hypot(p.to[0] - sx, p.to[1] - sy); if (d < bestD) { bestD = d; best = i; } });
+  return best;
+}
+
+// ---------------------------------------------------------------- modes
+function setMode(mode) {
+  if (state.mode === mode) return;
+  state.mode = mode;
+  state.selected.clear();
+  state.pulls = [];
+  state.stroke = null;
+  document.querySelectorAll('[data-mode]').forEach((b) => b.classList.toggle('active', b.dataset.mode === mode));
+  const target = mode === 'inflate' ? { yaw: (30 * Math.PI) / 180, pitch: (15 * Math.PI) / 180 } : { yaw: 0, pitch: 0 };
+  animateView(target);
+  if (mode !== 'draw') {
+    if (!state.doc.parts.length) { fail('Draw something first: the canvas is empty.'); state.mode = 'draw'; return setModeButtons(); }
+    rebuildIfNeeded();
+    sendPins();
+  }
+  requestDraw();
+}
+function setModeButtons() { document.querySelectorAll('[data-mode]').forEach((b) => b.classList.toggle('active', b.dataset.mode === state.mode)); }
+function animateView(target) {
+  const from = { yaw: state.view.yaw, pitch: state.view.pitch };
+  const t0 = performance.now();
+  const step = () => {
+    const t = Math.min(1, (performance.now() - t0) / 500);
+    state.view.yaw = from.yaw + (target.yaw - from.yaw) * t;
+    state.view.pitch = from.pitch + (target.pitch - from.pitch) * t;
+    requestDraw();
+    if (t < 1) requestAnimationFrame(step);
+  };
+  step();
+}
+
+// ---------------------------------------------------------------- pointer input
+const pens = new Set();
+function pointInPolygon(x, y, pts) {
+  let inside = false;
+  for (let i = 0, j = pts.length - 1; i < pts.length; j = i++) {
+    const [xi, yi] = pts[i], [xj, yj] = pts[j];
+    if ((yi > y) !== (yj > y) && x < xi + ((y - yi) * (xj - xi)) / (yj - yi)) inside = !inside;
+  }
+  return inside;
+}
+function partsUnder(x, y) {
+  const out = [];
+  state.doc.parts.forEach((p, i) => { if (p.points.length > 2 && pointInPolygon(x, y, p.points)) out.push(i); });
+  return out;
+}
+let panning = null;
+canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+canvas.addEventListener('pointerdown', (e) => {
+  if (e.pointerType === 'pen') pens.add(e.pointerId);
+  if (e.pointerType === 'touch' && pens.size) return; // palm rejection while a pen is in use
+  canvas.setPointerCapture(e.pointerId);
+  const s = sketchFromClient(e.clientX, e.clientY);
+  if (e.button === 1 || state.rotateTool || (e.button === 0 && e.getModifierState('Space'))) {
+    panning = { id: e.pointerId, x: e.clientX, y: e.clientY, rotate: state.mode !== 'draw' && !e.shiftKey, view: { ...state.view } };
+    return;
+  }
+  if (state.mode === 'draw') {
+    const behind = state.behind || e.altKey || e.button === 2;
+    state.stroke = { id: e.pointerId, points: [[s.x, s.y]], pressures: [e.pressure || 0.5], pointerType: e.pointerType, behind, t0: performance.now(), shift: e.shiftKey, farthest: e.button === 2 };
+  } else if (state.mode === 'animate') {
+    let i = pinUnder(s.x, s.y);
+    if (i < 0) {
+      const back = state.backPins || e.altKey || e.button === 2;
+      const b = bindAt([s.x, s.y], back);
+      if (!b) { state.selected.clear(); requestDraw(); return; }
+      edit((d) => d.pins.push({ name: `pin-${d.pins.length}`, at: [s.x, s.y], to: [s.x, s.y], side: back ? 'back' : 'front' }));
+      i = state.doc.pins.length - 1;
+      state.bindings[i] = b;
+    } else {
+      history.undo.push(snapshot());
+      history.redo.length = 0;
+    }
+    if (!e.shiftKey && !state.selected.has(i)) state.selected.clear();
+    state.selected.add(i);
+    state.drags.set(e.pointerId, { pin: i, start: [s.x, s.y], from: state.doc.pins.map((p) => [...p.to]) });
+    sendPins();
+  } else if (state.mode === 'inflate') {
+    const { rot } = matrices();
+    const b = bindAt(unrotate(s.x, s.y, rot), e.button === 2);
+    if (b) { state.pulls.push({ id: e.pointerId, binding: b, to: [...b.point], start: [s.x, s.y] }); sendPins(); }
+  }
+  requestDraw();
+});
+/** Undo the view rotation for a screen point on the z = 0 plane (inflate-mode picking). */
+function unrotate(x, y, rot) {
+  const [cx, cy] = modelCentre();
+  const dx = x - cx, dy = y - cy;
+  // Inverse of the xy block of the rotation (rotation matrices are orthonormal: transpose).
+  return [cx + rot[0] * dx + rot[1] * dy, cy + rot[4] * dx + rot[5] * dy];
+}
+canvas.addEventListener('pointermove', (e) => {
+  if (panning && panning.id === e.pointerId) {
+    const dx = e.clientX - panning.x, dy = e.clientY - panning.y;
+    if (panning.rotate) {
+      state.view.yaw = panning.view.yaw + (dx * 0.5 * Math.PI) / 180;
+      state.view.pitch = panning.view.pitch - (dy * 0.5 * Math.PI) / 180;
+    } else {
+      state.view.ox = panning.view.ox + dx; state.view.oy = panning.view.oy + dy;
+    }
+    return requestDraw();
+  }
+  const events = e.getCoalescedEvents ? e.getCoalescedEvents() : [e];
+  if (state.stroke && state.stroke.id === e.pointerId) {
+    for (const c of events.length ? events : [e]) {
+      const s = sketchFromClient(c.clientX, c.clientY);
+      const last = state.stroke.points[state.stroke.points.length - 1];
+      if (Math.hypot(s.x - last[0], s.y - last[1]) >= 0.75) { state.stroke.points.push([s.x, s.y]); state.stroke.pressures.push(c.pressure || 0.5); }
+    }
+    return requestDraw();
+  }
+  const d = state.drags.get(e.pointerId);
+  if (d) {
+    const s = sketchFromClient(e.clientX, e.clientY);
+    const delta = [s.x - d.start[0], s.y - d.start[1]];
+    const moving = state.drags.size > 1 ? [d.pin] : [...state.selected];
+    for (const i of moving) if (state.doc.pins[i]) state.doc.pins[i].to = [d.from[i][0] + delta[0], d.from[i][1] + delta[1]];
+    sendPins();
+    return requestDraw();
+  }
+  const pull = state.pulls.find((p) => p.id === e.pointerId);
+  if (pull) {
+    const s = sketchFromClient(e.clientX, e.clientY);
+    const { rot } = matrices();
+    const dx = s.x - pull.start[0], dy = s.y - pull.start[1];
+    pull.to = [pull.binding.point[0] + rot[0] * dx + rot[1] * dy, pull.binding.point[1] + rot[4] * dx + rot[5] * dy];
+    sendPins();
+  }
+});
+function endPointer(e, cancelled) {
+  pens.delete(e.pointerId);
+  if (panning && panning.id === e.pointerId) { panning = null; return; }
+  if (state.stroke && state.stroke.id === e.pointerId) {
+    const s = state.stroke;
+    state.stroke = null;
+    if (!cancelled) finishStroke(s, e);
+    return requestDraw();
+  }
+  if (state.drags.has(e.pointerId)) { state.drags.delete(e.pointerId); autosave(); }
+  const k = state.pulls.findIndex((p) => p.id === e.pointerId);
+  if (k >= 0) { state.pulls.splice(k, 1); sendPins(); }
+}
+canvas.addEventListener('pointerup', (e) => endPointer(e, false));
+canvas.addEventListener('pointercancel', (e) => endPointer(e, true));
+canvas.addEventListener('wheel', (e) => {
+  e.preventDefault();
+  const f = Math.exp(-e.deltaY * 0.0015);
+  const r = canvas.getBoundingClientRect();
+  const cx = e.clientX - r.left, cy = e.clientY - r.top;
+  state.view.ox = cx - (cx - state.view.ox) * f; state.view.oy = cy - (cy - state.view.oy) * f; state.view.scale *= f;
+  requestDraw();
+}, { passive: false });
+
+function strokeLength(pts) { let l = 0; for (let i = 1; i < pts.length; i++) l += Math.hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]); return l; }
+function finishStroke(s, e) {
+  const length = strokeLength(s.points);
+  if (length < 8 || s.points.length < 4) {
+    // A tap is a click: select the front-most (or back-most) part under it.
+    const p = s.points[0];
+    const under = partsUnder(p[0], p[1]);
+    const hit = under.length ? (s.farthest || s.behind ? under[0] : under[under.length - 1]) : -1;
+    if (!s.shift) state.selected.clear();
+    if (hit >= 0) { if (state.selected.has(hit) && s.shift) state.selected.delete(hit); else state.selected.add(hit); }
+    return;
+  }
+  const points = s.points.map(([x, y]) => [Math.round(x * 100) / 100, Math.round(y * 100) / 100]);
+  edit((d) => {
+    const part = { name: uniqueName('part'), points, inflation: 1 };
+    if (s.behind) {
+      // Behind the back-most existing part the stroke touched.
+      const touched = new Set();
+      for (const [x, y] of points) for (const i of partsUnder(x, y)) touched.add(i);
+      const at = touched.size ? Math.min(...touched) : d.parts.length;
+      d.parts.splice(at, 0, part);
+    } else {
+      d.parts.push(part);
+    }
+  });
+}
+
+// ---------------------------------------------------------------- commands
+const commands = {
+  draw: () => setMode('draw'),
+  inflate: () => setMode('inflate'),
+  animate: () => setMode('animate'),
+  undo, redo,
+  delete: () => {
+    if (state.mode === 'animate') {
+      const keep = (p, i) => !state.selected.has(i);
+      if (!state.selected.size) return;
+      edit((d) => { d.pins = d.pins.filter(keep); });
+      state.bindings = state.bindings.filter(keep);
+      state.selected.clear();
+      sendPins();
+    } else if (state.selected.size) {
+      edit((d) => { d.parts = d.parts.filter((p, i) => !state.selected.has(i)); });
+      state.selected.clear();
+    } else if (state.doc.parts.length) {
+      edit((d) => { d.parts.pop(); });
+    }
+  },
+  selectAll: () => {
+    const n = state.mode === 'animate' ? state.doc.pins.length : state.doc.parts.length;
+    state.selected = new Set([...Array(n).keys()]); requestDraw();
+  },
+  deselect: () => { state.selected.clear(); state.stroke = null; requestDraw(); },
+  duplicate: () => {
+    if (state.mode !== 'draw' || !state.selected.size) return;
+    edit((d) => { const copies = [...state.selected].sort((a, b) => a - b).map((i) => ({ ...d.parts[i], name: uniqueName(d.parts[i].name) })); d.parts.unshift(...copies); });
+    state.selected.clear();
+  },
+  layerUp: () => moveLayers(1), layerDown: () => moveLayers(-1),
+  layerFront: () => moveLayers(Infinity), layerBack: () => moveLayers(-Infinity),
+  behind: () => { state.behind = !state.behind; $('behind').setAttribute('aria-pressed', state.behind); },
+  backPins: () => { state.backPins = !state.backPins; $('backpin').setAttribute('aria-pressed', state.backPins); },
+  rotate: () => { state.rotateTool = !state.rotateTool; $('rotate').setAttribute('aria-pressed', state.rotateTool); },
+  resetPose: () => {
+    if (!state.doc.pins.length) { xyWorker?.postMessage({ type: 'reset' }); return; }
+    edit((d) => { d.pins.forEach((p) => { p.to = [...p.at]; }); });
+    sendPins();
+  },
+  fit: () => fitView(),
+  resetView: () => { state.view.yaw = 0; state.view.pitch = 0; fitView(); },
+  open: () => $('openfile').click(),
+  save: () => download('sketch.json', sketchJson(), 'application/json'),
+  image: () => $('imagefile').click(),
+  help: () => { const el = $('sheet'); el.hidden = !el.hidden; },
+};
+function moveLayers(step) {
+  if (state.mode !== 'draw' || !state.selected.size) return;
+  edit((d) => {
+    const order = d.parts.map((p, i) => ({ p, sel: state.selected.has(i) }));
+    const n = order.length;
+    const steps = Number.isFinite(step) ? Math.abs(step) : n;
+    const dir = Math.sign(step);
+    for (let s = 0; s < steps; s++) {
+      const idx = [...order.keys()];
+      if (dir > 0) idx.reverse();
+      for (const i of idx) {
+        const j = i + dir;
+        if (order[i].sel && j >= 0 && j < n && !order[j].sel) { [order[i], order[j]] = [order[j], order[i]]; }
+      }
+    }
+    d.parts = order.map((o) => o.p);
+    state.selected = new Set(order.map((o, i) => (o.sel ? i : -1)).filter((i) => i >= 0));
+  });
+}
+function download(name, text, type) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+$('openfile').addEventListener('change', async (e) => {
+  const f = e.target.files[0];
+  e.target.value = '';
+  if (!f) return;
+  try {
+    const doc = parseSketch(await f.text());
+    edit((d) => { d.parts = doc.parts; d.pins = doc.pins; });
+    state.selected.clear();
+    showMessage(`Opened ${f.name}: ${doc.parts.length} parts.`, 3000);
+  } catch (err) {
+    fail(`Could not open ${f.name}: ${err.message} Your current sketch is unchanged.`);
+  }
+});
+$('imagefile').addEventListener('change', (e) => {
+  const f = e.target.files[0];
+  e.target.value = '';
+  if (!f) return;
+  const url = URL.createObjectURL(f);
+  let img = document.getElementById('trace');
+  if (!img) { img = document.createElement('img'); img.id = 'trace'; img.alt = ''; Object.assign(img.style, { position: 'fixed', opacity: 0.4, pointerEvents: 'none', zIndex: -1 }); document.body.prepend(img); }
+  img.src = url;
+  canvas.style.background = 'transparent';
+  requestDraw();
+});
+document.querySelectorAll('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode)));
+for (const [id, cmd] of [['behind', 'behind'], ['backpin', 'backPins'], ['rotate', 'rotate'], ['undo', 'undo'], ['redo', 'redo'], ['delete', 'delete'], ['resetpose', 'resetPose'], ['fit', 'fit'], ['open', 'open'], ['save', 'save'], ['image', 'image'], ['help', 'help']]) {
+  $(id).addEventListener('click', () => commands[cmd]());
+}
+$('recovery-reload').addEventListener('click', () => location.reload());
+$('recovery-save').addEventListener('click', () => commands.save());
+window.addEventListener('keydown', (e) => {
+  if (e.target instanceof HTMLInputElement) return;
+  if (e.key === 'Escape' && state.stroke) { state.stroke = null; requestDraw(); e.preventDefault(); return; }
+  const k = KEYS.find((k) => k.match(e));
+  if (k) { e.preventDefault(); commands[k.command](); }
+});
+$('sheet').innerHTML = shortcutSheet();
+
+// ---------------------------------------------------------------- frames
+let drawRequested = false;
+function requestDraw() {
+  if (!drawRequested) { drawRequested = true; requestAnimationFrame(frame); }
+}
+function resize() {
+  const dpr = window.devicePixelRatio || 1;
+  const { w, h } = cssSize();
+  const bw = Math.max(1, Math.round(w * dpr)), bh = Math.max(1, Math.round(h * dpr));
+  if (canvas.width !== bw || canvas.height !== bh) { canvas.width = bw; canvas.height = bh; scene?.resize(bw, bh); }
+}
+function frame() {
+  drawRequested = false;
+  if (!scene) return;
+  resize();
+  if (state.dirtyPositions && state.built) {
+    const n = state.built.mesh.positions.length / 3;
+    const xy = state.xy ?? restXy();
+    const z = state.z ?? restZ();
+    if (xy.length === 2 * n && z.length === n) scene.updatePositions(xy, z);
+    state.dirtyPositions = false;
+  }
+  const { clip, view } = matrices();
+  scene.setOverlay(overlayVertices());
+  const alpha = state.mode === 'draw' ? 0 : 1;
+  try {
+    scene.render(new Float32Array(clip), new Float32Array(view), alpha);
+  } catch (err) {
+    fail(`Drawing failed: ${err}`);
+  }
+  if (state.drags.size || state.pulls.length || state.stroke) requestDraw();
+}
+function restXy() { const p = state.built.mesh.positions; const out = new Float32Array((p.length / 3) * 2); for (let i = 0; i < p.length / 3; i++) { out[2 * i] = p[3 * i]; out[2 * i + 1] = p[3 * i + 1]; } return out; }
+function restZ() { const p = state.built.mesh.positions; const out = new Float32Array(p.length / 3); for (let i = 0; i < out.length; i++) out[i] = p[3 * i + 2]; return out; }
+
+// Main-thread responsiveness probe: queueing delay of a message every 4 ms (the Long Tasks API
+// misses anything under 50 ms).
+const gaps = [];
+const probe = new MessageChannel();
+let probeSent = 0;
+probe.port1.onmessage = () => {
+  const now = performance.now();
+  gaps.push([now, now - probeSent]);
+  while (gaps.length && gaps[0][0] < now - 1000) gaps.shift();
+  setTimeout(() => { probeSent = performance.now(); probe.port2.postMessage(0); }, 4);
+};
+function gapP99() {
+  const v = gaps.map((g) => g[1]).sort((a, b) => a - b);
+  return v.length ? v[Math.min(v.length - 1, Math.floor(v.length * 0.99))] : 0;
+}
+
+// ---------------------------------------------------------------- start
+window.addEventListener('error', (e) => { state.lastError = String(e.message); });
+window.addEventListener('unhandledrejection', (e) => { state.lastError = String(e.reason?.message ?? e.reason); });
+window.addEventListener('resize', () => { resize(); requestDraw(); });
+
+async function start() {
+  await init();
+  installPanicHook();
+  window.__mmPanic = (m) => workerCrashed('page', m);
+  resize();
+  try {
+    scene = await Scene.create(canvas, FORCE_WEBGL);
+  } catch (err) {
+    fail(`This browser cannot draw the model: ${err}`);
+    return;
+  }
+  startWorkers();
+  fitView();
+  const saved = (() => { try { return localStorage.getItem(STORAGE_KEY); } catch (_) { return null; } })();
+  if (saved) {
+    try { state.doc = parseSketch(saved); } catch (_) { showMessage('The autosaved sketch could not be read; starting empty.'); }
+  } else if (!TEST) {
+    state.doc = exampleSketch();
+  }
+  setModeButtons();
+  probeSent = performance.now(); probe.port2.postMessage(0);
+  if (PANIC === 'xy' || PANIC === 'z') {
+    setTimeout(() => (PANIC === 'xy' ? xyWorker : zWorker).postMessage({ type: 'panic' }), 50);
+  }
+  requestDraw();
+  if (TEST) installTestHook();
+}
+
+function installTestHook() {
+  Object.defineProperty(window, '__mm', {
+    value: Object.freeze({
+      get mode() { return state.mode; },
+      get parts() { return state.doc.parts.map((p, i) => ({ name: p.name, depth: i })); },
+      get pins() { return state.doc.pins.map((p) => ({ name: p.name, at: [...p.at], to: [...p.to], side: p.side })); },
+      get vertexCount() { return state.built ? state.built.mesh.positions.length / 3 : 0; },
+      get settled() { return !!(state.built && state.z); },
+      get frameStats() {
+        return { solverMsMedian: state.stats.xyMs, solverFps: state.stats.xyFps, zFps: state.stats.zFps, zStalenessMs: state.stats.zStaleness, maxViolationPx: state.stats.maxViolation, mainGapP99Ms: gapP99() };
+      },
+      get backend() { return scene ? scene.backend : null; },
+      get lastError() { return state.lastError; },
+      get canUndo() { return history.undo.length > 0; },
+      sketchJson: () => sketchJson(),
+      clientFromSketch: (x, y) => clientFromSketch(x, y),
+    }),
+  });
+}
+
+start().catch((err) => fail(`The app could not start: ${err?.message ?? err}`));

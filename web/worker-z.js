@@ -1,0 +1,70 @@
+// Worker z: owns the depth half of ARAP-L (layering constraints, depth QP). Settles the model on
+// build, then re-solves depth whenever worker xy sends new xy; only the newest xy is used.
+import init, { ZWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
+
+let solver = null;
+let generation = 0;
+let pending = null;
+let running = false;
+const stepTimes = [];
+self.__mmPanic = (message) => self.postMessage({ type: 'panic', worker: 'z', message });
+const ready = init().then(() => installPanicHook());
+
+const loop = new MessageChannel();
+loop.port1.onmessage = tick;
+
+function stats(now) {
+  while (stepTimes.length && stepTimes[0] < now - 1000) stepTimes.shift();
+  return { fps: stepTimes.length };
+}
+
+function post(report, xyTime) {
+  const z = solver.z();
+  const now = performance.now();
+  self.postMessage({ type: 'z', generation, z, report, xyTime, stats: stats(now) }, [z.buffer]);
+}
+
+function tick() {
+  if (!solver || !pending) { running = false; return; }
+  const m = pending;
+  pending = null;
+  try {
+    solver.setXy(m.xy);
+    const report = solver.step(8);
+    stepTimes.push(performance.now());
+    post(report, m.time);
+  } catch (err) {
+    self.postMessage({ type: 'error', worker: 'z', message: String(err?.message ?? err) });
+  }
+  if (pending) loop.port2.postMessage(0); else running = false;
+}
+
+function fromXy(e) {
+  const m = e.data;
+  if (m.type !== 'xy' || m.generation !== generation) return;
+  pending = m;
+  if (!running && solver) { running = true; loop.port2.postMessage(0); }
+}
+
+self.onmessage = async (e) => {
+  await ready;
+  const m = e.data;
+  try {
+    if (m.type === 'port') {
+      m.port.onmessage = fromXy;
+    } else if (m.type === 'build') {
+      if (solver) solver.free();
+      solver = null;
+      generation = m.generation;
+      pending = null;
+      solver = new ZWorker(m.sketch, m.density ?? NaN);
+      post({ maxViolation: 0, active: 0, ms: 0 }, performance.now());
+    } else if (m.type === 'reset' && solver) {
+      solver.reset();
+    } else if (m.type === 'panic') {
+      injectPanic('z');
+    }
+  } catch (err) {
+    self.postMessage({ type: 'error', worker: 'z', generation: m.generation, message: String(err?.message ?? err) });
+  }
+};
