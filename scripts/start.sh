@@ -1,11 +1,7 @@
 #!/usr/bin/env bash
-# npm start: set up and build. The browser app lands with the browser issue; until then this
-# builds the native core and the `mm` command line in release mode and says how to use them.
+# npm start: install what is missing, build the wasm, serve the app on localhost.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-command -v cargo >/dev/null || { echo "cargo is required (https://rustup.rs)"; exit 1; }
-cargo build --release --bin mm
-echo
-echo "Built target/release/mm. Try:"
-echo "  target/release/mm inflate tests/fixtures/quadruped.json --out quadruped.glb"
-echo "  target/release/mm bench"
+bash scripts/setup.sh
+bash scripts/build-web.sh
+exec node scripts/serve.mjs

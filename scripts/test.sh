@@ -1,6 +1,14 @@
 #!/usr/bin/env bash
-# npm test: every test there is. Native tests of the Rust core (modeling, solver, formats, CLI).
+# npm test: every test. Native tests of the core, wasm-bindgen tests in headless Chromium, and
+# the end-to-end browser tests (WebGPU and WebGL2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-command -v cargo >/dev/null || { echo "cargo is required (https://rustup.rs)"; exit 1; }
+bash scripts/setup.sh --browser
+echo "== native tests (cargo test)"
 cargo test --all-targets
+echo "== wasm build"
+bash scripts/build-web.sh
+echo "== wasm-bindgen tests in headless Chromium"
+cargo test --release --target wasm32-unknown-unknown --test wasm
+echo "== end-to-end tests in headless Chromium"
+node --test --test-concurrency=1 tests/e2e/

@@ -40,6 +40,21 @@ fn quadruped_is_one_closed_genus_zero_surface_at_reference_density() {
     }
 }
 
+/// The wasm test compares the browser build against these same figures.
+#[test]
+fn quadruped_matches_the_recorded_mesh_figures() {
+    let expected: serde_json::Value =
+        serde_json::from_str(include_str!("fixtures/quadruped-mesh.json")).unwrap();
+    let m = model(&quadruped()).model;
+    assert_eq!(
+        m.vertex_count() as u64,
+        expected["vertices"].as_u64().unwrap()
+    );
+    assert_eq!(m.faces.len() as u64, expected["faces"].as_u64().unwrap());
+    let e = expected["volume_px3"].as_f64().unwrap();
+    assert!((m.volume() - e).abs() / e < 1e-9, "{} vs {e}", m.volume());
+}
+
 #[test]
 fn quadruped_front_silhouette_matches_the_drawing() {
     let s = quadruped();

@@ -1,0 +1,172 @@
+// End-to-end: draw, inflate, animate, pose with depth live, undo, autosave, bad files and worker
+// crashes, in headless Chromium — once on WebGPU and once on the WebGL2 fallback.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, openApp, drawMouse, drawPen, sketchJson, waitSettled, colorsAt, QUADRUPED } from './browser.mjs';
+
+let server, base;
+before(async () => ({ server, base } = await startServer()));
+after(() => server.close());
+
+const BACKGROUND = [240, 240, 242];
+const isBackground = (c) => c.every((v, k) => Math.abs(v - BACKGROUND[k]) <= 6);
+const part = (name) => QUADRUPED.parts.find((p) => p.name === name).points;
+
+function pointInPolygon(x, y, pts) {
+  let inside = false;
+  for (let i = 0, j = pts.length - 1; i < pts.length; j = i++) {
+    const [xi, yi] = pts[i], [xj, yj] = pts[j];
+    if ((yi > y) !== (yj > y) && x < xi + ((y - yi) * (xj - xi)) / (yj - yi)) inside = !inside;
+  }
+  return inside;
+}
+
+/** Draws the quadruped: body, then the far legs behind it (toolbar toggle), the near legs and the
+ *  head in front — the head with trusted pen input. */
+async function drawQuadruped(page) {
+  await drawMouse(page, part('body'));
+  await page.click('#behind');
+  await drawMouse(page, part('backLegL'));
+  await drawMouse(page, part('backLegR'));
+  await page.click('#behind');
+  await drawMouse(page, part('frontLegL'));
+  await drawMouse(page, part('frontLegR'));
+  await drawPen(page, part('head'));
+}
+
+for (const backend of ['webgpu', 'webgl2']) {
+  const query = backend === 'webgl2' ? '&backend=webgl2' : '';
+
+  test(`${backend}: draw, animate, pose with depth order live, undo, reload`, { timeout: 600_000 }, async () => {
+    const { browser, page, errors } = await openApp(base, query);
+    try {
+      assert.equal(await page.evaluate(() => window.__mm.backend), backend);
+      assert.equal(await page.evaluate(() => window.__mm.parts.length), 0, '?test opens empty');
+      await drawQuadruped(page);
+      const parts = await page.evaluate(() => window.__mm.parts.map((p) => p.depth));
+      assert.equal(parts.length, 6);
+      const drawn = JSON.parse(await sketchJson(page));
+      const order = drawn.parts.map((p) => p.points[0]);
+      // Back to front as in the fixture: far legs, body, near legs, head.
+      const expect = ['backLegL', 'backLegR', 'body', 'frontLegL', 'frontLegR', 'head'].map((n) => part(n)[0]);
+      for (let i = 0; i < 6; i++) {
+        assert.ok(Math.hypot(order[i][0] - expect[i][0], order[i][1] - expect[i][1]) < 1.5, `part ${i} out of order`);
+      }
+
+      await page.keyboard.press('2');
+      assert.equal(await page.evaluate(() => window.__mm.mode), 'inflate');
+      await page.keyboard.press('3');
+      assert.equal(await page.evaluate(() => window.__mm.mode), 'animate');
+      await waitSettled(page, 6000);
+      await page.waitForTimeout(700); // the 500 ms view transition
+
+      // The front view shows the model where the sketch was.
+      const samples = [];
+      for (let y = 150; y < 650; y += 12) for (let x = 200; x < 800; x += 12) samples.push([x, y]);
+      const cols = await colorsAt(page, samples);
+      let inter = 0, uni = 0;
+      samples.forEach(([x, y], i) => {
+        const inside = drawn.parts.some((p) => pointInPolygon(x, y, p.points));
+        const covered = !isBackground(cols[i]);
+        inter += inside && covered; uni += inside || covered;
+      });
+      assert.ok(inter / uni > 0.9, `silhouette IoU ${inter / uni}`);
+
+      // Pins on the body and the four feet (as in the fixture), then drag a head pin.
+      const click = async (x, y) => { const c = await page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]); await page.mouse.click(c.x, c.y); };
+      for (const [x, y] of [[500, 340], [400, 590], [600, 590], [360, 575], [560, 575]]) await click(x, y);
+      const head0 = await page.evaluate(() => window.__mm.clientFromSketch(300, 250));
+      await page.mouse.move(head0.x, head0.y);
+      await page.mouse.down();
+      assert.equal(await page.evaluate(() => window.__mm.pins.length), 6);
+      const midDrag = [];
+      for (let k = 1; k <= 20; k++) {
+        await page.mouse.move(head0.x - 4 * k, head0.y - 3 * k);
+        await page.waitForTimeout(40);
+        if (k === 10) {
+          // Mid-drag: near legs over the body show the leg, far legs under the body show the body.
+          midDrag.push(...(await colorsAt(page, [[400, 415], [600, 415], [360, 415], [560, 415]])));
+        }
+      }
+      const stats = await page.evaluate(() => window.__mm.frameStats);
+      await page.mouse.up();
+      const [nearL, nearR, farL, farR] = midDrag;
+      const blue = (c) => c[2] > c[0] + 20;
+      assert.ok(!blue(nearL) && !blue(nearR), `near legs should cover the body mid-drag: ${nearL} ${nearR}`);
+      assert.ok(blue(farL) && blue(farR), `the body should cover the far legs mid-drag: ${farL} ${farR}`);
+      assert.ok(stats.maxViolationPx < 0.05, `depth order violated mid-drag by ${stats.maxViolationPx} px`);
+      const pins = await page.evaluate(() => window.__mm.pins);
+      assert.ok(pins[5].to[0] < pins[5].at[0] - 40, 'the head pin moved');
+
+      // 50 random edits, undone one by one, give back the starting sketch exactly.
+      await page.keyboard.press('1');
+      const start = await sketchJson(page);
+      let seed = 12345;
+      const rand = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+      for (let i = 0; i < 50; i++) {
+        const r = rand();
+        if (r < 0.5) {
+          const cx = 150 + rand() * 700, cy = 150 + rand() * 500, s = 20 + rand() * 40;
+          const pts = Array.from({ length: 12 }, (_, k) => [cx + s * Math.cos((k / 12) * 6.283), cy + s * Math.sin((k / 12) * 6.283)]);
+          await drawMouse(page, pts);
+        } else if (r < 0.7) {
+          await page.keyboard.press('Delete');
+        } else if (r < 0.85) {
+          await click(500, 340);
+          await page.keyboard.press(rand() < 0.5 ? 'PageUp' : 'PageDown');
+          await page.keyboard.press('Escape');
+        } else {
+          await click(400, 500);
+          await page.keyboard.press('d');
+        }
+      }
+      let guard = 0;
+      while ((await page.evaluate(() => window.__mm.canUndo)) && (await sketchJson(page)) !== start && guard++ < 200) {
+        await page.keyboard.press('Control+z');
+      }
+      assert.equal(await sketchJson(page), start, 'undo returns to the starting sketch');
+
+      // A reload restores the autosaved work.
+      await page.reload();
+      await page.waitForFunction(() => window.__mm && window.__mm.backend);
+      assert.equal(await sketchJson(page), start);
+      assert.deepEqual(errors, []);
+      assert.equal(await page.evaluate(() => window.__mm.lastError), null);
+    } finally {
+      await browser.close();
+    }
+  });
+
+  test(`${backend}: a corrupt file shows a message and loses nothing`, { timeout: 120_000 }, async () => {
+    const { browser, page, errors } = await openApp(base, query);
+    try {
+      await drawMouse(page, part('body'));
+      const before = await sketchJson(page);
+      await page.setInputFiles('#openfile', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "monster-mash-sketch", "version": 1, "parts": [{"points": "oops"}') });
+      await page.waitForSelector('#message:not([hidden])');
+      const text = await page.textContent('#message');
+      assert.match(text, /Could not open broken\.json/);
+      assert.equal(await sketchJson(page), before);
+      await page.setInputFiles('#openfile', { name: 'quadruped.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(QUADRUPED)) });
+      await page.waitForFunction(() => window.__mm.parts.length === 6);
+      assert.deepEqual(errors, []);
+    } finally {
+      await browser.close();
+    }
+  });
+
+  test(`${backend}: a worker panic shows the recovery message and the sketch survives`, { timeout: 180_000 }, async () => {
+    const { browser, context, page } = await openApp(base, query);
+    try {
+      await drawMouse(page, part('body'));
+      const before = await sketchJson(page);
+      const crashed = await context.newPage();
+      await crashed.goto(`${base}/?test&panic=z${query}`);
+      await crashed.waitForSelector('#recovery:not([hidden])', { timeout: 60_000 });
+      assert.match(await crashed.textContent('#recovery-text'), /injected panic/);
+      assert.equal(await crashed.evaluate(() => window.__mm.sketchJson()), before);
+    } finally {
+      await browser.close();
+    }
+  });
+}

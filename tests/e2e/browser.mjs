@@ -1,0 +1,74 @@
+// Shared set-up for the end-to-end tests: the static server, Debian's Chromium with the flags
+// that make both WebGPU and WebGL2 render headless (SwiftShader), and small page helpers.
+import { chromium } from 'playwright-core';
+import { readFileSync } from 'node:fs';
+import { serve } from '../../scripts/serve.mjs';
+
+export const FLAGS = [
+  '--no-sandbox', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
+  '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
+];
+
+export const QUADRUPED = JSON.parse(readFileSync(new URL('../fixtures/quadruped.json', import.meta.url), 'utf8'));
+
+export async function startServer() {
+  const server = await serve(0);
+  return { server, base: `http://127.0.0.1:${server.address().port}` };
+}
+
+/** A fresh browser (fresh profile) and page; collects page errors. */
+export async function openApp(base, query = '', viewport = { width: 1200, height: 900 }) {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  const context = await browser.newContext({ viewport });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`${base}/?test${query}`);
+  await page.waitForFunction(() => window.__mm && window.__mm.backend, null, { timeout: 60_000 });
+  return { browser, context, page, errors };
+}
+
+/** Draws a stroke given in sketch px with the mouse. */
+export async function drawMouse(page, points) {
+  const c = await page.evaluate((pts) => pts.map(([x, y]) => window.__mm.clientFromSketch(x, y)), points);
+  await page.mouse.move(c[0].x, c[0].y);
+  await page.mouse.down();
+  for (const p of c.slice(1)) await page.mouse.move(p.x, p.y);
+  await page.mouse.up();
+}
+
+/** Draws a stroke with trusted pen events (pressure) through CDP. */
+export async function drawPen(page, points) {
+  const cdp = await page.context().newCDPSession(page);
+  const c = await page.evaluate((pts) => pts.map(([x, y]) => window.__mm.clientFromSketch(x, y)), points);
+  const send = (type, p, force) => cdp.send('Input.dispatchMouseEvent', {
+    type, x: p.x, y: p.y, button: 'left', buttons: type === 'mouseReleased' ? 0 : 1, clickCount: 1, pointerType: 'pen', force,
+  });
+  await send('mousePressed', c[0], 0.4);
+  for (const p of c.slice(1)) await send('mouseMoved', p, 0.6);
+  await send('mouseReleased', c[c.length - 1], 0);
+  await cdp.detach();
+}
+
+export const sketchJson = (page) => page.evaluate(() => window.__mm.sketchJson());
+
+/** Waits until the model is built with at least `min` vertices and its depth settled. */
+export async function waitSettled(page, min = 1000) {
+  await page.waitForFunction((m) => window.__mm.vertexCount >= m && window.__mm.settled, min, { timeout: 120_000 });
+}
+
+/** RGB at canvas (sketch) points from a screenshot. */
+export async function colorsAt(page, points) {
+  const shot = await page.screenshot();
+  const clients = await page.evaluate((pts) => pts.map(([x, y]) => window.__mm.clientFromSketch(x, y)), points);
+  return page.evaluate(async ({ b64, clients }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = new OffscreenCanvas(img.width, img.height);
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    return clients.map((p) => Array.from(g.getImageData(Math.round(p.x), Math.round(p.y), 1, 1).data.slice(0, 3)));
+  }, { b64: shot.toString('base64'), clients });
+}
