@@ -286,7 +286,16 @@ function rebuildIfNeeded() {
 function currentPositions() { return scene.positions(); }
 /** Binds every pin to the surface under its `at` point on the current (settled) model. */
 function bindPins() {
-  state.bindings = state.doc.pins.map((p) => bindAt(p.at, p.side === 'back'));
+  const bindings = state.doc.pins.map((p) => bindAt(p.at, p.side === 'back'));
+  const lost = bindings.filter((b) => !b).length;
+  if (lost) {
+    // Their part is gone: the pins go with it (undoing the deletion brings both back).
+    state.doc.pins = state.doc.pins.filter((_, i) => bindings[i]);
+    state.selected.clear();
+    autosave();
+    showMessage(`${lost} pin${lost > 1 ? 's were' : ' was'} removed with ${lost > 1 ? 'their parts' : 'its part'}.`, 4000);
+  }
+  state.bindings = bindings.filter((b) => b);
   sendPins();
 }
 function bindAt(at, back) {
