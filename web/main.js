@@ -263,7 +263,8 @@ function onWorkerMessage(name, m) {
     state.z = m.z;
     state.stats.zFps = m.stats.fps;
     state.stats.maxViolation = m.report.maxViolation ?? 0;
-    state.stats.zStaleness = performance.now() - m.xyTime;
+    // Worker clocks have their own origins: compare absolute times.
+    state.stats.zStaleness = performance.timeOrigin + performance.now() - m.xyTime;
     state.dirtyPositions = true;
     if (!state.bindings.length && state.doc.pins.length) bindPins();
   }

@@ -47,7 +47,7 @@ function tick() {
   dirty = false;
   if (zPort) {
     const copy = xy.slice();
-    zPort.postMessage({ type: 'xy', generation, xy: copy, time: now }, [copy.buffer]);
+    zPort.postMessage({ type: 'xy', generation, xy: copy, time: performance.timeOrigin + now }, [copy.buffer]);
   }
   if (atRest || now - lastPost >= 8) {
     lastPost = now;

@@ -58,7 +58,7 @@ self.onmessage = async (e) => {
       generation = m.generation;
       pending = null;
       solver = new ZWorker(m.sketch, m.density ?? NaN);
-      post({ maxViolation: 0, active: 0, ms: 0 }, performance.now());
+      post({ maxViolation: 0, active: 0, ms: 0 }, performance.timeOrigin + performance.now());
     } else if (m.type === 'reset' && solver) {
       solver.reset();
     } else if (m.type === 'panic') {
