@@ -1,6 +1,6 @@
 //! wasm-bindgen tests, run in headless Chromium (`cargo test --target wasm32-unknown-unknown
-//! --test wasm`): the core gives the same mesh in wasm as natively, and the worker objects'
-//! protocol (xy → z exchange) round-trips.
+//! --test wasm`): the core gives the same mesh in wasm as natively, the worker objects'
+//! protocol (xy → z exchange) round-trips, and an offscreen render returns the expected pixels.
 #![cfg(target_arch = "wasm32")]
 
 use monster_mash::web::workers::{XyWorker, ZWorker};
@@ -63,4 +63,65 @@ fn worker_objects_round_trip_xy_and_z() {
     assert!(depth.iter().all(|d| d.is_finite()));
     let violation = get(&report, "maxViolation").as_f64().unwrap();
     assert!(violation < 0.01, "violation {violation}");
+}
+
+#[wasm_bindgen_test]
+async fn offscreen_render_returns_the_expected_pixels() {
+    use wasm_bindgen::JsCast;
+    let document = web_sys::window().unwrap().document().unwrap();
+    let canvas: web_sys::HtmlCanvasElement = document
+        .create_element("canvas")
+        .unwrap()
+        .dyn_into()
+        .unwrap();
+    canvas.set_width(64);
+    canvas.set_height(64);
+    document.body().unwrap().append_child(&canvas).unwrap();
+    let mut scene = monster_mash::web::scene::Scene::create(canvas, true)
+        .await
+        .unwrap();
+    // A 60 × 60 px square facing the viewer (front: normals toward −z), part 0, in a 100 px view.
+    let positions = [
+        20.0, 20.0, 0.0, 80.0, 20.0, 0.0, 80.0, 80.0, 0.0, 20.0, 80.0, 0.0,
+    ];
+    scene.set_model(&positions, &[0, 2, 1, 0, 3, 2], &[0, 0]);
+    // clip_from_model: x 0..100 → −1..1, y 0..100 → 1..−1, z → depth 0.5 + z/8000.
+    let clip = vec![
+        0.02,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -0.02,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0 / 8000.0,
+        0.0,
+        -1.0,
+        1.0,
+        0.5,
+        1.0,
+    ];
+    let view = vec![
+        1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+    ];
+    let px = scene.render_pixels(clip, view, 1.0, 64, 64).await.unwrap();
+    assert_eq!(px.len(), 64 * 64 * 4);
+    let at = |x: usize, y: usize| &px[(y * 64 + x) * 4..(y * 64 + x) * 4 + 4];
+    let centre = at(32, 32);
+    // Part 0's colour is warm orange: red over green over blue, fully opaque.
+    assert!(
+        centre[0] > centre[1] && centre[1] > centre[2],
+        "centre {centre:?}"
+    );
+    assert_eq!(centre[3], 255);
+    // Outside the square: the clear colour (transparent, or the page grey when the canvas cannot
+    // be composited with alpha).
+    let corner = at(2, 2);
+    assert!(
+        corner[3] == 0 || (corner[0] > 200 && corner[1] > 200 && corner[2] > 200),
+        "corner {corner:?}"
+    );
 }

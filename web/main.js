@@ -595,9 +595,17 @@ $('imagefile').addEventListener('change', (e) => {
   if (!f) return;
   const url = URL.createObjectURL(f);
   let img = document.getElementById('trace');
-  if (!img) { img = document.createElement('img'); img.id = 'trace'; img.alt = ''; Object.assign(img.style, { position: 'fixed', opacity: 0.4, pointerEvents: 'none', zIndex: -1 }); document.body.prepend(img); }
+  if (!img) {
+    img = document.createElement('img');
+    img.id = 'trace';
+    img.alt = '';
+    // Over the (opaque) canvas at partial opacity, so strokes show through it.
+    Object.assign(img.style, { position: 'fixed', opacity: 0.35, pointerEvents: 'none', objectFit: 'contain' });
+    canvas.after(img);
+  }
+  img.onerror = () => fail(`Could not read ${f.name} as an image.`);
   img.src = url;
-  canvas.style.background = 'transparent';
+  state.image = img;
   requestDraw();
 });
 document.querySelectorAll('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode)));
@@ -635,6 +643,14 @@ function frame() {
     const z = state.z ?? restZ();
     if (xy.length === 2 * n && z.length === n) scene.updatePositions(xy, z);
     state.dirtyPositions = false;
+  }
+  if (state.image) {
+    // The tracing image follows the drawing area through zoom and pan.
+    Object.assign(state.image.style, {
+      left: `${state.view.ox}px`, top: `${state.view.oy}px`,
+      width: `${AREA.w * state.view.scale}px`, height: `${AREA.h * state.view.scale}px`,
+      display: state.mode === 'draw' ? 'block' : 'none',
+    });
   }
   const { clip, view } = matrices();
   scene.setOverlay(overlayVertices());

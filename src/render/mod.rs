@@ -10,6 +10,21 @@ pub const MESH_FLOATS: usize = 9;
 /// One overlay vertex: clip-space xy and RGBA.
 pub const OVERLAY_FLOATS: usize = 6;
 
+/// Yields to the browser's event loop for about `ms` milliseconds (window or worker).
+async fn yield_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        let global = js_sys::global();
+        if let Ok(f) = js_sys::Reflect::get(&global, &"setTimeout".into()) {
+            if let Ok(f) = wasm_bindgen::JsCast::dyn_into::<js_sys::Function>(f) {
+                let _ = f.call2(&global, &resolve, &ms.into());
+                return;
+            }
+        }
+        let _ = resolve.call0(&wasm_bindgen::JsValue::NULL);
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
 fn bytes(v: &[f32]) -> Vec<u8> {
     v.iter().flat_map(|f| f.to_le_bytes()).collect()
 }
@@ -352,14 +367,142 @@ impl Renderer {
             }
             _ => return Ok(()),
         };
+        let view = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let encoder = self.encode(
+            &view,
+            &self.depth,
+            clip_from_model,
+            view_from_model,
+            background,
+            mesh_alpha,
+        );
+        self.queue.submit([encoder.finish()]);
+        self.queue.present(frame);
+        Ok(())
+    }
+
+    /// Renders the same frame into an offscreen `w × h` texture and reads it back as RGBA8 rows
+    /// (for tests and thumbnails; the surface format's channel order is normalised to RGBA).
+    pub async fn render_pixels(
+        &mut self,
+        clip_from_model: Mat4,
+        view_from_model: Mat4,
+        background: [f64; 3],
+        mesh_alpha: f32,
+        w: u32,
+        h: u32,
+    ) -> Result<Vec<u8>, String> {
+        let (w, h) = (w.max(1), h.max(1));
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.config.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let depth = depth_view(&self.device, w, h);
+        let mut encoder = self.encode(
+            &view,
+            &depth,
+            clip_from_model,
+            view_from_model,
+            background,
+            mesh_alpha,
+        );
+        let row = (4 * w).div_ceil(256) * 256;
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (row * h) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        self.queue.submit([encoder.finish()]);
+        let done = std::rc::Rc::new(std::cell::RefCell::new(None));
+        let slot = done.clone();
+        let slice = buffer.slice(..);
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            *slot.borrow_mut() = Some(r.is_ok());
+        });
+        // WebGPU resolves the mapping from the browser's event loop; the WebGL2 backend only when
+        // polled after its fence signals. Poll and yield until done (bounded: ~5 s).
+        for _ in 0..1000 {
+            let _ = self.device.poll(wgpu::PollType::Poll);
+            if done.borrow().is_some() {
+                break;
+            }
+            yield_ms(5).await;
+        }
+        if *done.borrow() != Some(true) {
+            return Err("the frame could not be mapped for reading".into());
+        }
+        let bgra = matches!(
+            self.config.format,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        );
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| format!("the frame could not be read: {e:?}"))?;
+        let mut out = Vec::with_capacity((4 * w * h) as usize);
+        for y in 0..h as usize {
+            let line = &data[y * row as usize..y * row as usize + 4 * w as usize];
+            for px in line.chunks_exact(4) {
+                if bgra {
+                    out.extend_from_slice(&[px[2], px[1], px[0], px[3]]);
+                } else {
+                    out.extend_from_slice(px);
+                }
+            }
+        }
+        drop(data);
+        buffer.unmap();
+        Ok(out)
+    }
+
+    fn encode(
+        &self,
+        target: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        clip_from_model: Mat4,
+        view_from_model: Mat4,
+        background: [f64; 3],
+        mesh_alpha: f32,
+    ) -> wgpu::CommandEncoder {
         let mut u = Vec::with_capacity(36);
         u.extend_from_slice(&clip_from_model.to_cols_array());
         u.extend_from_slice(&view_from_model.to_cols_array());
         u.extend_from_slice(&[0.55, mesh_alpha, 0.0, 0.0]);
         self.queue.write_buffer(&self.uniforms, 0, &bytes(&u));
-        let view = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -369,7 +512,7 @@ impl Renderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
+                    view: target,
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
@@ -383,7 +526,7 @@ impl Renderer {
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth,
+                    view: depth,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
                         store: wgpu::StoreOp::Store,
@@ -409,8 +552,6 @@ impl Renderer {
                 pass.draw(0..self.overlay_count, 0..1);
             }
         }
-        self.queue.submit([encoder.finish()]);
-        self.queue.present(frame);
-        Ok(())
+        encoder
     }
 }

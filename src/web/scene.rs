@@ -2,7 +2,7 @@
 //! drawing), composing each frame from the latest xy and z.
 
 use crate::render::{Renderer, MESH_FLOATS};
-use glam::{DVec3, Mat4, Vec3};
+use glam::{DVec3, Mat4};
 use wasm_bindgen::prelude::*;
 
 /// Part colours (linear-ish RGB), cycled.
@@ -158,6 +158,36 @@ impl Scene {
             .map_err(|e| JsValue::from_str(&e))
     }
 
+    /// Renders offscreen at `w × h` and returns RGBA8 pixels, rows top to bottom.
+    #[wasm_bindgen(js_name = renderPixels)]
+    pub async fn render_pixels(
+        &mut self,
+        clip_from_model: Vec<f32>,
+        view_from_model: Vec<f32>,
+        mesh_alpha: f32,
+        w: u32,
+        h: u32,
+    ) -> Result<Vec<u8>, JsValue> {
+        let m = |v: &[f32]| {
+            if v.len() == 16 {
+                Mat4::from_cols_slice(v)
+            } else {
+                Mat4::IDENTITY
+            }
+        };
+        self.renderer
+            .render_pixels(
+                m(&clip_from_model),
+                m(&view_from_model),
+                [0.94, 0.94, 0.95],
+                mesh_alpha,
+                w,
+                h,
+            )
+            .await
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
     /// Picks the surface under a model-space point (px): `[face, w0, w1, w2, depth]` of the
     /// front-most (or back-most) triangle, or `undefined`.
     pub fn pick(&self, x: f64, y: f64, back: bool) -> Option<Vec<f64>> {
@@ -198,14 +228,4 @@ impl Scene {
             .map(|t| t.to_vec())
             .unwrap_or_default()
     }
-}
-
-/// `view_from_model` for normals: model (y down, z into the screen) → view (y up, z toward the
-/// viewer), after rotating by `yaw` about y and `pitch` about x (radians).
-#[wasm_bindgen(js_name = viewFromModel)]
-pub fn view_from_model(yaw: f32, pitch: f32) -> Vec<f32> {
-    let flip = Mat4::from_scale(Vec3::new(1.0, -1.0, -1.0));
-    (Mat4::from_rotation_x(pitch) * Mat4::from_rotation_y(yaw) * flip)
-        .to_cols_array()
-        .to_vec()
 }
