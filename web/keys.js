@@ -4,6 +4,7 @@ export const KEYS = [
   { keys: '1', what: 'Draw mode', command: 'draw', match: (e) => e.key === '1' && !ctrl(e) },
   { keys: '2', what: 'Inflate mode', command: 'inflate', match: (e) => e.key === '2' && !ctrl(e) },
   { keys: '3', what: 'Animate mode', command: 'animate', match: (e) => e.key === '3' && !ctrl(e) },
+  { keys: '4', what: 'Redraw the selected part (keeps its depth)', command: 'redraw', match: (e) => e.key === '4' && !ctrl(e) },
   { keys: 'Ctrl+Z', what: 'Undo', command: 'undo', match: (e) => ctrl(e) && !e.shiftKey && e.key.toLowerCase() === 'z' },
   { keys: 'Ctrl+Shift+Z, Ctrl+Y', what: 'Redo', command: 'redo', match: (e) => ctrl(e) && ((e.shiftKey && e.key.toLowerCase() === 'z') || e.key.toLowerCase() === 'y') },
   { keys: 'Delete, Backspace', what: 'Delete selected parts or pins (the last part if none is selected)', command: 'delete', match: (e) => e.key === 'Delete' || e.key === 'Backspace' },

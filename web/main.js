@@ -24,6 +24,7 @@ const state = {
   rotateTool: false,
   view: { scale: 1, ox: 0, oy: 0, yaw: 0, pitch: 0 },
   stroke: null,                  // {points, pressures, pointerType, behind}
+  redraw: null,                  // index of the part being redrawn, or null
   built: null,                   // {generation, sketchJson, mesh}
   generation: 0,
   xy: null, z: null, dirtyPositions: false,
@@ -369,12 +370,27 @@ function partsUnder(x, y) {
   return out;
 }
 let panning = null;
+const touches = new Map();
+let twoFinger = null;
+function centroid() {
+  let x = 0, y = 0;
+  for (const t of touches.values()) { x += t.x; y += t.y; }
+  return { x: x / touches.size, y: y / touches.size };
+}
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 canvas.addEventListener('pointerdown', (e) => {
   if (e.pointerType === 'pen') pens.add(e.pointerId);
   if (e.pointerType === 'touch' && pens.size) return; // palm rejection while a pen is in use
   canvas.setPointerCapture(e.pointerId);
   const s = sketchFromClient(e.clientX, e.clientY);
+  if (e.pointerType === 'touch') touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+  if (state.mode === 'inflate' && e.pointerType === 'touch' && touches.size === 2) {
+    // Two fingers turn the view: drop the pull the first finger started.
+    state.pulls = state.pulls.filter((p) => !touches.has(p.id));
+    sendPins();
+    twoFinger = { view: { ...state.view }, start: centroid() };
+    return;
+  }
   if (e.button === 1 || state.rotateTool || (e.button === 0 && e.getModifierState('Space'))) {
     panning = { id: e.pointerId, x: e.clientX, y: e.clientY, rotate: state.mode !== 'draw' && !e.shiftKey, view: { ...state.view } };
     return;
@@ -414,6 +430,13 @@ function unrotate(x, y, rot) {
   return [cx + rot[0] * dx + rot[1] * dy, cy + rot[4] * dx + rot[5] * dy];
 }
 canvas.addEventListener('pointermove', (e) => {
+  if (touches.has(e.pointerId)) touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+  if (twoFinger && touches.has(e.pointerId)) {
+    const c = centroid();
+    state.view.yaw = twoFinger.view.yaw + ((c.x - twoFinger.start.x) * 0.5 * Math.PI) / 180;
+    state.view.pitch = twoFinger.view.pitch - ((c.y - twoFinger.start.y) * 0.5 * Math.PI) / 180;
+    return requestDraw();
+  }
   if (panning && panning.id === e.pointerId) {
     const dx = e.clientX - panning.x, dy = e.clientY - panning.y;
     if (panning.rotate) {
@@ -453,6 +476,8 @@ canvas.addEventListener('pointermove', (e) => {
 });
 function endPointer(e, cancelled) {
   pens.delete(e.pointerId);
+  touches.delete(e.pointerId);
+  if (twoFinger) { if (touches.size < 2) twoFinger = null; return; }
   if (panning && panning.id === e.pointerId) { panning = null; return; }
   if (state.stroke && state.stroke.id === e.pointerId) {
     const s = state.stroke;
@@ -488,8 +513,16 @@ function finishStroke(s, e) {
     return;
   }
   const points = s.points.map(([x, y]) => [Math.round(x * 100) / 100, Math.round(y * 100) / 100]);
+  const pressures = s.pointerType === 'pen' ? s.pressures.map((p) => Math.round(p * 1000) / 1000) : undefined;
+  if (state.redraw !== null && state.doc.parts[state.redraw]) {
+    // Redraw: the selected part gets the new outline and keeps its place in depth.
+    const i = state.redraw;
+    edit((d) => { d.parts[i] = { ...d.parts[i], points, pressures }; });
+    setRedraw(null);
+    return;
+  }
   edit((d) => {
-    const part = { name: uniqueName('part'), points, inflation: 1 };
+    const part = { name: uniqueName('part'), points, inflation: 1, ...(pressures ? { pressures } : {}) };
     if (s.behind) {
       // Behind the back-most existing part the stroke touched.
       const touched = new Set();
@@ -502,8 +535,18 @@ function finishStroke(s, e) {
   });
 }
 
+function setRedraw(i) {
+  state.redraw = i;
+  setStatus(i === null ? '' : `Redraw "${state.doc.parts[i].name}": draw its whole outline again (Esc cancels)`);
+}
+
 // ---------------------------------------------------------------- commands
 const commands = {
+  redraw: () => {
+    if (state.mode !== 'draw') setMode('draw');
+    if (state.selected.size !== 1) { showMessage('Select one part to redraw it.', 3000); return; }
+    setRedraw([...state.selected][0]);
+  },
   draw: () => setMode('draw'),
   inflate: () => setMode('inflate'),
   animate: () => setMode('animate'),
@@ -527,7 +570,7 @@ const commands = {
     const n = state.mode === 'animate' ? state.doc.pins.length : state.doc.parts.length;
     state.selected = new Set([...Array(n).keys()]); requestDraw();
   },
-  deselect: () => { state.selected.clear(); state.stroke = null; requestDraw(); },
+  deselect: () => { state.selected.clear(); state.stroke = null; if (state.redraw !== null) setRedraw(null); requestDraw(); },
   duplicate: () => {
     if (state.mode !== 'draw' || !state.selected.size) return;
     edit((d) => { const copies = [...state.selected].sort((a, b) => a - b).map((i) => ({ ...d.parts[i], name: uniqueName(d.parts[i].name) })); d.parts.unshift(...copies); });

@@ -170,3 +170,46 @@ for (const backend of ['webgpu', 'webgl2']) {
     }
   });
 }
+
+test('two fingers drag two pins at once; redraw keeps a part\'s depth', { timeout: 300_000 }, async () => {
+  const { browser, page, errors } = await openApp(base, '&backend=webgl2');
+  try {
+    const noPins = { ...QUADRUPED, pins: [] };
+    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(noPins)) });
+    await page.waitForFunction(() => window.__mm.parts.length === 6);
+
+    // Redraw the body (depth index 2) with a smaller outline.
+    const click = async (x, y) => { const c = await page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]); await page.mouse.click(c.x, c.y); };
+    await click(500, 300);
+    await page.keyboard.press('4');
+    const body = Array.from({ length: 120 }, (_, i) => [500 + 185 * Math.cos((i / 120) * 6.283), 340 + 95 * Math.sin((i / 120) * 6.283)]);
+    await drawMouse(page, body);
+    const after = JSON.parse(await page.evaluate(() => window.__mm.sketchJson()));
+    assert.equal(after.parts.length, 6);
+    assert.equal(after.parts[2].name, 'body');
+    assert.ok(Math.abs(after.parts[2].points[0][0] - 685) < 2, 'the body has the new outline');
+
+    await page.keyboard.press('3');
+    await waitSettled(page, 5000);
+    await page.waitForTimeout(700);
+    await click(400, 590);
+    await click(600, 590);
+    assert.equal(await page.evaluate(() => window.__mm.pins.length), 2);
+    const [a, b] = await page.evaluate(() => [window.__mm.clientFromSketch(400, 590), window.__mm.clientFromSketch(600, 590)]);
+    const cdp = await page.context().newCDPSession(page);
+    const touch = (type, pts) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: pts.map((p, id) => ({ x: p.x, y: p.y, id })) });
+    await touch('touchStart', [a, b]);
+    for (let k = 1; k <= 10; k++) {
+      await touch('touchMove', [{ x: a.x - 3 * k, y: a.y - 2 * k }, { x: b.x + 3 * k, y: b.y - 2 * k }]);
+      await page.waitForTimeout(30);
+    }
+    await touch('touchEnd', []);
+    await cdp.detach();
+    const pins = await page.evaluate(() => window.__mm.pins);
+    assert.ok(pins[0].to[0] < pins[0].at[0] - 15, `left pin moved left: ${pins[0].to}`);
+    assert.ok(pins[1].to[0] > pins[1].at[0] + 15, `right pin moved right: ${pins[1].to}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
