@@ -33,7 +33,7 @@ const state = {
   pulls: [],                     // inflate-mode temporary pins
   lastError: null,
   stats: { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 },
-  image: null,
+  image: false,                  // an image to trace over is loaded
 };
 const history = { undo: [], redo: [] };
 let scene = null;
@@ -74,6 +74,7 @@ function edit(fn) {
   afterEdit();
 }
 function afterEdit() {
+  stretchCache.clear();
   state.selected = new Set([...state.selected].filter((i) => i < (state.mode === 'animate' ? state.doc.pins.length : state.doc.parts.length)));
   autosave();
   if (state.mode !== 'draw') rebuildIfNeeded();
@@ -203,7 +204,12 @@ function overlayVertices() {
       const color = sel ? [0.1, 0.3, 0.95, 1] : [0.12, 0.12, 0.14, 1];
       const pts = p.points;
       for (let k = 0; k + 1 < pts.length; k++) pushLine(out, pts[k], pts[k + 1], 1.5, color);
-      if (pts.length > 2) pushLine(out, pts[pts.length - 1], pts[0], 1.2, sel ? [0.1, 0.7, 0.2, 1] : [0.2, 0.65, 0.3, 0.55]);
+      if (pts.length > 2) {
+        // Merging stretches of the closing segment in green; the rest is ordinary contour.
+        for (const st of closingStretches(i)) {
+          pushLine(out, st.from, st.to, st.merging ? 1.6 : 1.2, st.merging ? (sel ? [0.05, 0.7, 0.2, 1] : [0.2, 0.65, 0.3, 0.8]) : color);
+        }
+      }
     });
     const s = state.stroke;
     if (s) for (let k = 0; k + 1 < s.points.length; k++) pushLine(out, s.points[k], s.points[k + 1], 1.5, s.behind ? [0.55, 0.55, 0.6, 1] : [0.12, 0.12, 0.14, 1]);
@@ -593,24 +599,73 @@ const commands = {
   image: () => $('imagefile').click(),
   help: () => { const el = $('sheet'); el.hidden = !el.hidden; },
 };
+/** Whether two outlines overlap in 2D (a vertex of one inside the other, after a box test). */
+function overlaps(a, b) {
+  const box = (p) => p.reduce((m, [x, y]) => [Math.min(m[0], x), Math.min(m[1], y), Math.max(m[2], x), Math.max(m[3], y)], [Infinity, Infinity, -Infinity, -Infinity]);
+  const [ba, bb] = [box(a), box(b)];
+  if (ba[0] > bb[2] || bb[0] > ba[2] || ba[1] > bb[3] || bb[1] > ba[3]) return false;
+  return a.some(([x, y]) => pointInPolygon(x, y, b)) || b.some(([x, y]) => pointInPolygon(x, y, a));
+}
+/** Moves the selected layers (reference §3.2): ±1 passes the next layer each one overlaps; ±∞
+ *  goes to the front or back. Selected layers keep their relative order. */
 function moveLayers(step) {
   if (state.mode !== 'draw' || !state.selected.size) return;
   edit((d) => {
     const order = d.parts.map((p, i) => ({ p, sel: state.selected.has(i) }));
-    const n = order.length;
-    const steps = Number.isFinite(step) ? Math.abs(step) : n;
     const dir = Math.sign(step);
-    for (let s = 0; s < steps; s++) {
-      const idx = [...order.keys()];
-      if (dir > 0) idx.reverse();
-      for (const i of idx) {
+    const limit = Number.isFinite(step) ? Math.abs(step) : Infinity;
+    const picks = order.map((o, i) => (o.sel ? i : -1)).filter((i) => i >= 0);
+    if (dir > 0) picks.reverse();
+    for (const start of picks) {
+      let i = order.findIndex((o) => o.p === d.parts[start]);
+      let passed = 0;
+      while (passed < limit) {
         const j = i + dir;
-        if (order[i].sel && j >= 0 && j < n && !order[j].sel) { [order[i], order[j]] = [order[j], order[i]]; }
+        if (j < 0 || j >= order.length || order[j].sel) break;
+        const counts = !Number.isFinite(step) || overlaps(order[i].p.points, order[j].p.points);
+        [order[i], order[j]] = [order[j], order[i]];
+        i = j;
+        if (counts) passed++;
       }
     }
     d.parts = order.map((o) => o.p);
     state.selected = new Set(order.map((o, i) => (o.sel ? i : -1)).filter((i) => i >= 0));
   });
+}
+/** Splits a part's closing segment into stretches that merge (inside another part by more than
+ *  a pixel) and stretches that are drawn contour, for the overlay. */
+const stretchCache = new Map();
+function closingStretches(i) {
+  const key = `${i}:${state.doc.parts.length}`;
+  if (stretchCache.has(key)) return stretchCache.get(key);
+  const result = computeStretches(i);
+  stretchCache.set(key, result);
+  return result;
+}
+function computeStretches(i) {
+  const pts = state.doc.parts[i].points;
+  const a = pts[pts.length - 1], b = pts[0];
+  const len = Math.hypot(b[0] - a[0], b[1] - a[1]);
+  const n = Math.max(1, Math.round(len / 3));
+  const others = state.doc.parts.filter((_, k) => k !== i && _.points.length > 2);
+  const distToEdges = (x, y, poly) => {
+    let best = Infinity;
+    for (let k = 0, m = poly.length - 1; k < poly.length; m = k++) {
+      const [x1, y1] = poly[m], [x2, y2] = poly[k];
+      const dx = x2 - x1, dy = y2 - y1, l2 = dx * dx + dy * dy;
+      const t = l2 ? Math.max(0, Math.min(1, ((x - x1) * dx + (y - y1) * dy) / l2)) : 0;
+      best = Math.min(best, Math.hypot(x - x1 - t * dx, y - y1 - t * dy));
+    }
+    return best;
+  };
+  const out = [];
+  for (let k = 0; k < n; k++) {
+    const t0 = k / n, t1 = (k + 1) / n, tm = (t0 + t1) / 2;
+    const p = [a[0] + (b[0] - a[0]) * tm, a[1] + (b[1] - a[1]) * tm];
+    const merging = others.some((o) => pointInPolygon(p[0], p[1], o.points) && distToEdges(p[0], p[1], o.points) > 1);
+    out.push({ from: [a[0] + (b[0] - a[0]) * t0, a[1] + (b[1] - a[1]) * t0], to: [a[0] + (b[0] - a[0]) * t1, a[1] + (b[1] - a[1]) * t1], merging });
+  }
+  return out;
 }
 function download(name, text, type) {
   const a = document.createElement('a');
@@ -632,24 +687,24 @@ $('openfile').addEventListener('change', async (e) => {
     fail(`Could not open ${f.name}: ${err.message} Your current sketch is unchanged.`);
   }
 });
-$('imagefile').addEventListener('change', (e) => {
+$('imagefile').addEventListener('change', async (e) => {
   const f = e.target.files[0];
   e.target.value = '';
   if (!f) return;
-  const url = URL.createObjectURL(f);
-  let img = document.getElementById('trace');
-  if (!img) {
-    img = document.createElement('img');
-    img.id = 'trace';
-    img.alt = '';
-    // Over the (opaque) canvas at partial opacity, so strokes show through it.
-    Object.assign(img.style, { position: 'fixed', opacity: 0.35, pointerEvents: 'none', objectFit: 'contain' });
-    canvas.after(img);
+  try {
+    // Decoded and fitted to the drawing area (aspect kept, centred), then drawn by the renderer
+    // under the strokes.
+    const bitmap = await createImageBitmap(f);
+    const s = Math.min(AREA.w / bitmap.width, AREA.h / bitmap.height);
+    const c = new OffscreenCanvas(AREA.w, AREA.h);
+    const g = c.getContext('2d');
+    g.drawImage(bitmap, (AREA.w - bitmap.width * s) / 2, (AREA.h - bitmap.height * s) / 2, bitmap.width * s, bitmap.height * s);
+    scene.setImage(AREA.w, AREA.h, new Uint8Array(g.getImageData(0, 0, AREA.w, AREA.h).data.buffer));
+    state.image = true;
+    requestDraw();
+  } catch (err) {
+    fail(`Could not read ${f.name} as an image.`);
   }
-  img.onerror = () => fail(`Could not read ${f.name} as an image.`);
-  img.src = url;
-  state.image = img;
-  requestDraw();
 });
 document.querySelectorAll('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode)));
 for (const [id, cmd] of [['behind', 'behind'], ['backpin', 'backPins'], ['rotate', 'rotate'], ['undo', 'undo'], ['redo', 'redo'], ['delete', 'delete'], ['resetpose', 'resetPose'], ['fit', 'fit'], ['open', 'open'], ['save', 'save'], ['image', 'image'], ['help', 'help']]) {
@@ -688,12 +743,8 @@ function frame() {
     state.dirtyPositions = false;
   }
   if (state.image) {
-    // The tracing image follows the drawing area through zoom and pan.
-    Object.assign(state.image.style, {
-      left: `${state.view.ox}px`, top: `${state.view.oy}px`,
-      width: `${AREA.w * state.view.scale}px`, height: `${AREA.h * state.view.scale}px`,
-      display: state.mode === 'draw' ? 'block' : 'none',
-    });
+    const [x0, y0] = clipFromSketch2d(0, 0), [x1, y1] = clipFromSketch2d(AREA.w, AREA.h);
+    scene.placeImage(x0, y0, x1, y1, state.mode === 'draw' ? 0.45 : 0);
   }
   const { clip, view } = matrices();
   scene.setOverlay(overlayVertices());

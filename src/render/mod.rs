@@ -49,8 +49,19 @@ pub struct Renderer {
     index_count: u32,
     overlay: Option<wgpu::Buffer>,
     overlay_count: u32,
+    image: Option<ImageLayer>,
+    image_pipeline: wgpu::RenderPipeline,
+    image_layout: wgpu::BindGroupLayout,
     /// "webgpu" or "webgl2".
     pub backend: &'static str,
+}
+
+/// A traced-over image: its texture, uniforms and where it goes (clip rect) at what opacity.
+struct ImageLayer {
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    rect: [f32; 4],
+    opacity: f32,
 }
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
@@ -263,8 +274,83 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        let image_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("image"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let image_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("image"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/image.wgsl").into()),
+        });
+        let image_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("image"),
+                bind_group_layouts: &[Some(&image_layout)],
+                immediate_size: 0,
+            });
+        let image_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("image"),
+            layout: Some(&image_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &image_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &image_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        });
         let depth = depth_view(&device, w, h);
         Ok(Renderer {
+            image: None,
+            image_pipeline,
+            image_layout,
             device,
             queue,
             surface,
@@ -328,6 +414,97 @@ impl Renderer {
             if (vertices.len() * 4) as u64 == vb.size() {
                 self.queue.write_buffer(vb, 0, &bytes(vertices));
             }
+        }
+    }
+
+    /// Sets (or with `None`, clears) the image to trace over: RGBA8 pixels, `w × h`.
+    pub fn set_image(&mut self, image: Option<(u32, u32, &[u8])>) {
+        let Some((w, h, rgba)) = image else {
+            self.image = None;
+            return;
+        };
+        if w == 0 || h == 0 || rgba.len() != (4 * w * h) as usize {
+            self.image = None;
+            return;
+        }
+        let max = self.device.limits().max_texture_dimension_2d;
+        if w > max || h > max {
+            self.image = None;
+            return;
+        }
+        let size = wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        };
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("trace image"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        self.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            rgba,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * w),
+                rows_per_image: Some(h),
+            },
+            size,
+        );
+        let uniforms = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("image uniforms"),
+            size: 32,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let sampler = self.device.create_sampler(&wgpu::SamplerDescriptor {
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("image"),
+            layout: &self.image_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ],
+        });
+        self.image = Some(ImageLayer {
+            uniforms,
+            bind_group,
+            rect: [-1.0, 1.0, 1.0, -1.0],
+            opacity: 0.5,
+        });
+    }
+
+    /// Where the image goes (clip rect x0, y0, x1, y1) and how opaque it is (0 hides it).
+    pub fn place_image(&mut self, rect: [f32; 4], opacity: f32) {
+        if let Some(img) = &mut self.image {
+            img.rect = rect;
+            img.opacity = opacity;
         }
     }
 
@@ -537,6 +714,14 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
+            if let Some(img) = self.image.as_ref().filter(|i| i.opacity > 0.0) {
+                let mut u = img.rect.to_vec();
+                u.extend_from_slice(&[img.opacity, 0.0, 0.0, 0.0]);
+                self.queue.write_buffer(&img.uniforms, 0, &bytes(&u));
+                pass.set_pipeline(&self.image_pipeline);
+                pass.set_bind_group(0, &img.bind_group, &[]);
+                pass.draw(0..6, 0..1);
+            }
             if let (Some(vb), Some(ib), true) =
                 (&self.mesh_vertices, &self.mesh_indices, mesh_alpha > 0.0)
             {

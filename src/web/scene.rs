@@ -128,6 +128,19 @@ impl Scene {
         js_sys::Float32Array::from(&v[..])
     }
 
+    /// The image to trace over (RGBA8, `w × h`); an empty array clears it.
+    #[wasm_bindgen(js_name = setImage)]
+    pub fn set_image(&mut self, w: u32, h: u32, rgba: &[u8]) {
+        self.renderer
+            .set_image((!rgba.is_empty()).then_some((w, h, rgba)));
+    }
+
+    /// Places the image: clip-space rectangle (x0, y0, x1, y1) and opacity.
+    #[wasm_bindgen(js_name = placeImage)]
+    pub fn place_image(&mut self, x0: f32, y0: f32, x1: f32, y1: f32, opacity: f32) {
+        self.renderer.place_image([x0, y0, x1, y1], opacity);
+    }
+
     #[wasm_bindgen(js_name = setOverlay)]
     pub fn set_overlay(&mut self, vertices: &[f32]) {
         self.renderer.set_overlay(vertices);

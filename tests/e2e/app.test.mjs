@@ -149,6 +149,21 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.equal(await sketchJson(page), before);
       await page.setInputFiles('#openfile', { name: 'quadruped.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(QUADRUPED)) });
       await page.waitForFunction(() => window.__mm.parts.length === 6);
+
+      // An image to trace over shows under the strokes, at partial opacity, in draw mode.
+      const png = await page.evaluate(async () => {
+        const c = new OffscreenCanvas(40, 32);
+        const g = c.getContext('2d');
+        g.fillStyle = '#ff0000';
+        g.fillRect(0, 0, 40, 32);
+        const bytes = new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
+        return Array.from(bytes);
+      });
+      const [beforeImage] = await colorsAt(page, [[900, 700]]);
+      await page.setInputFiles('#imagefile', { name: 'red.png', mimeType: 'image/png', buffer: Buffer.from(png) });
+      await page.waitForTimeout(500);
+      const [withImage] = await colorsAt(page, [[900, 700]]);
+      assert.ok(withImage[0] > withImage[2] + 60 && beforeImage[0] < beforeImage[2] + 10, `image not shown: ${beforeImage} → ${withImage}`);
       assert.deepEqual(errors, []);
     } finally {
       await browser.close();
