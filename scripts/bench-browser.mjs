@@ -4,7 +4,7 @@
 // frame rates and step times, and the main thread's p99 gap. Prints one JSON object per line.
 // Usage: node scripts/bench-browser.mjs [--backend webgl2]
 import { readFileSync } from 'node:fs';
-import { startServer, openApp } from '../tests/e2e/browser.mjs';
+import { startServer, openApp, waitView } from '../tests/e2e/browser.mjs';
 
 const fixture = JSON.parse(readFileSync(new URL('../tests/fixtures/quadruped.json', import.meta.url), 'utf8'));
 const backend = process.argv.includes('--backend') ? process.argv[process.argv.indexOf('--backend') + 1] : 'webgpu';
@@ -26,7 +26,7 @@ try {
       await page.keyboard.press('3');
       await page.waitForFunction(() => window.__mm.vertexCount > 0 && window.__mm.settled, null, { timeout: 120_000 });
       const buildMs = Date.now() - t0;
-      await page.waitForTimeout(800);
+      await waitView(page);
       const at = (x, y) => page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x * s, y * s]);
       for (const [x, y] of [[500, 340], [400, 590], [600, 590], [360, 575], [560, 575]]) { const c = await at(x, y); await page.mouse.click(c.x, c.y); }
       const head = await at(300, 250);

@@ -11,7 +11,7 @@ const PANIC = params.get('panic');
 const STORAGE_KEY = 'monster-mash/sketch-v1';
 const AREA = { w: 1000, h: 800 };
 
-const canvas = document.getElementById('view');
+let canvas = document.getElementById('view');
 const $ = (id) => document.getElementById(id);
 
 // ---------------------------------------------------------------- state
@@ -347,15 +347,19 @@ function setMode(mode) {
   requestDraw();
 }
 function setModeButtons() { document.querySelectorAll('[data-mode]').forEach((b) => b.classList.toggle('active', b.dataset.mode === state.mode)); }
+let viewAnimation = 0;
 function animateView(target) {
   const from = { yaw: state.view.yaw, pitch: state.view.pitch };
   const t0 = performance.now();
+  const id = ++viewAnimation;
+  state.viewAnimating = true;
   const step = () => {
+    if (id !== viewAnimation) return;
     const t = Math.min(1, (performance.now() - t0) / 500);
     state.view.yaw = from.yaw + (target.yaw - from.yaw) * t;
     state.view.pitch = from.pitch + (target.pitch - from.pitch) * t;
     requestDraw();
-    if (t < 1) requestAnimationFrame(step);
+    if (t < 1) requestAnimationFrame(step); else state.viewAnimating = false;
   };
   step();
 }
@@ -383,6 +387,7 @@ function centroid() {
   for (const t of touches.values()) { x += t.x; y += t.y; }
   return { x: x / touches.size, y: y / touches.size };
 }
+function attachCanvasListeners() {
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 canvas.addEventListener('pointerdown', (e) => {
   if (e.pointerType === 'pen') pens.add(e.pointerId);
@@ -505,6 +510,8 @@ canvas.addEventListener('wheel', (e) => {
   state.view.ox = cx - (cx - state.view.ox) * f; state.view.oy = cy - (cy - state.view.oy) * f; state.view.scale *= f;
   requestDraw();
 }, { passive: false });
+}
+attachCanvasListeners();
 
 function strokeLength(pts) { let l = 0; for (let i = 1; i < pts.length; i++) l += Math.hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]); return l; }
 function finishStroke(s, e) {
@@ -731,9 +738,45 @@ function resize() {
   const bw = Math.max(1, Math.round(w * dpr)), bh = Math.max(1, Math.round(h * dpr));
   if (canvas.width !== bw || canvas.height !== bh) { canvas.width = bw; canvas.height = bh; scene?.resize(bw, bh); }
 }
+let recovering = false;
+/** After a lost GPU device: a fresh <canvas> (one that handed out a webgpu context can never give
+ *  a webgl2 one), a WebGL2 scene, and the model and image set again. */
+async function recoverFromDeviceLoss() {
+  if (recovering) return;
+  recovering = true;
+  const old = scene;
+  scene = null;
+  const fresh = canvas.cloneNode(false);
+  canvas.replaceWith(fresh);
+  canvas = fresh;
+  attachCanvasListeners();
+  canvas.width = 1; canvas.height = 1;
+  resize();
+  try {
+    scene = await Scene.create(canvas, true);
+  } catch (err) {
+    fail(`The graphics device was lost and could not be restored: ${err}`);
+    return;
+  }
+  try { old?.free(); } catch (_) { /* already gone */ }
+  if (state.built) {
+    const m = state.built.mesh;
+    scene.setModel(m.positions, m.indices, m.facePart);
+    state.dirtyPositions = true;
+  }
+  state.image = false;
+  showMessage('The graphics device was reset; drawing continues with WebGL2. Re-import the tracing image if you need it.');
+  recovering = false;
+  requestDraw();
+}
+
+// A device can be lost while nothing is being drawn (the model at rest): check now and then too.
+setInterval(() => { if (scene && scene.deviceLost) recoverFromDeviceLoss(); }, 500);
+
 function frame() {
   drawRequested = false;
   if (!scene) return;
+  if (scene.deviceLost) { recoverFromDeviceLoss(); return; }
   resize();
   if (state.dirtyPositions && state.built) {
     const n = state.built.mesh.positions.length / 3;
@@ -816,6 +859,7 @@ function installTestHook() {
       get pins() { return state.doc.pins.map((p) => ({ name: p.name, at: [...p.at], to: [...p.to], side: p.side })); },
       get vertexCount() { return state.built ? state.built.mesh.positions.length / 3 : 0; },
       get settled() { return !!(state.built && state.z); },
+      get viewAnimating() { return !!state.viewAnimating; },
       get frameStats() {
         return { solverMsMedian: state.stats.xyMs, solverFps: state.stats.xyFps, zFps: state.stats.zFps, zStalenessMs: state.stats.zStaleness, maxViolationPx: state.stats.maxViolation, mainGapP99Ms: gapP99() };
       },
@@ -823,6 +867,7 @@ function installTestHook() {
       get lastError() { return state.lastError; },
       get canUndo() { return history.undo.length > 0; },
       sketchJson: () => sketchJson(),
+      loseDevice: () => { scene?.loseDevice(); requestDraw(); },
       clientFromSketch: (x, y) => clientFromSketch(x, y),
     }),
   });

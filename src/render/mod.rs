@@ -54,6 +54,8 @@ pub struct Renderer {
     image_layout: wgpu::BindGroupLayout,
     /// "webgpu" or "webgl2".
     pub backend: &'static str,
+    /// Set by the device-lost callback; the page then replaces the canvas and falls back.
+    lost: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 /// A traced-over image: its texture, uniforms and where it goes (clip rect) at what opacity.
@@ -125,6 +127,11 @@ impl Renderer {
             })
             .await
             .map_err(|e| format!("no graphics device: {e}"))?;
+        let lost = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = lost.clone();
+        device.set_device_lost_callback(move |_, _| {
+            flag.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
         let caps = surface.get_capabilities(&adapter);
         // One explicit, non-sRGB format on both backends so colours match.
         let format = caps
@@ -366,7 +373,19 @@ impl Renderer {
             overlay: None,
             overlay_count: 0,
             backend,
+            lost,
         })
+    }
+
+    /// Whether the GPU device was lost (driver reset, tab backgrounded too long, `lose_device`).
+    pub fn is_lost(&self) -> bool {
+        self.lost.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Destroys the device, as a driver failure would (for tests of the recovery path).
+    pub fn lose_device(&self) {
+        self.device.destroy();
+        self.lost.store(true, std::sync::atomic::Ordering::Relaxed);
     }
 
     /// Resizes the drawing buffer (device pixels).

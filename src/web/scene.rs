@@ -52,6 +52,18 @@ impl Scene {
         self.renderer.backend.to_string()
     }
 
+    /// The GPU device was lost: the page should replace the canvas and create a new scene.
+    #[wasm_bindgen(getter, js_name = deviceLost)]
+    pub fn device_lost(&self) -> bool {
+        self.renderer.is_lost()
+    }
+
+    /// Loses the device on purpose (`?test` recovery tests).
+    #[wasm_bindgen(js_name = loseDevice)]
+    pub fn lose_device(&self) {
+        self.renderer.lose_device();
+    }
+
     pub fn resize(&mut self, w: u32, h: u32) {
         self.renderer.resize(w, h);
     }

@@ -2,7 +2,7 @@
 // crashes, in headless Chromium — once on WebGPU and once on the WebGL2 fallback.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, openApp, drawMouse, drawPen, sketchJson, waitSettled, colorsAt, QUADRUPED } from './browser.mjs';
+import { startServer, openApp, drawMouse, drawPen, sketchJson, waitSettled, waitView, colorsAt, QUADRUPED } from './browser.mjs';
 
 let server, base;
 before(async () => ({ server, base } = await startServer()));
@@ -58,7 +58,7 @@ for (const backend of ['webgpu', 'webgl2']) {
       await page.keyboard.press('3');
       assert.equal(await page.evaluate(() => window.__mm.mode), 'animate');
       await waitSettled(page, 6000);
-      await page.waitForTimeout(700); // the 500 ms view transition
+      await waitView(page); // the 500 ms view transition
 
       // The front view shows the model where the sketch was.
       const samples = [];
@@ -206,7 +206,7 @@ test('two fingers drag two pins at once; redraw keeps a part\'s depth', { timeou
 
     await page.keyboard.press('3');
     await waitSettled(page, 5000);
-    await page.waitForTimeout(700);
+    await waitView(page);
     await click(400, 590);
     await click(600, 590);
     assert.equal(await page.evaluate(() => window.__mm.pins.length), 2);
@@ -223,6 +223,26 @@ test('two fingers drag two pins at once; redraw keeps a part\'s depth', { timeou
     const pins = await page.evaluate(() => window.__mm.pins);
     assert.ok(pins[0].to[0] < pins[0].at[0] - 15, `left pin moved left: ${pins[0].to}`);
     assert.ok(pins[1].to[0] > pins[1].at[0] + 15, `right pin moved right: ${pins[1].to}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('webgpu: a lost GPU device falls back to WebGL2 on a fresh canvas and keeps the model', { timeout: 300_000 }, async () => {
+  const { browser, page, errors } = await openApp(base, '');
+  try {
+    assert.equal(await page.evaluate(() => window.__mm.backend), 'webgpu');
+    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+    await page.waitForFunction(() => window.__mm.parts.length === 6);
+    await page.keyboard.press('3');
+    await waitSettled(page, 6000);
+    await page.evaluate(() => window.__mm.loseDevice());
+    await page.waitForFunction(() => window.__mm.backend === 'webgl2', null, { timeout: 60_000 });
+    await page.waitForTimeout(800);
+    const [body] = await colorsAt(page, [[500, 330]]);
+    assert.ok(body[2] > body[0] + 20, `the body is drawn again: ${body}`);
+    assert.match(await page.textContent('#message'), /graphics device was reset/);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -58,6 +58,12 @@ export async function waitSettled(page, min = 1000) {
   await page.waitForFunction((m) => window.__mm.vertexCount >= m && window.__mm.settled, min, { timeout: 120_000 });
 }
 
+/** Waits for the mode-change view transition to end, plus two frames to draw it. */
+export async function waitView(page) {
+  await page.waitForFunction(() => !window.__mm.viewAnimating, null, { timeout: 30_000 });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
 /** RGB at canvas (sketch) points from a screenshot. */
 export async function colorsAt(page, points) {
   const shot = await page.screenshot();
