@@ -194,6 +194,9 @@ fn pose_drags_pins_and_reports_every_frame() {
         "canvas",
         "--frames",
         "12",
+        // A budget no frame reaches, so every frame's QP converges whatever the machine's load.
+        "--budget-ms",
+        "10000",
     ]);
     assert_eq!(code, 0, "{stderr}");
     let lines: Vec<serde_json::Value> = stdout

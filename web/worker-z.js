@@ -30,7 +30,7 @@ function tick() {
   pending = null;
   try {
     solver.setXy(m.xy);
-    const report = solver.step(8);
+    const report = solver.step(12);
     stepTimes.push(performance.now());
     post(report, m.time);
   } catch (err) {

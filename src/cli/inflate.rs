@@ -2,11 +2,9 @@
 
 use super::{load_sketch, Args};
 use crate::clock::{Clock, SystemClock};
-use crate::formats::space::Space;
-use crate::formats::{glb, obj};
 use crate::mesh::topology::analyze;
 use crate::mesh::Model;
-use crate::reconstruct::{reconstruct, PartWarning, ReconstructParams};
+use crate::reconstruct::{reconstruct, PartWarning};
 use crate::solver::{ArapL, SolverParams};
 use serde_json::{json, Map, Value};
 
@@ -77,20 +75,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let out = a
         .value("out")
         .ok_or("inflate needs --out MODEL.obj|MODEL.glb")?;
-    let space = match a.value("space") {
-        None => Space::Export,
-        Some(s) => {
-            Space::parse(s).ok_or(format!("--space must be export or canvas, not \"{s}\""))?
-        }
-    };
+    let space = a.space()?;
     let settle = a.value("settle").unwrap_or("depth");
     if settle != "none" && settle != "depth" {
         return Err(format!("--settle must be none or depth, not \"{settle}\""));
     }
-    let params = match a.number("density")? {
-        Some(d) => ReconstructParams::with_density(d),
-        None => ReconstructParams::default(),
-    };
+    let params = a.reconstruct_params()?;
     let clock = SystemClock::default();
     let t0 = clock.now_ms();
     let sketch = load_sketch(input)?;
@@ -107,14 +97,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         settle_info = info;
     }
     let t1 = clock.now_ms();
-    let bytes = if out.ends_with(".glb") {
-        glb::write_glb(&model, space)?
-    } else if out.ends_with(".obj") {
-        obj::write_obj(&model, space).into_bytes()
-    } else {
-        return Err(format!("--out must end in .obj or .glb, not \"{out}\""));
-    };
-    std::fs::write(out, bytes).map_err(|e| format!("cannot write {out}: {e}"))?;
+    super::write_model(&model, out, space)?;
     let write_ms = clock.now_ms() - t1;
     let t = rec.times;
     let ms = json!({

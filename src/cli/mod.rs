@@ -23,7 +23,7 @@ pub const USAGE: &str = "usage:
   mm inflate SKETCH.json --out MODEL.obj|MODEL.glb [--space export|canvas] [--density PX]
              [--settle none|depth]
   mm pose SKETCH.json --out POSED.obj|POSED.glb [--space export|canvas]
-          [--rotations planar|full] [--frames N] [--density PX]
+          [--rotations planar|full] [--frames N] [--density PX] [--budget-ms MS]
   mm bench [--json] [--runs N] [SKETCH.json]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.
@@ -69,6 +69,23 @@ impl Args {
         self.options.iter().any(|(n, _)| n == name)
     }
 
+    /// `--space export|canvas` (default export).
+    pub fn space(&self) -> Result<crate::formats::space::Space, String> {
+        match self.value("space") {
+            None => Ok(crate::formats::space::Space::Export),
+            Some(s) => crate::formats::space::Space::parse(s)
+                .ok_or(format!("--space must be export or canvas, not \"{s}\"")),
+        }
+    }
+
+    /// Reconstruction parameters from `--density PX`.
+    pub fn reconstruct_params(&self) -> Result<crate::reconstruct::ReconstructParams, String> {
+        Ok(match self.number("density")? {
+            Some(d) => crate::reconstruct::ReconstructParams::with_density(d),
+            None => crate::reconstruct::ReconstructParams::default(),
+        })
+    }
+
     pub fn number(&self, name: &str) -> Result<Option<f64>, String> {
         match self.value(name) {
             None => Ok(None),
@@ -78,6 +95,22 @@ impl Args {
             },
         }
     }
+}
+
+/// Writes `model` to `out` as GLB or OBJ (by extension) in `space`.
+pub fn write_model(
+    model: &crate::mesh::Model,
+    out: &str,
+    space: crate::formats::space::Space,
+) -> Result<(), String> {
+    let bytes = if out.ends_with(".glb") {
+        crate::formats::glb::write_glb(model, space)?
+    } else if out.ends_with(".obj") {
+        crate::formats::obj::write_obj(model, space).into_bytes()
+    } else {
+        return Err(format!("--out must end in .obj or .glb, not \"{out}\""));
+    };
+    std::fs::write(out, bytes).map_err(|e| format!("cannot write {out}: {e}"))
 }
 
 /// Reads and parses a sketch file, with the file name in any message.

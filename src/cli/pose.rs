@@ -5,15 +5,13 @@
 use super::inflate::{settle_depth, statistics};
 use super::{load_sketch, Args};
 use crate::clock::{Clock, SystemClock};
-use crate::formats::space::Space;
-use crate::formats::{glb, obj};
-use crate::reconstruct::{reconstruct, ReconstructParams};
+use crate::reconstruct::reconstruct;
 use crate::solver::pins::{bind, pick_grid, targets};
 use crate::solver::{Budget, SolverParams};
 use glam::DVec2;
 use serde_json::json;
 
-/// The per-frame budget of a drag (ms): one display frame at 60 Hz.
+/// The default per-frame budget of a drag (ms): one display frame at 60 Hz (`--budget-ms`).
 pub const FRAME_BUDGET_MS: f64 = 16.0;
 /// Frames allowed for settling after the drag.
 pub const SETTLE_FRAMES: usize = 300;
@@ -21,7 +19,14 @@ pub const SETTLE_FRAMES: usize = 300;
 pub fn run(args: &[String]) -> Result<(), String> {
     let a = Args::parse(
         args,
-        &["out", "space", "rotations", "frames", "density"],
+        &[
+            "out",
+            "space",
+            "rotations",
+            "frames",
+            "density",
+            "budget-ms",
+        ],
         &[],
     )?;
     let [input] = a.positional.as_slice() else {
@@ -30,12 +35,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let out = a
         .value("out")
         .ok_or("pose needs --out POSED.obj|POSED.glb")?;
-    let space = match a.value("space") {
-        None => Space::Export,
-        Some(s) => {
-            Space::parse(s).ok_or(format!("--space must be export or canvas, not \"{s}\""))?
-        }
-    };
+    let space = a.space()?;
     let mut params = SolverParams::default();
     match a.value("rotations").unwrap_or("planar") {
         "planar" => {}
@@ -46,11 +46,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
             ))
         }
     }
+    let budget = a.number("budget-ms")?.unwrap_or(FRAME_BUDGET_MS);
     let frames = a.number("frames")?.map(|f| f as usize).unwrap_or(30).max(1);
-    let rparams = match a.number("density")? {
-        Some(d) => ReconstructParams::with_density(d),
-        None => ReconstructParams::default(),
-    };
+    let rparams = a.reconstruct_params()?;
     let clock = SystemClock::default();
     let t0 = clock.now_ms();
     let sketch = load_sketch(input)?;
@@ -109,14 +107,14 @@ pub fn run(args: &[String]) -> Result<(), String> {
     };
     // Frame 0 binds the pins (the one numeric factorisation); frames 1..=N drag.
     let r0 = solver
-        .step(Budget::ms(FRAME_BUDGET_MS), &clock)
+        .step(Budget::ms(budget), &clock)
         .map_err(|e| e.to_string())?;
     frame_log(0, &r0);
     for f in 1..=frames {
         let (t, _) = targets(&solver.rest.model, &at_frame(f));
         solver.set_pins(&t).map_err(|e| e.to_string())?;
         let r = solver
-            .step(Budget::ms(FRAME_BUDGET_MS), &clock)
+            .step(Budget::ms(budget), &clock)
             .map_err(|e| e.to_string())?;
         frame_log(f, &r);
     }
@@ -126,14 +124,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let settle_ms = clock.now_ms() - t1;
     let posed = solver.posed_model();
-    let bytes = if out.ends_with(".glb") {
-        glb::write_glb(&posed, space)?
-    } else if out.ends_with(".obj") {
-        obj::write_obj(&posed, space).into_bytes()
-    } else {
-        return Err(format!("--out must end in .obj or .glb, not \"{out}\""));
-    };
-    std::fs::write(out, bytes).map_err(|e| format!("cannot write {out}: {e}"))?;
+    super::write_model(&posed, out, space)?;
     let mut stats = statistics(&posed, json!({"setup": setup_ms, "settle": settle_ms}), &[]);
     stats["warnings"] = json!(warnings);
     stats["pins"] = json!(bound.len());

@@ -271,6 +271,17 @@ impl RestModel {
             .map(|(&j, &w)| (j as usize, w))
     }
 
+    /// Per vertex: whether it is among `vertices` (out-of-range ids ignored).
+    pub fn pinned_mask(&self, vertices: impl IntoIterator<Item = u32>) -> Vec<bool> {
+        let mut mask = vec![false; self.vertex_count()];
+        for v in vertices {
+            if let Some(m) = mask.get_mut(v as usize) {
+                *m = true;
+            }
+        }
+        mask
+    }
+
     /// System values (xy, or depth with `depth`) with `pinned` vertices eliminated (identity
     /// rows, zero couplings).
     pub fn pinned_values(&self, pinned: &[bool], depth: bool) -> Vec<f64> {

@@ -58,12 +58,7 @@ impl XySolver {
     /// pinned vertices changes; moving pins is free.
     pub fn set_pins(&mut self, pins: &[(u32, DVec2)]) -> Result<(), SolveError> {
         let n = self.rest.vertex_count();
-        let mut pinned = vec![false; n];
-        for &(v, _) in pins {
-            if (v as usize) < n {
-                pinned[v as usize] = true;
-            }
-        }
+        let pinned = self.rest.pinned_mask(pins.iter().map(|&(v, _)| v));
         if pinned != self.pinned {
             self.factor
                 .factor(&self.rest.pinned_values(&pinned, false))?;

@@ -61,12 +61,7 @@ impl ZSolver {
     /// changes, which also drops the cached inverse block.
     pub fn set_pins(&mut self, pins: &[(u32, f64)]) -> Result<(), SolveError> {
         let n = self.rest.vertex_count();
-        let mut pinned = vec![false; n];
-        for &(v, _) in pins {
-            if (v as usize) < n {
-                pinned[v as usize] = true;
-            }
-        }
+        let pinned = self.rest.pinned_mask(pins.iter().map(|&(v, _)| v));
         if pinned != self.pinned {
             self.factor
                 .factor(&self.rest.pinned_values(&pinned, true))?;

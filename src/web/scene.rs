@@ -166,17 +166,10 @@ impl Scene {
         view_from_model: &[f32],
         mesh_alpha: f32,
     ) -> Result<(), JsValue> {
-        let m = |v: &[f32]| {
-            if v.len() == 16 {
-                Mat4::from_cols_slice(v)
-            } else {
-                Mat4::IDENTITY
-            }
-        };
         self.renderer
             .render(
-                m(clip_from_model),
-                m(view_from_model),
+                mat4(clip_from_model),
+                mat4(view_from_model),
                 [0.94, 0.94, 0.95],
                 mesh_alpha,
             )
@@ -193,17 +186,10 @@ impl Scene {
         w: u32,
         h: u32,
     ) -> Result<Vec<u8>, JsValue> {
-        let m = |v: &[f32]| {
-            if v.len() == 16 {
-                Mat4::from_cols_slice(v)
-            } else {
-                Mat4::IDENTITY
-            }
-        };
         self.renderer
             .render_pixels(
-                m(&clip_from_model),
-                m(&view_from_model),
+                mat4(&clip_from_model),
+                mat4(&view_from_model),
                 [0.94, 0.94, 0.95],
                 mesh_alpha,
                 w,
@@ -252,5 +238,14 @@ impl Scene {
             .get(f as usize)
             .map(|t| t.to_vec())
             .unwrap_or_default()
+    }
+}
+
+/// A column-major 4×4 matrix from JS (identity if malformed).
+fn mat4(v: &[f32]) -> Mat4 {
+    if v.len() == 16 {
+        Mat4::from_cols_slice(v)
+    } else {
+        Mat4::IDENTITY
     }
 }
