@@ -9,6 +9,7 @@
 
 pub mod depth_qp;
 pub mod layering;
+pub mod pinned;
 pub mod pins;
 pub mod rest;
 pub mod rotations;

@@ -2,6 +2,7 @@
 //! matrix). With planar rotations it does not depend on z at all; with full rotations it fits
 //! rotations using the latest z it was given.
 
+use super::pinned::PinnedSystem;
 use super::rest::RestModel;
 use super::rotations;
 use super::{Budget, PhaseTimes, StepReport};
@@ -13,8 +14,7 @@ use std::sync::Arc;
 /// The xy solver. Positions are model-space px.
 pub struct XySolver {
     rest: Arc<RestModel>,
-    factor: SpdFactor,
-    pinned: Vec<bool>,
+    system: PinnedSystem,
     /// (vertex, target xy) per pinned vertex.
     targets: Vec<(u32, DVec2)>,
     pub xy: Vec<DVec2>,
@@ -24,9 +24,6 @@ pub struct XySolver {
     rhs: Vec<f64>,
     iteration_ms: f64,
     pub times: PhaseTimes,
-    factorizations: usize,
-    /// Factorisations already reported by a step.
-    reported: usize,
 }
 
 impl XySolver {
@@ -34,9 +31,7 @@ impl XySolver {
     /// can be shared (the analysis is the expensive part of setting up).
     pub fn new(rest: Arc<RestModel>, symbolic: &SpdFactor) -> Result<XySolver, SolveError> {
         let n = rest.vertex_count();
-        let mut factor = symbolic.share_symbolic();
-        let pinned = vec![false; n];
-        factor.factor(&rest.pinned_values(&pinned, false))?;
+        let system = PinnedSystem::new(&rest, symbolic, false)?;
         Ok(XySolver {
             xy: rest.rest.iter().map(|p| p.truncate()).collect(),
             z: rest.rest.iter().map(|p| p.z).collect(),
@@ -44,13 +39,10 @@ impl XySolver {
             full: vec![DQuat::IDENTITY; n],
             rhs: vec![0.0; 2 * n],
             rest,
-            factor,
-            pinned,
+            system,
             targets: Vec::new(),
             iteration_ms: 0.0,
             times: PhaseTimes::default(),
-            factorizations: 0,
-            reported: 0,
         })
     }
 
@@ -58,13 +50,8 @@ impl XySolver {
     /// pinned vertices changes; moving pins is free.
     pub fn set_pins(&mut self, pins: &[(u32, DVec2)]) -> Result<(), SolveError> {
         let n = self.rest.vertex_count();
-        let pinned = self.rest.pinned_mask(pins.iter().map(|&(v, _)| v));
-        if pinned != self.pinned {
-            self.factor
-                .factor(&self.rest.pinned_values(&pinned, false))?;
-            self.factorizations += 1;
-            self.pinned = pinned;
-        }
+        let rest = Arc::clone(&self.rest);
+        self.system.pin(&rest, pins.iter().map(|&(v, _)| v))?;
         self.targets = pins
             .iter()
             .copied()
@@ -85,7 +72,7 @@ impl XySolver {
     }
 
     pub fn numeric_factorizations(&self) -> usize {
-        self.factorizations
+        self.system.factorizations()
     }
 
     /// Restores the rest pose.
@@ -106,7 +93,7 @@ impl XySolver {
                 break;
             }
             let t0 = clock.now_ms();
-            report.energy = self.iterate_timed(clock)?;
+            self.local_global(clock)?;
             report.iterations += 1;
             let dt = clock.now_ms() - t0;
             self.iteration_ms = if self.iteration_ms == 0.0 {
@@ -115,9 +102,12 @@ impl XySolver {
                 0.8 * self.iteration_ms + 0.2 * dt
             };
         }
+        // Energy once per step, not per iteration: it costs as much as a right-hand side.
+        if report.iterations > 0 {
+            report.energy = self.energy();
+        }
         report.displacement = mean_displacement(&before, &self.xy);
-        report.numeric_factorizations =
-            self.factorizations - std::mem::replace(&mut self.reported, self.factorizations);
+        report.numeric_factorizations = self.system.take_new_factorizations();
         report.ms = clock.now_ms() - start;
         Ok(report)
     }
@@ -130,6 +120,12 @@ impl XySolver {
 
     /// [`Self::iterate`], adding each phase's time on `clock` to `self.times`.
     pub fn iterate_timed(&mut self, clock: &dyn Clock) -> Result<f64, SolveError> {
+        self.local_global(clock)?;
+        Ok(self.energy())
+    }
+
+    /// One local step and one global step, timed on `clock`.
+    fn local_global(&mut self, clock: &dyn Clock) -> Result<(), SolveError> {
         let mut t = clock.now_ms();
         let mut lap = |acc: &mut f64| {
             let now = clock.now_ms();
@@ -178,20 +174,12 @@ impl XySolver {
             bx[i] = b.x + rest.prox[i] * self.xy[i].x;
             by[i] = b.y + rest.prox[i] * self.xy[i].y;
         }
-        for &(p, t) in &self.targets {
-            for &(i, e) in &rest.couplings[p as usize] {
-                if !self.pinned[i as usize] {
-                    bx[i as usize] -= rest.base_values[e] * t.x;
-                    by[i as usize] -= rest.base_values[e] * t.y;
-                }
-            }
-        }
-        for &(p, t) in &self.targets {
-            bx[p as usize] = t.x;
-            by[p as usize] = t.y;
-        }
+        self.system
+            .eliminate(&rest, bx, self.targets.iter().map(|&(p, t)| (p, t.x)));
+        self.system
+            .eliminate(&rest, by, self.targets.iter().map(|&(p, t)| (p, t.y)));
         lap(&mut self.times.rhs);
-        let solved = self.factor.solve_in_place(&mut rhs, 2);
+        let solved = self.system.factor.solve_in_place(&mut rhs, 2);
         lap(&mut self.times.back_substitution);
         let (bx, by) = rhs.split_at(n);
         if solved.is_ok() {
@@ -200,8 +188,7 @@ impl XySolver {
             }
         }
         self.rhs = rhs;
-        solved?;
-        Ok(self.energy())
+        solved
     }
 
     fn rotate(&self, i: usize, e: DVec3) -> DVec3 {

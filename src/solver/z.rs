@@ -5,6 +5,7 @@
 
 use super::depth_qp::{DepthQp, QpReport};
 use super::layering::{LayerRow, LayerSearch};
+use super::pinned::PinnedSystem;
 use super::rest::RestModel;
 use super::{Budget, PhaseTimes, StepReport};
 use crate::clock::Clock;
@@ -15,8 +16,7 @@ use std::sync::Arc;
 /// The z solver. Depth is model-space px (into the screen).
 pub struct ZSolver {
     rest: Arc<RestModel>,
-    factor: SpdFactor,
-    pinned: Vec<bool>,
+    system: PinnedSystem,
     targets: Vec<(u32, f64)>,
     pub xy: Vec<DVec2>,
     pub z: Vec<f64>,
@@ -24,9 +24,6 @@ pub struct ZSolver {
     search: LayerSearch,
     rows: Vec<LayerRow>,
     qp: DepthQp,
-    factorizations: usize,
-    /// Factorisations already reported by a step.
-    reported: usize,
     pub last: QpReport,
     pub times: PhaseTimes,
 }
@@ -35,23 +32,17 @@ impl ZSolver {
     /// A solver over `rest`; `symbolic` is a factor whose symbolic analysis of `rest.pattern`
     /// can be shared (the analysis is the expensive part of setting up).
     pub fn new(rest: Arc<RestModel>, symbolic: &SpdFactor) -> Result<ZSolver, SolveError> {
-        let n = rest.vertex_count();
-        let mut factor = symbolic.share_symbolic();
-        let pinned = vec![false; n];
-        factor.factor(&rest.pinned_values(&pinned, true))?;
+        let system = PinnedSystem::new(&rest, symbolic, true)?;
         Ok(ZSolver {
             xy: rest.rest.iter().map(|p| p.truncate()).collect(),
             z: rest.rest.iter().map(|p| p.z).collect(),
             search: LayerSearch::new(&rest),
             rest,
-            factor,
-            pinned,
+            system,
             targets: Vec::new(),
             rotations: None,
             rows: Vec::new(),
             qp: DepthQp::default(),
-            factorizations: 0,
-            reported: 0,
             last: QpReport::default(),
             times: PhaseTimes::default(),
         })
@@ -61,12 +52,8 @@ impl ZSolver {
     /// changes, which also drops the cached inverse block.
     pub fn set_pins(&mut self, pins: &[(u32, f64)]) -> Result<(), SolveError> {
         let n = self.rest.vertex_count();
-        let pinned = self.rest.pinned_mask(pins.iter().map(|&(v, _)| v));
-        if pinned != self.pinned {
-            self.factor
-                .factor(&self.rest.pinned_values(&pinned, true))?;
-            self.factorizations += 1;
-            self.pinned = pinned;
+        let rest = Arc::clone(&self.rest);
+        if self.system.pin(&rest, pins.iter().map(|&(v, _)| v))? {
             self.qp.invalidate();
         }
         self.targets = pins
@@ -90,7 +77,7 @@ impl ZSolver {
     }
 
     pub fn numeric_factorizations(&self) -> usize {
-        self.factorizations
+        self.system.factorizations()
     }
 
     pub fn reset(&mut self) {
@@ -122,19 +109,11 @@ impl ZSolver {
             }
             r[i] = b + rest.prox_z[i] * self.z[i];
         }
-        for &(p, t) in &self.targets {
-            for &(i, e) in &rest.couplings[p as usize] {
-                if !self.pinned[i as usize] {
-                    r[i as usize] -= rest.base_values_z[e] * t;
-                }
-            }
-        }
-        for &(p, t) in &self.targets {
-            r[p as usize] = t;
-        }
+        self.system
+            .eliminate(&rest, &mut r, self.targets.iter().copied());
         let t1 = clock.now_ms();
         self.times.rhs += t1 - start;
-        self.factor.solve_in_place(&mut r, 1)?;
+        self.system.factor.solve_in_place(&mut r, 1)?;
         let z0 = r;
         let t2 = clock.now_ms();
         self.times.back_substitution += t2 - t1;
@@ -144,7 +123,7 @@ impl ZSolver {
         let (z, qp) = self.qp.solve(
             &self.rows,
             &z0,
-            &self.factor,
+            &self.system.factor,
             budget.iterations.unwrap_or(rest.params.qp_iterations),
             clock,
             deadline,
@@ -163,8 +142,7 @@ impl ZSolver {
             energy: self.energy(),
             max_violation: qp.max_violation,
             active_constraints: qp.active,
-            numeric_factorizations: self.factorizations
-                - std::mem::replace(&mut self.reported, self.factorizations),
+            numeric_factorizations: self.system.take_new_factorizations(),
             displacement,
             converged: qp.converged,
             ms: clock.now_ms() - start,
