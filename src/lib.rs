@@ -12,6 +12,7 @@
 // hide that.
 #![allow(clippy::needless_range_loop)]
 
+pub mod animation;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod clock;

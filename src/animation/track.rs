@@ -1,0 +1,135 @@
+//! One pin's recorded motion: a cyclic list of positions, one per sample period.
+
+use super::SAMPLE_RATE_HZ;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// The longest motion kept (10 minutes at 60 Hz); a longer file is refused rather than
+/// allowed to exhaust memory.
+pub const MAX_SAMPLES: usize = 36_000;
+
+/// A looping motion. Samples are canvas px; the sample after the last is the first, so the
+/// loop is closed by construction (the reference's glTF export leaves it open).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Track {
+    pub samples: Vec<[f64; 2]>,
+    /// Phase shift in samples of this track (the reference's ±1 frame offset keys).
+    #[serde(default)]
+    pub offset: i64,
+    /// When it was recorded, in order: the track with the smallest is the **master**, whose
+    /// length is the cycle every other track is played to. Kept in the file so the master is
+    /// the same after a reload (the reference picks an arbitrary one after a deletion).
+    #[serde(default)]
+    pub order: u64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrackError {
+    Empty,
+    TooLong(usize),
+    NonFinite(usize),
+}
+
+impl std::fmt::Display for TrackError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrackError::Empty => write!(f, "a recorded motion has no samples"),
+            TrackError::TooLong(n) => write!(
+                f,
+                "a recorded motion has {n} samples, more than the {MAX_SAMPLES} allowed"
+            ),
+            TrackError::NonFinite(i) => {
+                write!(f, "sample {i} of a recorded motion is not a finite number")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TrackError {}
+
+impl Track {
+    pub fn new(samples: Vec<DVec2>, order: u64) -> Self {
+        Track {
+            samples: samples.iter().map(|p| [p.x, p.y]).collect(),
+            offset: 0,
+            order,
+        }
+    }
+
+    /// Checks a track read from a file.
+    pub fn validate(&self) -> Result<(), TrackError> {
+        if self.samples.is_empty() {
+            return Err(TrackError::Empty);
+        }
+        if self.samples.len() > MAX_SAMPLES {
+            return Err(TrackError::TooLong(self.samples.len()));
+        }
+        if let Some(i) = self
+            .samples
+            .iter()
+            .position(|s| !(s[0].is_finite() && s[1].is_finite()))
+        {
+            return Err(TrackError::NonFinite(i));
+        }
+        Ok(())
+    }
+
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Its own length in seconds (its cycle when it is the master).
+    pub fn duration_s(&self) -> f64 {
+        self.samples.len() as f64 / SAMPLE_RATE_HZ
+    }
+
+    pub fn sample(&self, i: usize) -> DVec2 {
+        let s = self.samples[i % self.samples.len()];
+        DVec2::new(s[0], s[1])
+    }
+
+    /// The position at `phase` of the master cycle (0..1): every track loops exactly once per
+    /// master cycle, interpolating linearly between samples, the last leading into the first.
+    pub fn at_phase(&self, phase: f64) -> DVec2 {
+        let n = self.samples.len();
+        if n == 1 {
+            return self.sample(0);
+        }
+        let tau = phase.rem_euclid(1.0) * n as f64 + self.offset as f64;
+        let i = tau.floor();
+        let t = tau - i;
+        let i = (i as i64).rem_euclid(n as i64) as usize;
+        self.sample(i).lerp(self.sample(i + 1), t)
+    }
+
+    /// Moves the whole motion (dragging an animated pin moves its trajectory).
+    pub fn translate(&mut self, d: DVec2) {
+        for s in &mut self.samples {
+            s[0] += d.x;
+            s[1] += d.y;
+        }
+    }
+
+    /// `passes` rounds of cyclic 1-2-1 averaging of the samples within `radius` of `centre`, in
+    /// place (reference: 5 passes over ±5 around the seam where a recording started or ended),
+    /// so the jump where the loop closes becomes a short blend.
+    pub fn smooth_around(&mut self, centre: usize, radius: usize, passes: usize) {
+        let n = self.samples.len();
+        if n < 3 {
+            return;
+        }
+        let radius = radius.min((n - 1) / 2);
+        for _ in 0..passes {
+            for k in 0..=2 * radius {
+                let i = (centre + n - radius + k) % n;
+                let (a, b, c) = (self.sample(i + n - 1), self.sample(i), self.sample(i + 1));
+                let m = (a + 2.0 * b + c) / 4.0;
+                self.samples[i] = [m.x, m.y];
+            }
+        }
+    }
+}
