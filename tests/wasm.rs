@@ -125,3 +125,42 @@ async fn offscreen_render_returns_the_expected_pixels() {
         "corner {corner:?}"
     );
 }
+
+#[wasm_bindgen_test]
+fn timeline_records_plays_and_round_trips_motions() {
+    use monster_mash::web::timeline::Timeline;
+    let mut tl = Timeline::new();
+    tl.set_tracks("[null, null]").unwrap();
+    tl.begin_recording(&[1], &[100.0, 100.0], false).unwrap();
+    // 500 ms in frames of 1000/60 ms, the pin moving right 1 px per frame.
+    for k in 1..=30 {
+        tl.record(1000.0 / 60.0, &[100.0 + k as f64, 100.0]);
+    }
+    tl.end_recording().unwrap();
+    assert_eq!(tl.master(), 1);
+    assert!((tl.cycle_ms() - 31.0 / 60.0 * 1000.0).abs() < 1e-6);
+    let pos = tl.positions();
+    assert!(
+        pos.len() == 4
+            && pos[0].is_nan()
+            && pos[1].is_nan()
+            && pos[2].is_finite()
+            && pos[3].is_finite(),
+        "only pin 1 moves: {pos:?}"
+    );
+    // The trajectory: closed (gap -1), then x, y per sample.
+    let tr = tl.trajectory(1);
+    assert_eq!(tr[0], -1.0);
+    assert_eq!(tr.len(), 1 + 2 * 31);
+    assert!(tl.trajectory(0).is_empty());
+    // What the page stores comes back identical.
+    let json = tl.tracks_json();
+    let mut again = Timeline::new();
+    again.set_tracks(&json).unwrap();
+    assert_eq!(again.tracks_json(), json);
+    // A damaged set is refused with a message, keeping what was there.
+    let e = again.set_tracks("[{\"samples\": []}]").unwrap_err();
+    assert!(e.as_string().unwrap().contains("no samples"));
+    assert_eq!(again.tracks_json(), json);
+    assert!(again.set_tracks("not json").is_err());
+}

@@ -1,8 +1,9 @@
 // The page: input, modes, document and history, workers, frame composition. Geometry, solving
 // and drawing live in wasm (the core and the wgpu renderer); this file translates events.
-import init, { Scene, installPanicHook } from '../dist/pkg/monster_mash.js';
+import init, { Scene, Timeline, installPanicHook } from '../dist/pkg/monster_mash.js';
 import { KEYS, shortcutSheet } from './keys.js';
 import { exampleSketch } from './example.js';
+import { Motion } from './motion.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -17,7 +18,7 @@ const $ = (id) => document.getElementById(id);
 // ---------------------------------------------------------------- state
 const state = {
   mode: 'draw',
-  doc: { parts: [], pins: [] },  // parts back to front: {name, points, inflation}; pins: {name, at, to, side, part?}
+  doc: { parts: [], pins: [] },  // parts back to front: {name, points, inflation, pressures?}; pins: {name, at, to, side, motion?}
   selected: new Set(),           // part indices (draw) or pin indices (animate)
   behind: false,
   backPins: false,
@@ -34,9 +35,12 @@ const state = {
   lastError: null,
   stats: { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 },
   image: false,                  // an image to trace over is loaded
+  band: null,                    // rubber-band pin selection {id, from, to, add}
+  lastTap: null,                 // {t, x, y} of the last tap in draw mode (double-tap duplicates)
 };
 const history = { undo: [], redo: [] };
 let scene = null;
+let motion = null; // the pin-motion driver (web/motion.js), once wasm is loaded
 
 // ---------------------------------------------------------------- messages
 let messageTimer = 0;
@@ -58,8 +62,10 @@ function snapshot() { return JSON.stringify(state.doc); }
 function sketchJson(doc = state.doc) {
   return JSON.stringify({
     format: 'monster-mash-sketch', version: 1, canvas: { width: AREA.w, height: AREA.h },
-    parts: doc.parts.map((p) => ({ name: p.name, points: p.points, ...(p.inflation !== 1 ? { inflation: p.inflation } : {}) })),
-    pins: doc.pins.map((p) => ({ name: p.name, at: p.at, to: p.to, ...(p.side === 'back' ? { side: 'back' } : {}) })),
+    // `pressures` and `motion` are this app's additions to the interchange format (readers
+    // that do not know them ignore them).
+    parts: doc.parts.map((p) => ({ name: p.name, points: p.points, ...(p.inflation !== 1 ? { inflation: p.inflation } : {}), ...(p.pressures ? { pressures: p.pressures } : {}) })),
+    pins: doc.pins.map((p) => ({ name: p.name, at: p.at, to: p.to, ...(p.side === 'back' ? { side: 'back' } : {}), ...(p.motion ? { motion: p.motion } : {}) })),
   });
 }
 function autosave() {
@@ -75,6 +81,8 @@ function edit(fn) {
 }
 function afterEdit() {
   stretchCache.clear();
+  const bad = motion?.load(state.doc.pins);
+  if (bad) fail(`The recorded motions could not be used: ${bad}`);
   state.selected = new Set([...state.selected].filter((i) => i < (state.mode === 'animate' ? state.doc.pins.length : state.doc.parts.length)));
   autosave();
   if (state.mode !== 'draw') rebuildIfNeeded();
@@ -108,11 +116,18 @@ function parseSketch(text) {
   const finite = (q) => Array.isArray(q) && q.length === 2 && q.every(Number.isFinite);
   const parts = v.parts.map((p, i) => {
     if (!p || !Array.isArray(p.points) || !p.points.every(finite)) throw new Error(`Part ${i} has invalid points.`);
-    return { name: typeof p.name === 'string' ? p.name : `part-${i}`, points: p.points, inflation: Number.isFinite(p.inflation) ? p.inflation : 1 };
+    const pressures = Array.isArray(p.pressures) && p.pressures.length === p.points.length && p.pressures.every((x) => Number.isFinite(x) && x >= 0 && x <= 1) ? p.pressures : undefined;
+    return { name: typeof p.name === 'string' ? p.name : `part-${i}`, points: p.points, inflation: Number.isFinite(p.inflation) ? p.inflation : 1, ...(pressures ? { pressures } : {}) };
   });
   const pins = (Array.isArray(v.pins) ? v.pins : []).filter((p) => p && finite(p.at)).map((p, i) => ({
     name: typeof p.name === 'string' ? p.name : `pin-${i}`, at: p.at, to: finite(p.to) ? p.to : p.at, side: p.side === 'back' ? 'back' : 'front',
+    ...(p.motion ? { motion: p.motion } : {}),
   }));
+  // Motions are checked by the core, all or nothing.
+  const check = new Motion(new Timeline());
+  const bad = check.load(pins);
+  check.tl.free();
+  if (bad) throw new Error(`Its recorded motions are damaged (${bad}).`);
   return { parts, pins };
 }
 
@@ -214,11 +229,34 @@ function overlayVertices() {
     const s = state.stroke;
     if (s) for (let k = 0; k + 1 < s.points.length; k++) pushLine(out, s.points[k], s.points[k + 1], 1.5, s.behind ? [0.55, 0.55, 0.6, 1] : [0.12, 0.12, 0.14, 1]);
   } else if (state.mode === 'animate') {
-    state.doc.pins.forEach((p, i) => {
-      const sel = state.selected.has(i);
-      pushDisc(out, p.to, sel ? 9 : 8, [0.05, 0.05, 0.05, 1]);
-      pushDisc(out, p.to, 6, p.side === 'back' ? [0.95, 0.55, 0.2, 1] : [0.9, 0.15, 0.15, 1]);
-    });
+    if (motion.showPins) {
+      // Trajectories under the pins: 3 px when selected, the master's green, a dot at the
+      // first sample; the segment at a recording's write head is left out.
+      const master = motion.master;
+      state.doc.pins.forEach((p, i) => {
+        const tr = p.motion || motion.recording ? motion.trajectory(i) : null;
+        if (!tr || tr.points.length < 2) return;
+        const color = i === master ? [0.1, 0.6, 0.25, 0.95] : [0.15, 0.15, 0.2, 0.9];
+        const width = state.selected.has(i) ? 3 : 1.2;
+        const n = tr.points.length;
+        const closed = tr.gap < 0;
+        for (let k = 0; k < (closed ? n : n - 1); k++) {
+          if (k === tr.gap) continue;
+          pushLine(out, tr.points[k], tr.points[(k + 1) % n], width, color);
+        }
+        pushDisc(out, tr.points[0], 3.5, [0.05, 0.05, 0.05, 1]);
+      });
+      state.doc.pins.forEach((p, i) => {
+        const sel = state.selected.has(i);
+        pushDisc(out, p.to, sel ? 9 : 8, [0.05, 0.05, 0.05, 1]);
+        pushDisc(out, p.to, 6, p.side === 'back' ? [0.95, 0.55, 0.2, 1] : [0.9, 0.15, 0.15, 1]);
+      });
+    }
+    const b = state.band;
+    if (b) {
+      const c = [[b.from[0], b.from[1]], [b.to[0], b.from[1]], [b.to[0], b.to[1]], [b.from[0], b.to[1]]];
+      for (let k = 0; k < 4; k++) pushLine(out, c[k], c[(k + 1) % 4], 0.75, [0.05, 0.05, 0.05, 0.9]);
+    }
   }
   return new Float32Array(out);
 }
@@ -336,6 +374,9 @@ function setMode(mode) {
   state.selected.clear();
   state.pulls = [];
   state.stroke = null;
+  state.band = null;
+  if (motion) { motion.last = null; if (mode !== 'animate') motion.armed = false; syncMotionButtons(); }
+  $('motion-tools').hidden = mode !== 'animate';
   document.querySelectorAll('[data-mode]').forEach((b) => b.classList.toggle('active', b.dataset.mode === mode));
   const target = mode === 'inflate' ? { yaw: (30 * Math.PI) / 180, pitch: (15 * Math.PI) / 180 } : { yaw: 0, pitch: 0 };
   animateView(target);
@@ -408,13 +449,19 @@ canvas.addEventListener('pointerdown', (e) => {
   }
   if (state.mode === 'draw') {
     const behind = state.behind || e.altKey || e.button === 2;
-    state.stroke = { id: e.pointerId, points: [[s.x, s.y]], pressures: [e.pressure || 0.5], pointerType: e.pointerType, behind, t0: performance.now(), shift: e.shiftKey, farthest: e.button === 2 };
+    state.stroke = { id: e.pointerId, points: [[s.x, s.y]], pressures: [e.pressure || 0.5], pointerType: e.pointerType, behind, t0: performance.now(), shift: e.shiftKey, ctrl: e.ctrlKey || e.metaKey, farthest: e.button === 2 };
   } else if (state.mode === 'animate') {
     let i = pinUnder(s.x, s.y);
     if (i < 0) {
       const back = state.backPins || e.altKey || e.button === 2;
       const b = bindAt([s.x, s.y], back);
-      if (!b) { state.selected.clear(); requestDraw(); return; }
+      if (!b) {
+        // Off the model: a rubber band selects the pins inside it (Shift adds).
+        if (!e.shiftKey) state.selected.clear();
+        state.band = { id: e.pointerId, from: [s.x, s.y], to: [s.x, s.y], add: e.shiftKey };
+        requestDraw();
+        return;
+      }
       edit((d) => d.pins.push({ name: `pin-${d.pins.length}`, at: [s.x, s.y], to: [s.x, s.y], side: back ? 'back' : 'front' }));
       i = state.doc.pins.length - 1;
       state.bindings[i] = b;
@@ -424,21 +471,27 @@ canvas.addEventListener('pointerdown', (e) => {
     }
     if (!e.shiftKey && !state.selected.has(i)) state.selected.clear();
     state.selected.add(i);
-    state.drags.set(e.pointerId, { pin: i, start: [s.x, s.y], from: state.doc.pins.map((p) => [...p.to]) });
+    state.drags.set(e.pointerId, { pin: i, start: [s.x, s.y], from: state.doc.pins.map((p) => [...p.to]), record: motion.armed && state.drags.size === 0 });
     sendPins();
   } else if (state.mode === 'inflate') {
-    const { rot } = matrices();
-    const b = bindAt(unrotate(s.x, s.y, rot), e.button === 2);
+    const b = bindInView(s.x, s.y, e.button === 2);
     if (b) { state.pulls.push({ id: e.pointerId, binding: b, to: [...b.point], start: [s.x, s.y] }); sendPins(); }
   }
   requestDraw();
 });
-/** Undo the view rotation for a screen point on the z = 0 plane (inflate-mode picking). */
-function unrotate(x, y, rot) {
-  const [cx, cy] = modelCentre();
-  const dx = x - cx, dy = y - cy;
-  // Inverse of the xy block of the rotation (rotation matrices are orthonormal: transpose).
-  return [cx + rot[0] * dx + rot[1] * dy, cy + rot[4] * dx + rot[5] * dy];
+/** Binds to the surface the user sees under a point of the turned view (inflate pulls): the
+ *  pick runs on the rotated model, so a part's depth decides what is hit, and the bound point
+ *  is the model-space point of that surface. */
+function bindInView(x, y, back) {
+  const { rot } = matrices();
+  const hit = scene.pickInView(x, y, back, new Float32Array(rot));
+  if (!hit) return null;
+  const face = hit[0];
+  const verts = Array.from(scene.faceVertices(face));
+  const pos = currentPositions();
+  const corners = verts.map((v) => [pos[3 * v], pos[3 * v + 1]]);
+  const point = [0, 1].map((c) => corners.reduce((sum, q, k) => sum + hit[1 + k] * q[c], 0));
+  return { face, verts, corners, point };
 }
 canvas.addEventListener('pointermove', (e) => {
   if (touches.has(e.pointerId)) touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
@@ -467,12 +520,26 @@ canvas.addEventListener('pointermove', (e) => {
     }
     return requestDraw();
   }
+  if (state.band && state.band.id === e.pointerId) {
+    const s = sketchFromClient(e.clientX, e.clientY);
+    state.band.to = [s.x, s.y];
+    return requestDraw();
+  }
   const d = state.drags.get(e.pointerId);
   if (d) {
     const s = sketchFromClient(e.clientX, e.clientY);
     const delta = [s.x - d.start[0], s.y - d.start[1]];
-    const moving = state.drags.size > 1 ? [d.pin] : [...state.selected];
-    for (const i of moving) if (state.doc.pins[i]) state.doc.pins[i].to = [d.from[i][0] + delta[0], d.from[i][1] + delta[1]];
+    const moving = (state.drags.size > 1 ? [d.pin] : [...state.selected]).filter((i) => state.doc.pins[i]);
+    if (d.record && !d.recording && Math.hypot(delta[0], delta[1]) > 0) {
+      // Armed (E): the first move starts recording the pins being dragged.
+      try { motion.begin(moving, state.doc.pins); d.recording = true; } catch (err) { d.record = false; fail(`Could not record: ${err}`); }
+      syncMotionButtons();
+    }
+    for (const i of moving) {
+      // An animated pin dragged without recording takes its whole trajectory along.
+      if (state.doc.pins[i].motion && !d.recording) motion.shift.set(i, delta);
+      else state.doc.pins[i].to = [d.from[i][0] + delta[0], d.from[i][1] + delta[1]];
+    }
     sendPins();
     return requestDraw();
   }
@@ -496,7 +563,30 @@ function endPointer(e, cancelled) {
     if (!cancelled) finishStroke(s, e);
     return requestDraw();
   }
-  if (state.drags.has(e.pointerId)) { state.drags.delete(e.pointerId); autosave(); }
+  if (state.band && state.band.id === e.pointerId) {
+    const { from, to, add } = state.band;
+    state.band = null;
+    const [x0, x1] = [Math.min(from[0], to[0]), Math.max(from[0], to[0])];
+    const [y0, y1] = [Math.min(from[1], to[1]), Math.max(from[1], to[1])];
+    if (!add) state.selected.clear();
+    state.doc.pins.forEach((p, i) => { if (p.to[0] >= x0 && p.to[0] <= x1 && p.to[1] >= y0 && p.to[1] <= y1) state.selected.add(i); });
+    return requestDraw();
+  }
+  const drag = state.drags.get(e.pointerId);
+  if (drag) {
+    state.drags.delete(e.pointerId);
+    if (drag.recording) {
+      const err = motion.end(state.doc.pins);
+      if (err) showMessage(`Nothing recorded: ${err}.`, 4000);
+      syncMotionButtons();
+      afterEdit();
+    } else if (motion.shift.size) {
+      motion.commitShift(state.doc.pins);
+      afterEdit();
+    } else {
+      autosave();
+    }
+  }
   const k = state.pulls.findIndex((p) => p.id === e.pointerId);
   if (k >= 0) { state.pulls.splice(k, 1); sendPins(); }
 }
@@ -519,6 +609,14 @@ function finishStroke(s, e) {
   if (length < 8 || s.points.length < 4) {
     // A tap is a click: select the front-most (or back-most) part under it.
     const p = s.points[0];
+    const now = performance.now();
+    const prev = state.lastTap;
+    state.lastTap = { t: now, x: p[0], y: p[1] };
+    if (s.ctrl || (prev && now - prev.t < 400 && Math.hypot(p[0] - prev.x, p[1] - prev.y) < 8 / state.view.scale && !s.shift)) {
+      state.lastTap = null;
+      duplicateAt(p, s.farthest || s.behind);
+      return;
+    }
     const under = partsUnder(p[0], p[1]);
     const hit = under.length ? (s.farthest || s.behind ? under[0] : under[under.length - 1]) : -1;
     if (!s.shift) state.selected.clear();
@@ -548,6 +646,30 @@ function finishStroke(s, e) {
   });
 }
 
+/** Double-click (or Ctrl+click) on a part: a copy of the front-most part under the point goes
+ *  behind everything (for the far one of a symmetric pair); with the right button (or drawing
+ *  behind) a copy of the back-most goes in front. If an identical copy exists it is removed
+ *  instead, so a second double-click undoes the first (reference §1.2). */
+function duplicateAt(p, toFront) {
+  const under = partsUnder(p[0], p[1]);
+  if (!under.length) return;
+  const src = toFront ? under[0] : under[under.length - 1];
+  const same = (a, b) => a.points.length === b.points.length && a.points.every((q, k) => q[0] === b.points[k][0] && q[1] === b.points[k][1]);
+  const twin = state.doc.parts.findIndex((q, k) => k !== src && same(q, state.doc.parts[src]));
+  state.selected.clear();
+  if (twin >= 0) {
+    const name = state.doc.parts[twin].name;
+    edit((d) => { d.parts.splice(twin, 1); });
+    showMessage(`Removed "${name}", the copy of "${state.doc.parts[src > twin ? src - 1 : src].name}".`, 3000);
+    return;
+  }
+  edit((d) => {
+    const copy = { ...d.parts[src], name: uniqueName(d.parts[src].name) };
+    if (toFront) d.parts.push(copy); else d.parts.unshift(copy);
+    state.selected.add(toFront ? d.parts.length - 1 : 0);
+  });
+}
+
 function setRedraw(i) {
   state.redraw = i;
   setStatus(i === null ? '' : `Redraw "${state.doc.parts[i].name}": draw its whole outline again (Esc cancels)`);
@@ -568,6 +690,12 @@ const commands = {
     if (state.mode === 'animate') {
       const keep = (p, i) => !state.selected.has(i);
       if (!state.selected.size) return;
+      const ids = [...state.selected];
+      if (ids.some((i) => state.doc.pins[i]?.motion)) {
+        // As the reference: selected pins with motion lose the motion first, the pins stay.
+        edit((d) => motion.remove(ids, d.pins));
+        return;
+      }
       edit((d) => { d.pins = d.pins.filter(keep); });
       state.bindings = state.bindings.filter(keep);
       state.selected.clear();
@@ -605,7 +733,41 @@ const commands = {
   save: () => download('sketch.json', sketchJson(), 'application/json'),
   image: () => $('imagefile').click(),
   help: () => { const el = $('sheet'); el.hidden = !el.hidden; },
+  record: () => {
+    if (state.mode !== 'animate') { showMessage('Recording is in Animate mode (3).', 3000); return; }
+    motion.armed = !motion.armed;
+    syncMotionButtons();
+  },
+  play: () => { motion.playing = !motion.playing; motion.last = null; syncMotionButtons(); requestDraw(); },
+  pinsVisible: () => { motion.showPins = !motion.showPins; syncMotionButtons(); requestDraw(); },
+  timeScaled: () => { motion.timeScaled = !motion.timeScaled; syncMotionButtons(); },
+  offsetLater: () => offsetMotion(1),
+  offsetEarlier: () => offsetMotion(-1),
+  copyMotion: () => {
+    const i = [...state.selected].at(-1);
+    if (state.mode !== 'animate' || i === undefined) return;
+    if (motion.copy(i)) showMessage('Motion copied: select pins and press Ctrl+V to give them the same motion.', 3000);
+    else showMessage('The selected pin has no motion to copy.', 3000);
+  },
+  pasteMotion: () => {
+    const ids = [...state.selected];
+    if (state.mode !== 'animate' || !ids.length) return;
+    if (!motion.clipboard) { showMessage('Copy a pin\'s motion first (Ctrl+C).', 3000); return; }
+    edit((d) => motion.paste(ids, d.pins));
+  },
 };
+function offsetMotion(samples) {
+  const ids = [...state.selected].filter((i) => state.doc.pins[i]?.motion);
+  if (state.mode !== 'animate' || !ids.length) return;
+  edit((d) => motion.offset(ids, d.pins, samples));
+}
+function syncMotionButtons() {
+  $('record').setAttribute('aria-pressed', motion.armed || motion.recording);
+  $('play').textContent = motion.playing ? 'Pause' : 'Play';
+  $('play').setAttribute('aria-pressed', motion.playing);
+  $('scaled').setAttribute('aria-pressed', motion.timeScaled);
+  $('pins').setAttribute('aria-pressed', motion.showPins);
+}
 /** Whether two outlines overlap in 2D (a vertex of one inside the other, after a box test). */
 function overlaps(a, b) {
   const box = (p) => p.reduce((m, [x, y]) => [Math.min(m[0], x), Math.min(m[1], y), Math.max(m[2], x), Math.max(m[3], y)], [Infinity, Infinity, -Infinity, -Infinity]);
@@ -714,7 +876,7 @@ $('imagefile').addEventListener('change', async (e) => {
   }
 });
 document.querySelectorAll('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode)));
-for (const [id, cmd] of [['behind', 'behind'], ['backpin', 'backPins'], ['rotate', 'rotate'], ['undo', 'undo'], ['redo', 'redo'], ['delete', 'delete'], ['resetpose', 'resetPose'], ['fit', 'fit'], ['open', 'open'], ['save', 'save'], ['image', 'image'], ['help', 'help']]) {
+for (const [id, cmd] of [['record', 'record'], ['play', 'play'], ['scaled', 'timeScaled'], ['pins', 'pinsVisible'], ['behind', 'behind'], ['backpin', 'backPins'], ['rotate', 'rotate'], ['undo', 'undo'], ['redo', 'redo'], ['delete', 'delete'], ['resetpose', 'resetPose'], ['fit', 'fit'], ['open', 'open'], ['save', 'save'], ['image', 'image'], ['help', 'help']]) {
   $(id).addEventListener('click', () => commands[cmd]());
 }
 $('recovery-reload').addEventListener('click', () => location.reload());
@@ -789,6 +951,12 @@ function frame() {
     const [x0, y0] = clipFromSketch2d(0, 0), [x1, y1] = clipFromSketch2d(AREA.w, AREA.h);
     scene.placeImage(x0, y0, x1, y1, state.mode === 'draw' ? 0.45 : 0);
   }
+  let playing = false;
+  if (state.mode === 'animate' && state.built && motion) {
+    // Recorded motions drive their pins by wall time; the solver follows with depth live.
+    playing = motion.tick(state.doc.pins);
+    if (playing || motion.shift.size) sendPins();
+  }
   const { clip, view } = matrices();
   scene.setOverlay(overlayVertices());
   const alpha = state.mode === 'draw' ? 0 : 1;
@@ -797,7 +965,7 @@ function frame() {
   } catch (err) {
     fail(`Drawing failed: ${err}`);
   }
-  if (state.drags.size || state.pulls.length || state.stroke) requestDraw();
+  if (state.drags.size || state.pulls.length || state.stroke || playing) requestDraw();
 }
 function restXy() { const p = state.built.mesh.positions; const out = new Float32Array((p.length / 3) * 2); for (let i = 0; i < p.length / 3; i++) { out[2 * i] = p[3 * i]; out[2 * i + 1] = p[3 * i + 1]; } return out; }
 function restZ() { const p = state.built.mesh.positions; const out = new Float32Array(p.length / 3); for (let i = 0; i < out.length; i++) out[i] = p[3 * i + 2]; return out; }
@@ -826,6 +994,7 @@ window.addEventListener('resize', () => { resize(); requestDraw(); });
 async function start() {
   await init();
   installPanicHook();
+  motion = new Motion(new Timeline());
   window.__mmPanic = (m) => workerCrashed('page', m);
   resize();
   try {
@@ -842,6 +1011,7 @@ async function start() {
   } else if (!TEST) {
     state.doc = exampleSketch();
   }
+  afterLoad();
   setModeButtons();
   probeSent = performance.now(); probe.port2.postMessage(0);
   if (PANIC === 'xy' || PANIC === 'z') {
@@ -851,12 +1021,44 @@ async function start() {
   if (TEST) installTestHook();
 }
 
+function afterLoad() {
+  const bad = motion.load(state.doc.pins);
+  if (bad) { state.doc.pins.forEach((p) => delete p.motion); motion.load(state.doc.pins); showMessage(`The recorded motions could not be restored: ${bad}`); }
+  syncMotionButtons();
+  $('motion-tools').hidden = state.mode !== 'animate';
+}
+
+/** Where the surface point of `part`'s `side` that rested nearest (x, y) is now (sketch px,
+ *  front view): tests sample pixels on the posed model instead of assuming where it went. */
+function surfacePointNow(partName, side, x, y) {
+  const m = state.built?.mesh;
+  if (!m) return null;
+  const part = m.parts.indexOf(partName);
+  const back = side === 'back' ? 1 : 0;
+  const pos = currentPositions();
+  let best = -1, bestD = Infinity;
+  for (let f = 0; f < m.facePart.length; f++) {
+    if (m.facePart[f] !== part || m.faceSide[f] !== back) continue;
+    for (let k = 0; k < 3; k++) {
+      const v = m.indices[3 * f + k];
+      const d = Math.hypot(m.positions[3 * v] - x, m.positions[3 * v + 1] - y);
+      if (d < bestD) { bestD = d; best = v; }
+    }
+  }
+  return best < 0 ? null : [pos[3 * best], pos[3 * best + 1]];
+}
+
 function installTestHook() {
   Object.defineProperty(window, '__mm', {
     value: Object.freeze({
       get mode() { return state.mode; },
       get parts() { return state.doc.parts.map((p, i) => ({ name: p.name, depth: i })); },
-      get pins() { return state.doc.pins.map((p) => ({ name: p.name, at: [...p.at], to: [...p.to], side: p.side })); },
+      get pins() { return state.doc.pins.map((p) => ({ name: p.name, at: [...p.at], to: [...p.to], side: p.side, animated: !!p.motion, samples: p.motion?.samples.length ?? 0 })); },
+      get selectedPins() { return state.mode === 'animate' ? [...state.selected].sort((a, b) => a - b) : []; },
+      get motion() { return { armed: motion.armed, recording: motion.recording, playing: motion.playing, cycleMs: motion.cycleMs, phase: motion.phase, master: motion.master, showPins: motion.showPins }; },
+      surfacePointNow: (part, side, x, y) => surfacePointNow(part, side, x, y),
+      get pulls() { const m = state.built?.mesh; return state.pulls.map((p) => (m ? m.parts[m.facePart[p.binding.face]] : null)); },
+      sketchFromClient: (x, y) => sketchFromClient(x, y),
       get vertexCount() { return state.built ? state.built.mesh.positions.length / 3 : 0; },
       get settled() { return !!(state.built && state.z); },
       get viewAnimating() { return !!state.viewAnimating; },

@@ -336,6 +336,7 @@ impl Timeline {
                     let order = r.previous[p].as_ref().map_or(r.order, |t| t.order);
                     let mut track = Track::new(samples[k].clone(), order);
                     track.smooth_around(0, SMOOTH_RADIUS, SMOOTH_PASSES);
+                    track.quantize();
                     self.tracks[p] = Some(track);
                 }
                 if !had_master || r.pins.contains(&self.master().unwrap_or(usize::MAX)) {
@@ -353,6 +354,7 @@ impl Timeline {
                         if r.taken < len {
                             track.smooth_around(start_slot, SMOOTH_RADIUS, SMOOTH_PASSES);
                         }
+                        track.quantize();
                     }
                 }
             }

@@ -106,12 +106,22 @@ impl Track {
         self.sample(i).lerp(self.sample(i + 1), t)
     }
 
+    /// Rounds samples to 1/100 px: far below what a pointer resolves, and a saved motion is
+    /// a third the size of one in full doubles.
+    pub fn quantize(&mut self) {
+        for s in &mut self.samples {
+            s[0] = (s[0] * 100.0).round() / 100.0;
+            s[1] = (s[1] * 100.0).round() / 100.0;
+        }
+    }
+
     /// Moves the whole motion (dragging an animated pin moves its trajectory).
     pub fn translate(&mut self, d: DVec2) {
         for s in &mut self.samples {
             s[0] += d.x;
             s[1] += d.y;
         }
+        self.quantize();
     }
 
     /// `passes` rounds of cyclic 1-2-1 averaging of the samples within `radius` of `centre`, in

@@ -3,6 +3,7 @@
 
 pub mod panic;
 pub mod scene;
+pub mod timeline;
 pub mod workers;
 
 use crate::reconstruct::{reconstruct, ReconstructParams};

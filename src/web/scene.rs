@@ -202,10 +202,34 @@ impl Scene {
     /// Picks the surface under a model-space point (px): `[face, w0, w1, w2, depth]` of the
     /// front-most (or back-most) triangle, or `undefined`.
     pub fn pick(&self, x: f64, y: f64, back: bool) -> Option<Vec<f64>> {
-        let p = glam::DVec2::new(x, y);
+        self.pick_with(glam::DVec2::new(x, y), back, |p| p)
+    }
+
+    /// Picks the surface under a point of a turned view: `view_from_model` (column-major 4×4,
+    /// px, z into the screen) maps the model before the test, so the triangle found is the one
+    /// the user sees under the pointer, whatever its depth. Same result layout as `pick`; the
+    /// depth is the view's.
+    #[wasm_bindgen(js_name = pickInView)]
+    pub fn pick_in_view(
+        &self,
+        x: f64,
+        y: f64,
+        back: bool,
+        view_from_model: &[f32],
+    ) -> Option<Vec<f64>> {
+        let m = mat4(view_from_model).as_dmat4();
+        self.pick_with(glam::DVec2::new(x, y), back, |p| m.transform_point3(p))
+    }
+
+    fn pick_with(
+        &self,
+        p: glam::DVec2,
+        back: bool,
+        view_from_model: impl Fn(glam::DVec3) -> glam::DVec3,
+    ) -> Option<Vec<f64>> {
         let mut best: Option<(u32, [f64; 3], f64)> = None;
         for (fi, f) in self.faces.iter().enumerate() {
-            let [a, b, c] = f.map(|i| self.positions[i as usize]);
+            let [a, b, c] = f.map(|i| view_from_model(self.positions[i as usize]));
             let lo = a.min(b).min(c);
             let hi = a.max(b).max(c);
             if p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {

@@ -46,6 +46,10 @@ for (const backend of ['webgpu', 'webgl2']) {
       const parts = await page.evaluate(() => window.__mm.parts.map((p) => p.depth));
       assert.equal(parts.length, 6);
       const drawn = JSON.parse(await sketchJson(page));
+      // The pen stroke keeps its pressure in the file; mouse strokes have none.
+      assert.equal(drawn.parts[5].pressures?.length, drawn.parts[5].points.length, 'pen pressure saved');
+      assert.ok(drawn.parts[5].pressures.every((p) => p > 0 && p <= 1));
+      assert.equal(drawn.parts[0].pressures, undefined);
       const order = drawn.parts.map((p) => p.points[0]);
       // Back to front as in the fixture: far legs, body, near legs, head.
       const expect = ['backLegL', 'backLegR', 'body', 'frontLegL', 'frontLegR', 'head'].map((n) => part(n)[0]);
@@ -85,7 +89,10 @@ for (const backend of ['webgpu', 'webgl2']) {
         await page.waitForTimeout(40);
         if (k === 10) {
           // Mid-drag: near legs over the body show the leg, far legs under the body show the body.
-          midDrag.push(...(await colorsAt(page, [[400, 415], [600, 415], [360, 415], [560, 415]])));
+          // Sampled where those leg points are now, not where they rested.
+          const legs = [[3, 400], [4, 600], [0, 360], [1, 560]].map(([i, x]) => [drawn.parts[i].name, x]);
+          const now = await page.evaluate((ls) => ls.map(([p, x]) => window.__mm.surfacePointNow(p, 'front', x, 415)), legs);
+          midDrag.push(...(await colorsAt(page, now)));
         }
       }
       const stats = await page.evaluate(() => window.__mm.frameStats);
@@ -149,6 +156,12 @@ for (const backend of ['webgpu', 'webgl2']) {
       await page.waitForSelector('#message:not([hidden])');
       const text = await page.textContent('#message');
       assert.match(text, /Could not open broken\.json/);
+      assert.equal(await sketchJson(page), before);
+      // A file whose recorded motion is damaged is refused whole, with the reason.
+      const badMotion = { ...QUADRUPED, pins: [{ ...QUADRUPED.pins[0], motion: { samples: [], offset: 0, order: 0 } }] };
+      await page.setInputFiles('#openfile', { name: 'motion.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(badMotion)) });
+      await page.waitForFunction(() => /motion\.json/.test(document.getElementById('message').textContent));
+      assert.match(await page.textContent('#message'), /recorded motions are damaged \(a recorded motion has no samples\)/);
       assert.equal(await sketchJson(page), before);
       await page.setInputFiles('#openfile', { name: 'quadruped.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(QUADRUPED)) });
       await page.waitForFunction(() => window.__mm.parts.length === 6);

@@ -1,0 +1,217 @@
+// End-to-end: recording a pin's motion by dragging, playback by wall time with the model
+// following and depth live, trajectories drawn on the GPU, pause, offset, copy/paste, undo,
+// reload; rubber-band pin selection; double-click duplicate and its toggle.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, openApp, waitSettled, waitView, colorsAt, sketchJson, QUADRUPED } from './browser.mjs';
+
+let server, base;
+before(async () => ({ server, base } = await startServer()));
+after(() => server.close());
+
+const C = [300, 210], R = 40; // the recorded circle (sketch px); it starts and ends at the head pin
+const onCircle = (a) => [C[0] + R * Math.sin(a), C[1] + R * Math.cos(a)];
+const green = (c) => c[1] > c[0] + 50 && c[1] > c[2] + 30;
+
+for (const backend of ['webgpu', 'webgl2']) {
+  const query = backend === 'webgl2' ? '&backend=webgl2' : '';
+
+  test(`${backend}: record a motion, play it with the model following, edit it, keep it`, { timeout: 600_000 }, async () => {
+    const { browser, page, errors } = await openApp(base, query);
+    const mm = (f, arg) => page.evaluate(f, arg);
+    const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+    const click = async (x, y) => { const c = await client(x, y); await page.mouse.click(c.x, c.y); };
+    try {
+      assert.equal(await mm(() => window.__mm.backend), backend);
+      await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+      await page.waitForFunction(() => window.__mm.parts.length === 6);
+      await page.keyboard.press('3');
+      await waitSettled(page, 5000);
+      await waitView(page);
+      for (const [x, y] of [[400, 590], [600, 590], [360, 575], [560, 575]]) await click(x, y);
+
+      // Rubber band from off the model around the four feet selects exactly them.
+      const [b0, b1] = [await client(330, 700), await client(620, 560)];
+      await page.mouse.move(b0.x, b0.y);
+      await page.mouse.down();
+      for (let k = 1; k <= 8; k++) await page.mouse.move(b0.x + ((b1.x - b0.x) * k) / 8, b0.y + ((b1.y - b0.y) * k) / 8);
+      await page.mouse.up();
+      assert.deepEqual(await mm(() => window.__mm.selectedPins), [0, 1, 2, 3]);
+      await page.keyboard.press('Escape');
+
+      // Arm recording, press on the head (a new pin) and go round a circle.
+      await page.keyboard.press('e');
+      assert.equal((await mm(() => window.__mm.motion)).armed, true);
+      const start = await client(...onCircle(0));
+      await page.mouse.move(start.x, start.y);
+      await page.mouse.down();
+      const t0 = Date.now();
+      for (let k = 1; k <= 72; k++) {
+        const p = await client(...onCircle((k / 72) * 2 * Math.PI));
+        await page.mouse.move(p.x, p.y);
+        await page.waitForTimeout(20);
+        if (k === 36) assert.equal((await mm(() => window.__mm.motion)).recording, true);
+      }
+      await page.mouse.up();
+      const seconds = (Date.now() - t0) / 1000;
+      let m = await mm(() => window.__mm.motion);
+      assert.equal(m.recording, false);
+      assert.equal(m.armed, false, 'recording disarms on release');
+      let pins = await mm(() => window.__mm.pins);
+      assert.equal(pins.length, 5);
+      const head = 4;
+      assert.ok(pins[head].animated);
+      assert.equal(m.master, head);
+      // Sampled at 60 Hz of wall time, whatever the frame rate was.
+      const recorded = pins[head].samples / 60;
+      assert.ok(recorded > 0.75 * seconds && recorded < 1.2 * seconds, `${recorded.toFixed(2)} s recorded in ${seconds.toFixed(2)} s`);
+      assert.ok(Math.abs(m.cycleMs - (pins[head].samples / 60) * 1000) < 1e-6);
+
+      // Playing: the pin goes round the recorded circle, the model follows, depth stays live.
+      const a = (await mm(() => window.__mm.pins))[head].to;
+      const sa = await mm(() => window.__mm.surfacePointNow('head', 'front', 300, 250));
+      await page.waitForTimeout(400);
+      const b = (await mm(() => window.__mm.pins))[head].to;
+      const sb = await mm(() => window.__mm.surfacePointNow('head', 'front', 300, 250));
+      assert.ok(Math.hypot(b[0] - a[0], b[1] - a[1]) > 5, `the pin plays: ${a} → ${b}`);
+      for (const p of [a, b]) assert.ok(Math.abs(Math.hypot(p[0] - C[0], p[1] - C[1]) - R) < 4, `on the recorded path: ${p}`);
+      assert.ok(Math.hypot(sb[0] - sa[0], sb[1] - sa[1]) > 3, `the head follows: ${sa} → ${sb}`);
+      const stats = await mm(() => window.__mm.frameStats);
+      assert.ok(stats.zFps > 5, `depth solved while playing: ${stats.zFps} fps`);
+      assert.ok(stats.maxViolationPx < 0.5, `depth order violated while playing by ${stats.maxViolationPx} px`);
+
+      // Pause: the pose stands still.
+      await page.keyboard.press(' ');
+      assert.equal((await mm(() => window.__mm.motion)).playing, false);
+      const p0 = (await mm(() => window.__mm.pins))[head].to;
+      await page.waitForTimeout(300);
+      const p1 = (await mm(() => window.__mm.pins))[head].to;
+      assert.ok(Math.hypot(p1[0] - p0[0], p1[1] - p0[1]) < 1e-6, 'paused');
+
+      // The trajectory is drawn (the master's green) away from the pin; H hides it.
+      const far = [Math.PI / 2, Math.PI, 1.5 * Math.PI].map(onCircle).sort((u, v) => Math.hypot(v[0] - p1[0], v[1] - p1[1]) - Math.hypot(u[0] - p1[0], u[1] - p1[1]))[0];
+      const around = [];
+      for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) around.push([far[0] + dx, far[1] + dy]);
+      await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+      const shown = await colorsAt(page, around);
+      assert.ok(shown.some(green), `trajectory drawn at ${far}: ${JSON.stringify(shown)}`);
+      await page.keyboard.press('h');
+      await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+      const hidden = await colorsAt(page, around);
+      assert.ok(!hidden.some(green), `trajectory hidden: ${JSON.stringify(hidden)}`);
+      await page.keyboard.press('h');
+
+      // A second motion in the default (overwrite) mode takes the master's length.
+      await page.keyboard.press(' ');
+      await page.keyboard.press('e');
+      const foot = await client(400, 590);
+      await page.mouse.move(foot.x, foot.y);
+      await page.mouse.down();
+      for (let k = 1; k <= 20; k++) { await page.mouse.move(foot.x + k, foot.y - k); await page.waitForTimeout(25); }
+      await page.mouse.up();
+      pins = await mm(() => window.__mm.pins);
+      assert.ok(pins[0].animated);
+      assert.equal(pins[0].samples, pins[head].samples, 'phase-aligned with the master');
+      assert.equal((await mm(() => window.__mm.motion)).master, head);
+
+      // Offset, copy and paste, delete (motion first, then the pin).
+      await click(...pins[head].to);
+      await page.keyboard.press('+');
+      assert.equal(JSON.parse(await sketchJson(page)).pins[head].motion.offset, 1);
+      await page.keyboard.press('Control+c');
+      const target = (await mm(() => window.__mm.pins))[1].to;
+      await click(...target);
+      assert.deepEqual(await mm(() => window.__mm.selectedPins), [1]);
+      await page.keyboard.press('Control+v');
+      let saved = JSON.parse(await sketchJson(page));
+      assert.ok(saved.pins[1].motion, 'pasted');
+      assert.equal(saved.pins[1].motion.samples.length, pins[head].samples);
+      await page.keyboard.press('Delete');
+      saved = JSON.parse(await sketchJson(page));
+      assert.equal(saved.pins.length, 5, 'the first Delete removes the motion only');
+      assert.ok(!saved.pins[1].motion);
+
+      // Undo takes back the paste's deletion, then the paste; redo brings it back.
+      await page.keyboard.press('Control+z');
+      assert.ok(JSON.parse(await sketchJson(page)).pins[1].motion);
+      await page.keyboard.press('Control+z');
+      assert.ok(!JSON.parse(await sketchJson(page)).pins[1].motion);
+      await page.keyboard.press('Control+Shift+z');
+      assert.ok(JSON.parse(await sketchJson(page)).pins[1].motion);
+
+      // A reload restores the motions (autosave), and they play.
+      // (An animated pin's `to` is wherever playback had it: compare the rest.)
+      const still = (json) => { const d = JSON.parse(json); d.pins.forEach((p) => { if (p.motion) delete p.to; }); return JSON.stringify(d); };
+      const before = still(await sketchJson(page));
+      await page.reload();
+      await page.waitForFunction(() => window.__mm && window.__mm.backend);
+      assert.ok(still(await sketchJson(page)) === before, 'the autosaved sketch and motions are restored');
+      await page.keyboard.press('3');
+      await waitSettled(page, 5000);
+      await page.waitForFunction(() => window.__mm.pins.length === 5);
+      const r0 = (await mm(() => window.__mm.pins))[head].to;
+      await page.waitForTimeout(400);
+      const r1 = (await mm(() => window.__mm.pins))[head].to;
+      assert.ok(Math.hypot(r1[0] - r0[0], r1[1] - r0[1]) > 5, 'plays after a reload');
+      assert.deepEqual(errors, []);
+      assert.equal(await mm(() => window.__mm.lastError), null);
+    } finally {
+      await browser.close();
+    }
+  });
+}
+
+test('double-click duplicates a part behind everything; again removes the copy', { timeout: 120_000 }, async () => {
+  const { browser, page, errors } = await openApp(base, '&backend=webgl2');
+  try {
+    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+    await page.waitForFunction(() => window.__mm.parts.length === 6);
+    const c = await page.evaluate(() => window.__mm.clientFromSketch(280, 230));
+    await page.mouse.dblclick(c.x, c.y);
+    let doc = JSON.parse(await sketchJson(page));
+    assert.equal(doc.parts.length, 7);
+    assert.deepEqual(doc.parts[0].points, doc.parts[6].points, 'a copy of the head at the back');
+    assert.notEqual(doc.parts[0].name, doc.parts[6].name);
+    await page.waitForTimeout(500);
+    await page.mouse.dblclick(c.x, c.y);
+    doc = JSON.parse(await sketchJson(page));
+    assert.equal(doc.parts.length, 6, 'the second double-click removes the copy');
+    assert.equal(doc.parts[5].name, 'head');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('inflate: a pull in the turned view grabs the part seen under the pointer', { timeout: 120_000 }, async () => {
+  const { browser, page, errors } = await openApp(base, '&backend=webgl2');
+  try {
+    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+    await page.waitForFunction(() => window.__mm.parts.length === 6);
+    await page.keyboard.press('2');
+    await waitSettled(page, 5000);
+    await waitView(page);
+    // The near right leg (drawn in front of the body, magenta) seen at its left edge in the
+    // turned view: the first magenta pixel of a scan across it.
+    const row = Array.from({ length: 120 }, (_, k) => [540 + k, 560]);
+    const cols = await colorsAt(page, row);
+    const magenta = (c) => c[0] > 120 && c[2] > 120 && c[1] < c[0] - 40;
+    const k = cols.findIndex(magenta);
+    assert.ok(k >= 0, 'the near leg is visible on the scan');
+    const [x, y] = row[k + 2];
+    const c = await page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+    const before = await page.evaluate(() => window.__mm.surfacePointNow('frontLegR', 'front', 600, 590));
+    await page.mouse.move(c.x, c.y);
+    await page.mouse.down();
+    assert.deepEqual(await page.evaluate(() => window.__mm.pulls), ['frontLegR']);
+    for (let i = 1; i <= 10; i++) { await page.mouse.move(c.x + 4 * i, c.y); await page.waitForTimeout(30); }
+    await page.waitForTimeout(300);
+    const during = await page.evaluate(() => window.__mm.surfacePointNow('frontLegR', 'front', 600, 590));
+    await page.mouse.up();
+    assert.ok(during[0] > before[0] + 10, `the leg follows the pull: ${before} → ${during}`);
+    assert.deepEqual(await page.evaluate(() => window.__mm.pulls), [], 'released');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -1,0 +1,112 @@
+// Recording and playing pin motions: a thin driver of the core's Timeline (src/animation).
+// Motions live on the document's pins (`pin.motion = {samples, offset, order}`, canvas px at
+// 60 samples per second) so undo, autosave and files carry them; the Timeline is rebuilt from
+// them after every edit.
+
+export class Motion {
+  constructor(timeline) {
+    this.tl = timeline;
+    this.armed = false;        // E: the next pin drag records
+    this.timeScaled = false;   // recording keeps its own length instead of the master's
+    this.showPins = true;      // H
+    this.shift = new Map();    // pin index → [dx, dy]: a trajectory being dragged whole
+    this.last = null;          // performance.now() of the previous tick
+    this.clipboard = null;     // a motion as JSON (Ctrl+C / Ctrl+V)
+  }
+
+  /** Takes the pins' motions into the timeline; a message if one is corrupt (nothing taken). */
+  load(pins) {
+    try {
+      this.tl.setTracks(JSON.stringify(pins.map((p) => p.motion ?? null)));
+      return null;
+    } catch (err) {
+      return String(err);
+    }
+  }
+
+  /** Writes the timeline's motions back onto the pins. */
+  store(pins) {
+    const tracks = JSON.parse(this.tl.tracksJson());
+    pins.forEach((p, i) => { if (tracks[i]) p.motion = tracks[i]; else delete p.motion; });
+  }
+
+  animated(pins) { return pins.some((p) => p.motion); }
+  get recording() { return this.tl.recording; }
+  get playing() { return this.tl.playing; }
+  set playing(on) { this.tl.playing = on; }
+
+  /** Starts recording the given pins from where they are. */
+  begin(indices, pins) {
+    const at = new Float64Array(indices.flatMap((i) => pins[i].to));
+    this.tl.beginRecording(new Uint32Array(indices), at, this.timeScaled);
+    this.recorded = indices;
+    this.last = performance.now();
+  }
+
+  /** Ends the recording; the error message if nothing was kept. */
+  end(pins) {
+    this.armed = false;
+    try {
+      this.tl.endRecording();
+      this.store(pins);
+      return null;
+    } catch (err) {
+      return String(err);
+    } finally {
+      this.recorded = null;
+    }
+  }
+
+  /** One frame: the clock moves on by wall time (recording samples the dragged pins) and every
+   *  other animated pin goes to its played position. Returns whether anything moves. */
+  tick(pins, now = performance.now()) {
+    const dt = this.last === null ? 0 : Math.max(0, now - this.last);
+    this.last = now;
+    if (this.tl.recording) {
+      this.tl.record(dt, new Float64Array(this.recorded.flatMap((i) => pins[i].to)));
+    } else {
+      this.tl.advance(dt);
+    }
+    const pos = this.tl.positions();
+    let any = false;
+    pins.forEach((p, i) => {
+      if (!Number.isFinite(pos[2 * i])) return;
+      const s = this.shift.get(i) ?? [0, 0];
+      p.to = [pos[2 * i] + s[0], pos[2 * i + 1] + s[1]];
+      any = true;
+    });
+    return any && (this.tl.playing || this.tl.recording);
+  }
+
+  /** The pin's trajectory as points (shifted while dragged) and the sample not joined to the
+   *  next (-1: closed). */
+  trajectory(i) {
+    const t = this.tl.trajectory(i);
+    if (!t.length) return null;
+    const s = this.shift.get(i) ?? [0, 0];
+    const points = [];
+    for (let k = 1; k + 1 < t.length; k += 2) points.push([t[k] + s[0], t[k + 1] + s[1]]);
+    return { points, gap: t[0] };
+  }
+
+  /** Bakes the whole-trajectory drags into the motions. */
+  commitShift(pins) {
+    for (const [i, [dx, dy]] of this.shift) this.tl.translate(new Uint32Array([i]), dx, dy);
+    this.shift.clear();
+    this.store(pins);
+  }
+
+  get master() { return this.tl.master; }
+  get cycleMs() { return this.tl.cycleMs; }
+  get phase() { return this.tl.phase; }
+
+  offset(indices, pins, samples) { this.tl.offset(new Uint32Array(indices), samples); this.store(pins); }
+  remove(indices, pins) { const any = this.tl.remove(new Uint32Array(indices)); this.store(pins); return any; }
+  copy(i) { this.clipboard = this.tl.trackJson(i) ?? null; return this.clipboard !== null; }
+  paste(indices, pins) {
+    if (!this.clipboard) return false;
+    this.tl.paste(new Uint32Array(indices), new Float64Array(indices.flatMap((i) => pins[i].to)), this.clipboard);
+    this.store(pins);
+    return true;
+  }
+}
