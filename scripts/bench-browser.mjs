@@ -1,7 +1,8 @@
 // In-browser benchmark (headless Chromium, SwiftShader): for the quadruped fixture at ×0.5,
 // ×1.0 and ×1.4, open it, animate, place pins and drag the head pin for 5 s with depth live,
 // sampling the app's own frame statistics (`window.__mm.frameStats`): the xy and z workers'
-// frame rates and step times, and the main thread's p99 gap. Prints one JSON object per line.
+// frame rates and step times, and the main thread's p99 gap; then records a two-second loop of
+// the head pin and measures the same while it plays. Prints one JSON object per line.
 // Usage: node scripts/bench-browser.mjs [--backend webgl2]
 import { readFileSync } from 'node:fs';
 import { startServer, openApp, waitView } from '../tests/e2e/browser.mjs';
@@ -53,6 +54,38 @@ try {
         main_gap_p99_ms_median: +median(samples.map((x) => x.mainGapP99Ms)).toFixed(2),
       };
       console.log(JSON.stringify(out));
+
+      // Playback: record two seconds of the head going round (E, drag), then let it loop with
+      // depth live and sample the same statistics.
+      await page.keyboard.press('e');
+      const pin = await page.evaluate(() => window.__mm.pins.at(-1).to);
+      const from = await at(pin[0] / s, pin[1] / s);
+      await page.mouse.move(from.x, from.y);
+      await page.mouse.down();
+      const rec0 = Date.now();
+      k = 0;
+      while (Date.now() - rec0 < 2000) {
+        const a = (k++ / 60) * 2 * Math.PI;
+        await page.mouse.move(from.x - 40 * s + 40 * s * Math.cos(a), from.y + 30 * s * Math.sin(a));
+        await page.waitForTimeout(10);
+      }
+      await page.mouse.up();
+      const play = [];
+      const p0 = Date.now();
+      while (Date.now() - p0 < 5000) {
+        await page.waitForTimeout(120);
+        if (Date.now() - p0 > 1000) play.push(await page.evaluate(() => window.__mm.frameStats));
+      }
+      const motion = await page.evaluate(() => window.__mm.motion);
+      console.log(JSON.stringify({
+        name: `browser/playback@${label}`, backend, vertices, samples: play.length,
+        cycle_ms: +motion.cycleMs.toFixed(1),
+        xy_step_ms_median: +median(play.map((x) => x.solverMsMedian)).toFixed(3),
+        xy_fps_median: median(play.map((x) => x.solverFps)),
+        z_fps_median: median(play.map((x) => x.zFps)),
+        max_violation_px_median: median(play.map((x) => x.maxViolationPx)),
+        main_gap_p99_ms_median: +median(play.map((x) => x.mainGapP99Ms)).toFixed(2),
+      }));
     } finally {
       await browser.close();
     }
