@@ -339,16 +339,19 @@ fn corrupt_motions_are_refused_whole() {
     let nan = Track {
         samples: vec![[1.0, 2.0], [f64::NAN, 0.0]],
         offset: 0,
+        speed_log2: 0,
         order: 0,
     };
     let empty = Track {
         samples: vec![],
         offset: 0,
+        speed_log2: 0,
         order: 1,
     };
     let long = Track {
         samples: vec![[0.0, 0.0]; 40_000],
         offset: 0,
+        speed_log2: 0,
         order: 2,
     };
     for bad in [nan, empty, long] {
@@ -372,4 +375,113 @@ fn corrupt_motions_are_refused_whole() {
         .samples
         .iter()
         .all(|s| s[0].is_finite() && s[1].is_finite()));
+}
+
+#[test]
+fn the_metronome_runs_free_then_fits_the_loop() {
+    use monster_mash::animation::metronome::{beats_per_cycle, next_beat};
+    // Free at 120 bpm: a click every 0.5 s, accent every fourth.
+    let b = next_beat(0.2, None, 120.0);
+    assert!((b.in_s - 0.3).abs() < 1e-9 && b.index == 1 && b.of == 4);
+    let b = next_beat(1.9, None, 120.0);
+    assert!((b.in_s - 0.1).abs() < 1e-9 && b.index == 0, "{b:?}");
+    // Exactly on a beat: the next one, not the same one again.
+    let b = next_beat(1.0, None, 120.0);
+    assert!((b.in_s - 0.5).abs() < 1e-9 && b.index == 3);
+    // A 1.9 s loop at 120 bpm gets 4 beats of 0.475 s, so every loop starts on beat one.
+    assert_eq!(beats_per_cycle(1.9, 120.0), 4);
+    let b = next_beat(1.9 * 3.0 + 0.4, Some(1.9), 120.0);
+    assert!((b.period_s - 0.475).abs() < 1e-9 && b.of == 4);
+    assert!((b.in_s - 0.075).abs() < 1e-9 && b.index == 1, "{b:?}");
+    let b = next_beat(1.9 * 2.0 - 0.01, Some(1.9), 120.0);
+    assert_eq!(b.index, 0, "the loop's start is the accent");
+    // A free clock that starts in the future starts on beat one.
+    let b = next_beat(-0.03, None, 120.0);
+    assert!((b.in_s - 0.03).abs() < 1e-9 && b.index == 0, "{b:?}");
+    // Short loops get at least one beat; nonsense input stays finite.
+    assert_eq!(beats_per_cycle(0.05, 60.0), 1);
+    for b in [
+        next_beat(f64::NAN, Some(f64::NAN), f64::INFINITY),
+        next_beat(-3.0, Some(0.0), 0.0),
+    ] {
+        assert!(
+            b.in_s.is_finite() && b.in_s > 0.0 && b.period_s > 0.0,
+            "{b:?}"
+        );
+    }
+}
+
+#[test]
+fn speed_average_and_trajectory_transforms() {
+    let mut tl = Timeline::new(3);
+    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
+        circle(t, 1.0)
+    })
+    .unwrap();
+    record(&mut tl, &[1], 1.0, 60.0, RecordMode::TimeScaled, |_, t| {
+        circle(t, 1.0) + DVec2::new(200.0, 0.0)
+    })
+    .unwrap();
+    let cycle = tl.cycle_s().unwrap();
+    // Pin 1 at double speed is, a quarter cycle in, where it used to be half a cycle in.
+    let slow = tl.track(1).unwrap().clone();
+    tl.rewind();
+    tl.change_speed(&[1], 1);
+    let mut play = tl.clone();
+    play.advance(0.25 * cycle);
+    assert!(play.positions()[1].unwrap().distance(slow.at_phase(0.5)) < 1e-6);
+    // Halved twice (¼×), it is a quarter through its loop after a whole cycle, and back at the
+    // start after four: slowed motions play through over several cycles.
+    tl.change_speed(&[1], -3);
+    assert_eq!(tl.track(1).unwrap().speed_log2, -2);
+    let mut play = tl.clone();
+    play.advance(cycle);
+    assert!(play.positions()[1].unwrap().distance(slow.at_phase(0.25)) < 1e-6);
+    play.advance(3.0 * cycle);
+    assert!(play.positions()[1].unwrap().distance(slow.at_phase(0.0)) < 1e-6);
+    tl.change_speed(&[1], -9);
+    assert_eq!(tl.track(1).unwrap().speed_log2, -3, "clamped at 1/8x");
+
+    // Rotating a quarter turn and doubling about the centroid.
+    let before = tl.track(0).unwrap().clone();
+    tl.rotate_scale(&[0], PI / 2.0, 2.0);
+    let after = tl.track(0).unwrap().clone();
+    let (c0, c1) = (before.centroid(), after.centroid());
+    assert!(c0.distance(c1) < 0.05);
+    for i in [0, 17, 40] {
+        let d0 = before.sample(i) - c0;
+        let d1 = after.sample(i) - c1;
+        assert!(
+            d1.distance(2.0 * DVec2::new(-d0.y, d0.x)) < 0.05,
+            "sample {i}"
+        );
+    }
+    tl.rotate_scale(&[0], f64::NAN, 2.0);
+    tl.rotate_scale(&[0], 0.0, 0.0);
+    assert_eq!(tl.track(0), Some(&after), "bad transforms are ignored");
+
+    // Averaging: going over the same loop twice, 10 px apart, leaves ¾ of the way to the second.
+    let mut tl = Timeline::new(2);
+    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
+        circle(t, 1.0)
+    })
+    .unwrap();
+    let len = tl.track(0).unwrap().len() as f64 / SAMPLE_RATE_HZ;
+    let lap = |t: f64| DVec2::new(500.0, 500.0 + if t < len { 0.0 } else { 10.0 });
+    record(
+        &mut tl,
+        &[1],
+        2.0 * len,
+        60.0,
+        RecordMode::Average,
+        |_, t| lap(t),
+    )
+    .unwrap();
+    let t1 = tl.track(1).unwrap();
+    let mid = t1.samples.len() / 2;
+    assert!(
+        (t1.sample(mid).y - 507.5).abs() < 0.05,
+        "{}",
+        t1.sample(mid)
+    );
 }

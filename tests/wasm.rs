@@ -131,7 +131,14 @@ fn timeline_records_plays_and_round_trips_motions() {
     use monster_mash::web::timeline::Timeline;
     let mut tl = Timeline::new();
     tl.set_tracks("[null, null]").unwrap();
-    tl.begin_recording(&[1], &[100.0, 100.0], false).unwrap();
+    tl.begin_recording(&[1], &[100.0, 100.0], "overwrite")
+        .unwrap();
+    let mut other = Timeline::new();
+    other.set_tracks("[null]").unwrap();
+    let e = other
+        .begin_recording(&[0], &[0.0, 0.0], "sideways")
+        .unwrap_err();
+    assert!(e.as_string().unwrap().contains("unknown recording mode"));
     // 500 ms in frames of 1000/60 ms, the pin moving right 1 px per frame.
     for k in 1..=30 {
         tl.record(1000.0 / 60.0, &[100.0 + k as f64, 100.0]);

@@ -4,6 +4,7 @@ import init, { Scene, Timeline, installPanicHook } from '../dist/pkg/monster_mas
 import { KEYS, shortcutSheet } from './keys.js';
 import { exampleSketch } from './example.js';
 import { Motion } from './motion.js';
+import { Metronome } from './metronome.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -41,6 +42,7 @@ const state = {
 const history = { undo: [], redo: [] };
 let scene = null;
 let motion = null; // the pin-motion driver (web/motion.js), once wasm is loaded
+let metronome = null;
 
 // ---------------------------------------------------------------- messages
 let messageTimer = 0;
@@ -717,8 +719,11 @@ const commands = {
     edit((d) => { const copies = [...state.selected].sort((a, b) => a - b).map((i) => ({ ...d.parts[i], name: uniqueName(d.parts[i].name) })); d.parts.unshift(...copies); });
     state.selected.clear();
   },
-  layerUp: () => moveLayers(1), layerDown: () => moveLayers(-1),
-  layerFront: () => moveLayers(Infinity), layerBack: () => moveLayers(-Infinity),
+  // In animate mode the same keys shift motions by an eighth of a loop and rewind.
+  layerUp: () => (state.mode === 'animate' ? motionEdit((ids, pins) => motion.offsetFraction(ids, pins, 1 / 8)) : moveLayers(1)),
+  layerDown: () => (state.mode === 'animate' ? motionEdit((ids, pins) => motion.offsetFraction(ids, pins, -1 / 8)) : moveLayers(-1)),
+  layerFront: () => (state.mode === 'animate' ? rewind() : moveLayers(Infinity)),
+  layerBack: () => moveLayers(-Infinity),
   behind: () => { state.behind = !state.behind; $('behind').setAttribute('aria-pressed', state.behind); },
   backPins: () => { state.backPins = !state.backPins; $('backpin').setAttribute('aria-pressed', state.backPins); },
   rotate: () => { state.rotateTool = !state.rotateTool; $('rotate').setAttribute('aria-pressed', state.rotateTool); },
@@ -740,9 +745,28 @@ const commands = {
   },
   play: () => { motion.playing = !motion.playing; motion.last = null; syncMotionButtons(); requestDraw(); },
   pinsVisible: () => { motion.showPins = !motion.showPins; syncMotionButtons(); requestDraw(); },
-  timeScaled: () => { motion.timeScaled = !motion.timeScaled; syncMotionButtons(); },
+  recordMode: () => {
+    const modes = ['overwrite', 'average', 'time-scaled'];
+    motion.mode = modes[(modes.indexOf(motion.mode) + 1) % modes.length];
+    syncMotionButtons();
+    showMessage(RECORD_MODES[motion.mode], 3000);
+  },
   offsetLater: () => offsetMotion(1),
   offsetEarlier: () => offsetMotion(-1),
+  faster: () => motionEdit((ids, pins) => motion.speed(ids, pins, 1)),
+  slower: () => motionEdit((ids, pins) => motion.speed(ids, pins, -1)),
+  turnLeft: () => motionEdit((ids, pins) => motion.rotateScale(ids, pins, -Math.PI / 12, 1)),
+  turnRight: () => motionEdit((ids, pins) => motion.rotateScale(ids, pins, Math.PI / 12, 1)),
+  shrink: () => motionEdit((ids, pins) => motion.rotateScale(ids, pins, 0, 1 / 1.1)),
+  grow: () => motionEdit((ids, pins) => motion.rotateScale(ids, pins, 0, 1.1)),
+  metronome: () => {
+    try {
+      metronome.toggle();
+    } catch (err) {
+      fail(`The metronome cannot play: ${err.message}`);
+    }
+    syncMotionButtons();
+  },
   copyMotion: () => {
     const i = [...state.selected].at(-1);
     if (state.mode !== 'animate' || i === undefined) return;
@@ -756,16 +780,27 @@ const commands = {
     edit((d) => motion.paste(ids, d.pins));
   },
 };
-function offsetMotion(samples) {
+const RECORD_MODES = {
+  overwrite: 'Recording overwrites: a new motion takes the master loop\'s length, in step with it.',
+  average: 'Recording averages: going round again blends each loop into the last (¾ new).',
+  'time-scaled': 'Recording keeps its own length and is played stretched to the master loop.',
+};
+/** An undoable edit of the selected pins' motions (`fn(ids, pins)`); a hint if none moves. */
+function motionEdit(fn) {
   const ids = [...state.selected].filter((i) => state.doc.pins[i]?.motion);
-  if (state.mode !== 'animate' || !ids.length) return;
-  edit((d) => motion.offset(ids, d.pins, samples));
+  if (state.mode !== 'animate') return;
+  if (!ids.length) { showMessage('Select a pin with a recorded motion first.', 3000); return; }
+  edit((d) => fn(ids, d.pins));
 }
+function offsetMotion(samples) { motionEdit((ids, pins) => motion.offset(ids, pins, samples)); }
+function rewind() { motion.rewind(); motion.last = null; requestDraw(); }
 function syncMotionButtons() {
   $('record').setAttribute('aria-pressed', motion.armed || motion.recording);
   $('play').textContent = motion.playing ? 'Pause' : 'Play';
   $('play').setAttribute('aria-pressed', motion.playing);
-  $('scaled').setAttribute('aria-pressed', motion.timeScaled);
+  $('recmode').textContent = { overwrite: 'Overwrite', average: 'Average', 'time-scaled': 'Scaled' }[motion.mode];
+  $('recmode').title = `${RECORD_MODES[motion.mode]} (T changes)`;
+  $('metronome').setAttribute('aria-pressed', !!metronome?.on);
   $('pins').setAttribute('aria-pressed', motion.showPins);
 }
 /** Whether two outlines overlap in 2D (a vertex of one inside the other, after a box test). */
@@ -876,7 +911,7 @@ $('imagefile').addEventListener('change', async (e) => {
   }
 });
 document.querySelectorAll('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode)));
-for (const [id, cmd] of [['record', 'record'], ['play', 'play'], ['scaled', 'timeScaled'], ['pins', 'pinsVisible'], ['behind', 'behind'], ['backpin', 'backPins'], ['rotate', 'rotate'], ['undo', 'undo'], ['redo', 'redo'], ['delete', 'delete'], ['resetpose', 'resetPose'], ['fit', 'fit'], ['open', 'open'], ['save', 'save'], ['image', 'image'], ['help', 'help']]) {
+for (const [id, cmd] of [['record', 'record'], ['play', 'play'], ['recmode', 'recordMode'], ['metronome', 'metronome'], ['pins', 'pinsVisible'], ['behind', 'behind'], ['backpin', 'backPins'], ['rotate', 'rotate'], ['undo', 'undo'], ['redo', 'redo'], ['delete', 'delete'], ['resetpose', 'resetPose'], ['fit', 'fit'], ['open', 'open'], ['save', 'save'], ['image', 'image'], ['help', 'help']]) {
   $(id).addEventListener('click', () => commands[cmd]());
 }
 $('recovery-reload').addEventListener('click', () => location.reload());
@@ -995,6 +1030,16 @@ async function start() {
   await init();
   installPanicHook();
   motion = new Motion(new Timeline());
+  metronome = new Metronome(() => ({
+    // Clicks in animate mode while a loop plays or is recorded, and before the first loop
+    // exists (to record it in time).
+    active: state.mode === 'animate' && (motion.recording || (Number.isFinite(motion.cycleMs) ? motion.playing : true)),
+    clockMs: motion.clockNow(),
+    cycleMs: motion.cycleMs,
+  }));
+  $('bpm').addEventListener('change', (e) => { e.target.value = metronome.setBpm(Number(e.target.value)); });
+  // Enter or Esc hands the keyboard back to the shortcuts.
+  $('bpm').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') e.target.blur(); });
   window.__mmPanic = (m) => workerCrashed('page', m);
   resize();
   try {
@@ -1055,7 +1100,8 @@ function installTestHook() {
       get parts() { return state.doc.parts.map((p, i) => ({ name: p.name, depth: i })); },
       get pins() { return state.doc.pins.map((p) => ({ name: p.name, at: [...p.at], to: [...p.to], side: p.side, animated: !!p.motion, samples: p.motion?.samples.length ?? 0 })); },
       get selectedPins() { return state.mode === 'animate' ? [...state.selected].sort((a, b) => a - b) : []; },
-      get motion() { return { armed: motion.armed, recording: motion.recording, playing: motion.playing, cycleMs: motion.cycleMs, phase: motion.phase, master: motion.master, showPins: motion.showPins }; },
+      get motion() { return { armed: motion.armed, recording: motion.recording, playing: motion.playing, cycleMs: motion.cycleMs, phase: motion.phase, master: motion.master, showPins: motion.showPins, mode: motion.mode, timeMs: motion.timeMs }; },
+      get metronome() { return { on: metronome.on, bpm: metronome.bpm, clicks: metronome.clicks.map((c) => ({ ...c })), audio: metronome.ctx?.state ?? null }; },
       surfacePointNow: (part, side, x, y) => surfacePointNow(part, side, x, y),
       get pulls() { const m = state.built?.mesh; return state.pulls.map((p) => (m ? m.parts[m.facePart[p.binding.face]] : null)); },
       sketchFromClient: (x, y) => sketchFromClient(x, y),

@@ -7,7 +7,7 @@ export class Motion {
   constructor(timeline) {
     this.tl = timeline;
     this.armed = false;        // E: the next pin drag records
-    this.timeScaled = false;   // recording keeps its own length instead of the master's
+    this.mode = 'overwrite';   // or 'average' / 'time-scaled' (T cycles)
     this.showPins = true;      // H
     this.shift = new Map();    // pin index → [dx, dy]: a trajectory being dragged whole
     this.last = null;          // performance.now() of the previous tick
@@ -38,7 +38,7 @@ export class Motion {
   /** Starts recording the given pins from where they are. */
   begin(indices, pins) {
     const at = new Float64Array(indices.flatMap((i) => pins[i].to));
-    this.tl.beginRecording(new Uint32Array(indices), at, this.timeScaled);
+    this.tl.beginRecording(new Uint32Array(indices), at, this.mode);
     this.recorded = indices;
     this.last = performance.now();
   }
@@ -101,6 +101,20 @@ export class Motion {
   get phase() { return this.tl.phase; }
 
   offset(indices, pins, samples) { this.tl.offset(new Uint32Array(indices), samples); this.store(pins); }
+  /** Shifts each pin's motion by `fraction` of its own loop. */
+  offsetFraction(indices, pins, fraction) {
+    for (const i of indices) this.tl.offset(new Uint32Array([i]), Math.round(pins[i].motion.samples.length * fraction));
+    this.store(pins);
+  }
+  speed(indices, pins, steps) { this.tl.changeSpeed(new Uint32Array(indices), steps); this.store(pins); }
+  rotateScale(indices, pins, angle, scale) { this.tl.rotateScale(new Uint32Array(indices), angle, scale); this.store(pins); }
+  rewind() { this.tl.rewind(); }
+  get timeMs() { return this.tl.timeMs; }
+  /** The master clock now (ms): the last frame's, carried on by the time since while playing. */
+  clockNow(now = performance.now()) {
+    const moving = this.tl.recording || this.tl.playing;
+    return this.tl.timeMs + (moving && this.last !== null ? now - this.last : 0);
+  }
   remove(indices, pins) { const any = this.tl.remove(new Uint32Array(indices)); this.store(pins); return any; }
   copy(i) { this.clipboard = this.tl.trackJson(i) ?? null; return this.clipboard !== null; }
   paste(indices, pins) {

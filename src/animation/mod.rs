@@ -6,6 +6,7 @@
 //! Spaces and units: positions are pin targets in **canvas px** (x right, y down; pins are 2D
 //! constraints, depth is always the solver's); times are **seconds**.
 
+pub mod metronome;
 pub mod timeline;
 pub mod track;
 

@@ -15,6 +15,9 @@ pub enum RecordMode {
     /// longer than a cycle overwrites cyclically.
     #[default]
     Overwrite,
+    /// Like overwrite, but from the second time round a slot is blended with what this
+    /// recording wrote there before (¾ new, ¼ old), smoothing kinks and pops (paper §4).
+    Average,
     /// The recording keeps its own length and is played stretched to the master cycle.
     TimeScaled,
 }
@@ -43,6 +46,10 @@ impl std::fmt::Display for RecordError {
 
 impl std::error::Error for RecordError {}
 
+/// The clock runs over this many master cycles before it wraps, so a motion slowed to ⅛× (one
+/// loop per 8 cycles) plays through and every speed meets the wrap at a whole loop.
+pub const SPAN_CYCLES: f64 = 8.0;
+
 /// Shorter recordings are clicks, not motions.
 pub const MIN_RECORDING_S: f64 = 0.1;
 /// Seam smoothing after a recording (reference: 5 passes over ±5 samples).
@@ -53,8 +60,8 @@ const SMOOTH_PASSES: usize = 5;
 enum Writing {
     /// Free length: samples appended, one per period.
     Append { samples: Vec<Vec<DVec2>> },
-    /// Into master-length tracks, starting at `start_slot`.
-    Phase { start_slot: usize },
+    /// Into master-length tracks, starting at `start_slot`; `blend` averages later laps in.
+    Phase { start_slot: usize, blend: bool },
 }
 
 #[derive(Debug, Clone)]
@@ -182,9 +189,14 @@ impl Timeline {
         }
     }
 
+    /// Back to the start of the master cycle (every motion at its first sample, offsets aside).
+    pub fn rewind(&mut self) {
+        self.time_s = 0.0;
+    }
+
     fn wrap_clock(&mut self) {
         self.time_s = match self.cycle_s() {
-            Some(c) if c > 0.0 => self.time_s.rem_euclid(c),
+            Some(c) if c > 0.0 => self.time_s.rem_euclid(c * SPAN_CYCLES),
             _ => 0.0,
         };
     }
@@ -192,7 +204,10 @@ impl Timeline {
     /// Every pin's played position at the clock's phase: `None` for pins without motion and for
     /// pins being recorded.
     pub fn positions(&self) -> Vec<Option<DVec2>> {
-        let phase = self.phase();
+        let cycles = match self.cycle_s() {
+            Some(c) if c > 0.0 => self.time_s / c,
+            _ => 0.0,
+        };
         let recorded = self.recording_pins();
         self.tracks
             .iter()
@@ -200,7 +215,7 @@ impl Timeline {
             .map(|(i, t)| {
                 t.as_ref()
                     .filter(|_| !recorded.contains(&i))
-                    .map(|t| t.at_phase(phase))
+                    .map(|t| t.at_cycles(cycles))
             })
             .collect()
     }
@@ -233,12 +248,15 @@ impl Timeline {
             .unwrap_or(0);
         let rerecords_master = master.is_some_and(|m| pins.contains(&m));
         let writing = match master_len {
-            Some(len) if mode == RecordMode::Overwrite && !rerecords_master => {
+            Some(len) if mode != RecordMode::TimeScaled && !rerecords_master => {
                 let start_slot = (self.phase() * len as f64).floor() as usize % len;
                 for (&p, &a) in pins.iter().zip(at) {
                     self.tracks[p] = Some(Track::new(vec![a; len], order));
                 }
-                Writing::Phase { start_slot }
+                Writing::Phase {
+                    start_slot,
+                    blend: mode == RecordMode::Average,
+                }
             }
             _ => {
                 for &p in pins {
@@ -278,7 +296,7 @@ impl Timeline {
         self.time_s += dt_s;
         self.take_samples(dt_s, at);
         if let Some(c) = self.cycle_s().filter(|c| *c > 0.0) {
-            self.time_s = self.time_s.rem_euclid(c);
+            self.time_s = self.time_s.rem_euclid(c * SPAN_CYCLES);
         }
     }
 
@@ -306,10 +324,16 @@ impl Timeline {
                             samples[k].push(pos);
                         }
                     }
-                    Writing::Phase { start_slot } => {
+                    Writing::Phase { start_slot, blend } => {
                         if let Some(track) = self.tracks[p].as_mut() {
                             let len = track.len();
-                            track.samples[(*start_slot + r.taken) % len] = [pos.x, pos.y];
+                            let slot = (*start_slot + r.taken) % len;
+                            let pos = if *blend && r.taken >= len {
+                                0.75 * pos + 0.25 * track.sample(slot)
+                            } else {
+                                pos
+                            };
+                            track.samples[slot] = [pos.x, pos.y];
                         }
                     }
                 }
@@ -345,7 +369,7 @@ impl Timeline {
                     self.time_s = 0.0;
                 }
             }
-            Writing::Phase { start_slot } => {
+            Writing::Phase { start_slot, .. } => {
                 for &p in &r.pins {
                     if let Some(track) = self.tracks[p].as_mut() {
                         let len = track.len();
@@ -379,7 +403,7 @@ impl Timeline {
                     Writing::Append { samples } => {
                         Some((samples[k].clone(), Some(samples[k].len().saturating_sub(1))))
                     }
-                    Writing::Phase { start_slot } => {
+                    Writing::Phase { start_slot, .. } => {
                         let t = self.track(pin)?;
                         let head = (start_slot + r.taken.saturating_sub(1)) % t.len();
                         Some((samples_of(t), Some(head)))
@@ -395,6 +419,29 @@ impl Timeline {
         for &p in pins {
             if let Some(Some(t)) = self.tracks.get_mut(p) {
                 t.offset = (t.offset + samples).rem_euclid(t.len() as i64);
+            }
+        }
+    }
+
+    /// Doubles (`+1`) or halves (`-1`) the pins' playback speed, within ⅛× to 8×.
+    pub fn change_speed(&mut self, pins: &[usize], steps: i32) {
+        let range = super::track::SPEED_LOG2_RANGE;
+        for &p in pins {
+            if let Some(Some(t)) = self.tracks.get_mut(p) {
+                t.speed_log2 = (t.speed_log2 + steps).clamp(*range.start(), *range.end());
+            }
+        }
+    }
+
+    /// Turns (radians, clockwise on screen) and scales the pins' trajectories about their
+    /// centroids. A non-finite or non-positive scale is ignored.
+    pub fn rotate_scale(&mut self, pins: &[usize], angle: f64, scale: f64) {
+        if !(angle.is_finite() && scale.is_finite() && scale > 0.0) {
+            return;
+        }
+        for &p in pins {
+            if let Some(Some(t)) = self.tracks.get_mut(p) {
+                t.rotate_scale(angle, scale);
             }
         }
     }

@@ -16,6 +16,10 @@ pub struct Track {
     /// Phase shift in samples of this track (the reference's ±1 frame offset keys).
     #[serde(default)]
     pub offset: i64,
+    /// Playback speed as a power of two (−3..=3: ⅛× to 8×), so a faster or slower motion still
+    /// meets the master cycle at whole loops.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub speed_log2: i32,
     /// When it was recorded, in order: the track with the smallest is the **master**, whose
     /// length is the cycle every other track is played to. Kept in the file so the master is
     /// the same after a reload (the reference picks an arbitrary one after a deletion).
@@ -23,11 +27,19 @@ pub struct Track {
     pub order: u64,
 }
 
+fn is_zero(v: &i32) -> bool {
+    *v == 0
+}
+
+/// The slowest and fastest playback speeds, as powers of two.
+pub const SPEED_LOG2_RANGE: std::ops::RangeInclusive<i32> = -3..=3;
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrackError {
     Empty,
     TooLong(usize),
     NonFinite(usize),
+    Speed(i32),
 }
 
 impl std::fmt::Display for TrackError {
@@ -41,6 +53,9 @@ impl std::fmt::Display for TrackError {
             TrackError::NonFinite(i) => {
                 write!(f, "sample {i} of a recorded motion is not a finite number")
             }
+            TrackError::Speed(k) => {
+                write!(f, "a recorded motion has speed 2^{k}, outside 1/8x to 8x")
+            }
         }
     }
 }
@@ -52,6 +67,7 @@ impl Track {
         Track {
             samples: samples.iter().map(|p| [p.x, p.y]).collect(),
             offset: 0,
+            speed_log2: 0,
             order,
         }
     }
@@ -63,6 +79,9 @@ impl Track {
         }
         if self.samples.len() > MAX_SAMPLES {
             return Err(TrackError::TooLong(self.samples.len()));
+        }
+        if !SPEED_LOG2_RANGE.contains(&self.speed_log2) {
+            return Err(TrackError::Speed(self.speed_log2));
         }
         if let Some(i) = self
             .samples
@@ -92,18 +111,43 @@ impl Track {
         DVec2::new(s[0], s[1])
     }
 
-    /// The position at `phase` of the master cycle (0..1): every track loops exactly once per
-    /// master cycle, interpolating linearly between samples, the last leading into the first.
+    /// The position at `phase` of the master cycle (0..1), at normal speed: the track loops
+    /// exactly once per master cycle, interpolating linearly between samples, the last leading
+    /// into the first.
     pub fn at_phase(&self, phase: f64) -> DVec2 {
+        self.at_cycles(phase.rem_euclid(1.0))
+    }
+
+    /// The position after `cycles` master cycles at this track's speed (the clock runs over
+    /// several cycles so that slowed motions, which take more than one, play through).
+    pub fn at_cycles(&self, cycles: f64) -> DVec2 {
         let n = self.samples.len();
         if n == 1 {
             return self.sample(0);
         }
-        let tau = phase.rem_euclid(1.0) * n as f64 + self.offset as f64;
+        let tau = cycles * n as f64 * 2f64.powi(self.speed_log2) + self.offset as f64;
         let i = tau.floor();
         let t = tau - i;
         let i = (i as i64).rem_euclid(n as i64) as usize;
         self.sample(i).lerp(self.sample(i + 1), t)
+    }
+
+    /// The mean of the samples (what rotating and scaling a trajectory turns about).
+    pub fn centroid(&self) -> DVec2 {
+        let sum: DVec2 = (0..self.len()).map(|i| self.sample(i)).sum();
+        sum / self.len().max(1) as f64
+    }
+
+    /// Turns the trajectory by `angle` (radians, clockwise on screen since y points down) and
+    /// scales it by `scale` about its centroid (paper §4: adjust a curve's orientation and size).
+    pub fn rotate_scale(&mut self, angle: f64, scale: f64) {
+        let c = self.centroid();
+        let r = DVec2::from_angle(angle) * scale;
+        for s in &mut self.samples {
+            let p = c + r.rotate(DVec2::new(s[0], s[1]) - c);
+            *s = [p.x, p.y];
+        }
+        self.quantize();
     }
 
     /// Rounds samples to 1/100 px: far below what a pointer resolves, and a saved motion is

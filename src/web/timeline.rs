@@ -99,18 +99,20 @@ impl Timeline {
             .collect()
     }
 
-    /// Starts recording `pins`, at `at` (x, y per pin) now.
+    /// Starts recording `pins`, at `at` (x, y per pin) now; `mode` is "overwrite", "average"
+    /// or "time-scaled".
     #[wasm_bindgen(js_name = beginRecording)]
     pub fn begin_recording(
         &mut self,
         indices: &[u32],
         at: &[f64],
-        time_scaled: bool,
+        mode: &str,
     ) -> Result<(), JsValue> {
-        let mode = if time_scaled {
-            RecordMode::TimeScaled
-        } else {
-            RecordMode::Overwrite
+        let mode = match mode {
+            "overwrite" => RecordMode::Overwrite,
+            "average" => RecordMode::Average,
+            "time-scaled" => RecordMode::TimeScaled,
+            other => return Err(err(format!("unknown recording mode \"{other}\""))),
         };
         self.core
             .begin_recording(&pins(indices), &points(at), mode)
@@ -145,6 +147,28 @@ impl Timeline {
         out
     }
 
+    /// The master clock (ms).
+    #[wasm_bindgen(getter, js_name = timeMs)]
+    pub fn time_ms(&self) -> f64 {
+        self.core.time_s() * 1000.0
+    }
+
+    pub fn rewind(&mut self) {
+        self.core.rewind();
+    }
+
+    /// Doubles (+1) or halves (-1) the pins' playback speed (⅛× to 8×).
+    #[wasm_bindgen(js_name = changeSpeed)]
+    pub fn change_speed(&mut self, indices: &[u32], steps: i32) {
+        self.core.change_speed(&pins(indices), steps);
+    }
+
+    /// Turns (radians, clockwise on screen) and scales the pins' trajectories about their centroids.
+    #[wasm_bindgen(js_name = rotateScale)]
+    pub fn rotate_scale(&mut self, indices: &[u32], angle: f64, scale: f64) {
+        self.core.rotate_scale(&pins(indices), angle, scale);
+    }
+
     pub fn offset(&mut self, indices: &[u32], samples: i32) {
         self.core.offset(&pins(indices), samples as i64);
     }
@@ -172,4 +196,19 @@ impl Default for Timeline {
     fn default() -> Self {
         Self::new()
     }
+}
+
+/// The metronome's next click after `clock_ms`: `[in_ms, index, beats, period_ms]`. With a
+/// master cycle (`cycle_ms` finite) `clock_ms` is the master clock and the beats fit the loop;
+/// otherwise it is the metronome's own clock and the beats run free at `bpm` in 4/4.
+#[wasm_bindgen(js_name = metronomeNextBeat)]
+pub fn metronome_next_beat(clock_ms: f64, cycle_ms: f64, bpm: f64) -> Vec<f64> {
+    let cycle = (cycle_ms.is_finite() && cycle_ms > 0.0).then_some(cycle_ms / 1000.0);
+    let b = crate::animation::metronome::next_beat(clock_ms / 1000.0, cycle, bpm);
+    vec![
+        b.in_s * 1000.0,
+        b.index as f64,
+        b.of as f64,
+        b.period_s * 1000.0,
+    ]
 }

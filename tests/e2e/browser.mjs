@@ -8,6 +8,7 @@ export const FLAGS = [
   '--no-sandbox', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
   '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
+  '--autoplay-policy=no-user-gesture-required',
 ];
 
 export const QUADRUPED = JSON.parse(readFileSync(new URL('../fixtures/quadruped.json', import.meta.url), 'utf8'));

@@ -215,3 +215,103 @@ test('inflate: a pull in the turned view grabs the part seen under the pointer',
     await browser.close();
   }
 });
+
+test('metronome, speed, turning and scaling trajectories, recording modes, rewind', { timeout: 300_000 }, async () => {
+  const { browser, page, errors } = await openApp(base, '&backend=webgl2');
+  const mm = (f, arg) => page.evaluate(f, arg);
+  const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+  try {
+    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+    await page.waitForFunction(() => window.__mm.parts.length === 6);
+    await page.keyboard.press('3');
+    await waitSettled(page, 5000);
+    await waitView(page);
+    for (const [x, y] of [[400, 590], [600, 590], [360, 575], [560, 575]]) { const c = await client(x, y); await page.mouse.click(c.x, c.y); }
+
+    // Before any loop exists the metronome runs free at the tempo: 120 bpm is a click per 500 ms.
+    await page.fill('#bpm', '120');
+    await page.press('#bpm', 'Enter');
+    await page.keyboard.press('m');
+    let met = await mm(() => window.__mm.metronome);
+    assert.equal(met.on, true);
+    assert.equal(met.bpm, 120);
+    await page.waitForTimeout(1700);
+    met = await mm(() => window.__mm.metronome);
+    assert.equal(met.audio, 'running');
+    assert.ok(met.clicks.length >= 3, `${met.clicks.length} clicks`);
+    const gaps = met.clicks.slice(1).map((c, i) => c.at - met.clicks[i].at);
+    assert.ok(gaps.every((g) => Math.abs(g - 500) < 15), `free clicks every 500 ms: ${gaps}`);
+    assert.ok(met.clicks.some((c) => c.index === 0) && met.clicks.every((c) => c.of === 4), JSON.stringify(met.clicks));
+
+    // Record a loop; the clicks then fit it: a whole number of beats per loop.
+    await page.keyboard.press('e');
+    const start = await client(...onCircle(0));
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 72; k++) {
+      const p = await client(...onCircle((k / 72) * 2 * Math.PI));
+      await page.mouse.move(p.x, p.y);
+      await page.waitForTimeout(20);
+    }
+    await page.mouse.up();
+    const m = await mm(() => window.__mm.motion);
+    await page.waitForTimeout(2 * m.cycleMs);
+    met = await mm(() => window.__mm.metronome);
+    const beats = Math.max(1, Math.round((m.cycleMs * 120) / 60000));
+    const last = met.clicks.slice(-4);
+    for (const c of last) {
+      assert.equal(c.of, beats);
+      assert.ok(Math.abs(c.periodMs - m.cycleMs / beats) < 1e-6);
+    }
+    const lastGaps = last.slice(1).map((c, i) => c.at - last[i].at);
+    assert.ok(lastGaps.every((g) => Math.abs(g - m.cycleMs / beats) < 15), `clicks fit the loop: ${lastGaps} vs ${m.cycleMs / beats}`);
+    await page.keyboard.press('m');
+    assert.equal((await mm(() => window.__mm.metronome)).on, false);
+
+    // Speed: twice as fast, then half; clamped and saved with the motion.
+    const head = 4;
+    const motionOf = async () => JSON.parse(await sketchJson(page)).pins[head].motion;
+    assert.deepEqual(await mm(() => window.__mm.selectedPins), [head]);
+    await page.keyboard.press(']');
+    assert.equal((await motionOf()).speed_log2, 1);
+    await page.keyboard.press('[');
+    await page.keyboard.press('[');
+    assert.equal((await motionOf()).speed_log2, -1);
+
+    // Turning 15° and growing by 10 % about the trajectory's centre.
+    const polar = (mo) => {
+      const n = mo.samples.length;
+      const c = mo.samples.reduce((s, p) => [s[0] + p[0] / n, s[1] + p[1] / n], [0, 0]);
+      const d = [mo.samples[0][0] - c[0], mo.samples[0][1] - c[1]];
+      return { c, angle: Math.atan2(d[1], d[0]), r: Math.hypot(d[0], d[1]) };
+    };
+    const p0 = polar(await motionOf());
+    await page.keyboard.press('.');
+    const p1 = polar(await motionOf());
+    const turn = ((p1.angle - p0.angle + 3 * Math.PI) % (2 * Math.PI)) - Math.PI;
+    assert.ok(Math.abs(turn - Math.PI / 12) < 0.01, `turned ${(turn * 180) / Math.PI}°`);
+    assert.ok(Math.hypot(p1.c[0] - p0.c[0], p1.c[1] - p0.c[1]) < 0.05);
+    await page.keyboard.press('>');
+    const p2 = polar(await motionOf());
+    assert.ok(Math.abs(p2.r / p1.r - 1.1) < 0.01, `grew ×${p2.r / p1.r}`);
+    await page.keyboard.press('Control+z');
+    assert.ok(Math.abs(polar(await motionOf()).r - p1.r) < 0.01, 'undone');
+
+    // Recording modes cycle; rewind puts the clock at the loop's start.
+    for (const mode of ['average', 'time-scaled', 'overwrite']) {
+      await page.keyboard.press('t');
+      assert.equal((await mm(() => window.__mm.motion)).mode, mode);
+    }
+    await page.keyboard.press(' ');
+    await page.keyboard.press('Home');
+    assert.equal((await mm(() => window.__mm.motion)).timeMs, 0);
+
+    // The sheet lists the new keys.
+    await page.keyboard.press('?');
+    assert.match(await page.textContent('#sheet'), /Metronome on or off/);
+    assert.deepEqual(errors, []);
+    assert.equal(await mm(() => window.__mm.lastError), null);
+  } finally {
+    await browser.close();
+  }
+});

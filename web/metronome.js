@@ -1,0 +1,83 @@
+// The click track (paper §4): Web Audio clicks scheduled a little ahead on the audio clock, at
+// the times the core's metronome gives (src/animation/metronome.rs) — free at the tempo before
+// any motion exists, fitted to the master loop after. A timer, not the frame loop, drives it, so
+// it keeps time while nothing moves on screen.
+import { metronomeNextBeat } from '../dist/pkg/monster_mash.js';
+
+const LOOKAHEAD_MS = 120;
+const TICK_MS = 25;
+
+export class Metronome {
+  /** `source()` says `{ active, clockMs, cycleMs }`: whether to click now, the clock to click
+   *  on (the master clock when a loop exists) and the loop length (NaN without one). */
+  constructor(source) {
+    this.source = source;
+    this.on = false;
+    this.bpm = 100;
+    this.ctx = null;
+    this.timer = 0;
+    this.lastAt = -Infinity;   // audio time (s) of the last click scheduled
+    this.clicks = [];          // the last few: {at (ms, audio clock), index, of, periodMs}
+    this.freeOrigin = 0;       // performance.now() when free running started
+  }
+
+  toggle() {
+    this.on = !this.on;
+    if (this.on) {
+      try {
+        this.ctx ??= new AudioContext();
+        this.ctx.resume?.();
+      } catch (err) {
+        this.on = false;
+        throw new Error(`this browser cannot play audio (${err.message ?? err})`);
+      }
+      // The first click, beat one, comes right away.
+      this.freeOrigin = performance.now() + 30;
+      this.lastAt = -Infinity;
+      this.timer = setInterval(() => this.schedule(), TICK_MS);
+      this.schedule();
+    } else {
+      clearInterval(this.timer);
+    }
+    return this.on;
+  }
+
+  setBpm(bpm) {
+    if (Number.isFinite(bpm)) this.bpm = Math.min(240, Math.max(30, bpm));
+    return this.bpm;
+  }
+
+  schedule() {
+    if (!this.on || !this.ctx) return;
+    const { active, clockMs, cycleMs } = this.source();
+    if (!active) { this.lastAt = -Infinity; return; }
+    const looped = Number.isFinite(cycleMs);
+    const clock = looped ? clockMs : performance.now() - this.freeOrigin;
+    const [inMs, index, of, periodMs] = metronomeNextBeat(clock, looped ? cycleMs : NaN, this.bpm);
+    if (inMs > LOOKAHEAD_MS) return;
+    let at = this.ctx.currentTime + inMs / 1000;
+    const period = periodMs / 1000;
+    // One click per beat: the next beat is the one a period after the last scheduled.
+    if (at < this.lastAt + period * 0.5) return;
+    // Locked to the last click while the clock runs smoothly (the page's clock moves in frame
+    // steps and the audio clock in render quanta; neither jitter should reach the ear); a jump
+    // (rewind, a new loop) re-times it.
+    if (Math.abs(at - (this.lastAt + period)) < 0.03) at = this.lastAt + period;
+    this.lastAt = at;
+    this.click(at, index === 0);
+    this.clicks.push({ at: at * 1000, index, of, periodMs });
+    if (this.clicks.length > 16) this.clicks.shift();
+  }
+
+  click(at, accent) {
+    const osc = this.ctx.createOscillator();
+    const gain = this.ctx.createGain();
+    osc.frequency.value = accent ? 1320 : 880;
+    gain.gain.setValueAtTime(0.0001, at);
+    gain.gain.exponentialRampToValueAtTime(accent ? 0.5 : 0.3, at + 0.002);
+    gain.gain.exponentialRampToValueAtTime(0.0001, at + 0.05);
+    osc.connect(gain).connect(this.ctx.destination);
+    osc.start(at);
+    osc.stop(at + 0.06);
+  }
+}
