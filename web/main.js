@@ -1,10 +1,15 @@
 // The page: input, modes, document and history, workers, frame composition. Geometry, solving
-// and drawing live in wasm (the core and the wgpu renderer); this file translates events.
+// and drawing live in wasm (the core and the wgpu renderer); this file translates events. The
+// file format, 2D outline geometry, view matrices and overlay are pure modules beside it.
 import init, { Scene, Timeline, installPanicHook } from '../dist/pkg/monster_mash.js';
 import { KEYS, shortcutSheet } from './keys.js';
 import { exampleSketch } from './example.js';
 import { Motion } from './motion.js';
 import { Metronome } from './metronome.js';
+import { sketchJson, parseSketch } from './sketch-file.js';
+import { pointInPolygon, strokeLength, reorderLayers, computeStretches } from './geometry2d.js';
+import { clipFromSketch2d, matrices } from './view.js';
+import { overlayVertices } from './overlay.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -61,17 +66,8 @@ function setStatus(text) { $('status').textContent = text; }
 
 // ---------------------------------------------------------------- document & history
 function snapshot() { return JSON.stringify(state.doc); }
-function sketchJson(doc = state.doc) {
-  return JSON.stringify({
-    format: 'monster-mash-sketch', version: 1, canvas: { width: AREA.w, height: AREA.h },
-    // `pressures` and `motion` are this app's additions to the interchange format (readers
-    // that do not know them ignore them).
-    parts: doc.parts.map((p) => ({ name: p.name, points: p.points, ...(p.inflation !== 1 ? { inflation: p.inflation } : {}), ...(p.pressures ? { pressures: p.pressures } : {}) })),
-    pins: doc.pins.map((p) => ({ name: p.name, at: p.at, to: p.to, ...(p.side === 'back' ? { side: 'back' } : {}), ...(p.motion ? { motion: p.motion } : {}) })),
-  });
-}
 function autosave() {
-  try { localStorage.setItem(STORAGE_KEY, sketchJson()); } catch (_) { /* storage full or denied */ }
+  try { localStorage.setItem(STORAGE_KEY, sketchJson(state.doc, AREA)); } catch (_) { /* storage full or denied */ }
 }
 /** Applies an edit as one undoable step. */
 function edit(fn) {
@@ -108,29 +104,13 @@ function uniqueName(base) {
   while (names.has(`${base}-${i}`)) i++;
   return `${base}-${i}`;
 }
-/** Parses an interchange-format file; throws with a user-facing message. */
-function parseSketch(text) {
-  let v;
-  try { v = JSON.parse(text); } catch (e) { throw new Error(`This file is not valid JSON (${e.message}).`); }
-  if (!v || v.format !== 'monster-mash-sketch') throw new Error('This is not a Monster Mash sketch file.');
-  if (v.version !== 1) throw new Error(`Sketch format version ${v.version} is not supported.`);
-  if (!Array.isArray(v.parts)) throw new Error('The sketch has no list of parts.');
-  const finite = (q) => Array.isArray(q) && q.length === 2 && q.every(Number.isFinite);
-  const parts = v.parts.map((p, i) => {
-    if (!p || !Array.isArray(p.points) || !p.points.every(finite)) throw new Error(`Part ${i} has invalid points.`);
-    const pressures = Array.isArray(p.pressures) && p.pressures.length === p.points.length && p.pressures.every((x) => Number.isFinite(x) && x >= 0 && x <= 1) ? p.pressures : undefined;
-    return { name: typeof p.name === 'string' ? p.name : `part-${i}`, points: p.points, inflation: Number.isFinite(p.inflation) ? p.inflation : 1, ...(pressures ? { pressures } : {}) };
-  });
-  const pins = (Array.isArray(v.pins) ? v.pins : []).filter((p) => p && finite(p.at)).map((p, i) => ({
-    name: typeof p.name === 'string' ? p.name : `pin-${i}`, at: p.at, to: finite(p.to) ? p.to : p.at, side: p.side === 'back' ? 'back' : 'front',
-    ...(p.motion ? { motion: p.motion } : {}),
-  }));
-  // Motions are checked by the core, all or nothing.
+/** Why the pins' recorded motions cannot be used, or null: the core checks them on a scratch
+ *  timeline (for parseSketch). */
+function checkMotions(pins) {
   const check = new Motion(new Timeline());
   const bad = check.load(pins);
   check.tl.free();
-  if (bad) throw new Error(`Its recorded motions are damaged (${bad}).`);
-  return { parts, pins };
+  return bad;
 }
 
 // ---------------------------------------------------------------- view transforms
@@ -152,24 +132,6 @@ function sketchFromClient(cx, cy) {
   const r = canvas.getBoundingClientRect();
   return { x: (cx - r.left - state.view.ox) / state.view.scale, y: (cy - r.top - state.view.oy) / state.view.scale };
 }
-function clipFromSketch2d(x, y) {
-  const { w, h } = cssSize();
-  return [((state.view.ox + x * state.view.scale) / w) * 2 - 1, 1 - ((state.view.oy + y * state.view.scale) / h) * 2];
-}
-// Column-major 4×4 helpers.
-function mul(a, b) {
-  const o = new Array(16).fill(0);
-  for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) o[c * 4 + r] += a[k * 4 + r] * b[c * 4 + k];
-  return o;
-}
-function translate(x, y, z) { return [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, x, y, z, 1]; }
-function rotation(yaw, pitch) {
-  // Model space: x right, y down, z into the screen.
-  const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
-  const ry = [cy, 0, -sy, 0, 0, 1, 0, 0, sy, 0, cy, 0, 0, 0, 0, 1];
-  const rx = [1, 0, 0, 0, 0, cp, sp, 0, 0, -sp, cp, 0, 0, 0, 0, 1];
-  return mul(rx, ry);
-}
 function modelCentre() {
   const b = state.built?.mesh?.positions;
   if (!b) return [AREA.w / 2, AREA.h / 2];
@@ -177,91 +139,8 @@ function modelCentre() {
   for (let i = 0; i < n; i++) { x += b[3 * i]; y += b[3 * i + 1]; }
   return [x / n, y / n];
 }
-/** clip_from_model: rotate about the model centre, then the 2D view fit, depth into [0, 1]. */
-function matrices() {
-  const { w, h } = cssSize();
-  const [cx, cy] = modelCentre();
-  const rot = mul(translate(cx, cy, 0), mul(rotation(state.view.yaw, state.view.pitch), translate(-cx, -cy, 0)));
-  const s = state.view.scale;
-  const ortho = [2 * s / w, 0, 0, 0, 0, -2 * s / h, 0, 0, 0, 0, 1 / 8000, 0, 2 * state.view.ox / w - 1, 1 - 2 * state.view.oy / h, 0.5, 1];
-  const clip = mul(ortho, rot);
-  const flip = [1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1];
-  const view = mul(flip, rotation(state.view.yaw, state.view.pitch));
-  return { clip, view, rot };
-}
-
-// ---------------------------------------------------------------- overlay (strokes, pins)
-function pushLine(out, a, b, widthPx, color) {
-  const { w, h } = cssSize();
-  const pa = clipFromSketch2d(a[0], a[1]), pb = clipFromSketch2d(b[0], b[1]);
-  const dx = (pb[0] - pa[0]) * w, dy = (pb[1] - pa[1]) * h;
-  const len = Math.hypot(dx, dy) || 1;
-  const nx = (-dy / len) * widthPx / w, ny = (dx / len) * widthPx / h;
-  const v = [[pa[0] + nx, pa[1] + ny], [pa[0] - nx, pa[1] - ny], [pb[0] + nx, pb[1] + ny], [pb[0] - nx, pb[1] - ny]];
-  for (const i of [0, 1, 2, 2, 1, 3]) out.push(v[i][0], v[i][1], ...color);
-}
-function pushDisc(out, c, radiusPx, color) {
-  const { w, h } = cssSize();
-  const p = clipFromSketch2d(c[0], c[1]);
-  const n = 16;
-  for (let i = 0; i < n; i++) {
-    const a0 = (i / n) * 2 * Math.PI, a1 = ((i + 1) / n) * 2 * Math.PI;
-    out.push(p[0], p[1], ...color,
-      p[0] + Math.cos(a0) * radiusPx * 2 / w, p[1] + Math.sin(a0) * radiusPx * 2 / h, ...color,
-      p[0] + Math.cos(a1) * radiusPx * 2 / w, p[1] + Math.sin(a1) * radiusPx * 2 / h, ...color);
-  }
-}
-function overlayVertices() {
-  const out = [];
-  if (state.mode === 'draw') {
-    const border = [[0, 0], [AREA.w, 0], [AREA.w, AREA.h], [0, AREA.h]];
-    for (let i = 0; i < 4; i++) pushLine(out, border[i], border[(i + 1) % 4], 0.5, [0.7, 0.7, 0.75, 1]);
-    state.doc.parts.forEach((p, i) => {
-      const sel = state.selected.has(i);
-      const color = sel ? [0.1, 0.3, 0.95, 1] : [0.12, 0.12, 0.14, 1];
-      const pts = p.points;
-      for (let k = 0; k + 1 < pts.length; k++) pushLine(out, pts[k], pts[k + 1], 1.5, color);
-      if (pts.length > 2) {
-        // Merging stretches of the closing segment in green; the rest is ordinary contour.
-        for (const st of closingStretches(i)) {
-          pushLine(out, st.from, st.to, st.merging ? 1.6 : 1.2, st.merging ? (sel ? [0.05, 0.7, 0.2, 1] : [0.2, 0.65, 0.3, 0.8]) : color);
-        }
-      }
-    });
-    const s = state.stroke;
-    if (s) for (let k = 0; k + 1 < s.points.length; k++) pushLine(out, s.points[k], s.points[k + 1], 1.5, s.behind ? [0.55, 0.55, 0.6, 1] : [0.12, 0.12, 0.14, 1]);
-  } else if (state.mode === 'animate') {
-    if (motion.showPins) {
-      // Trajectories under the pins: 3 px when selected, the master's green, a dot at the
-      // first sample; the segment at a recording's write head is left out.
-      const master = motion.master;
-      state.doc.pins.forEach((p, i) => {
-        const tr = p.motion || motion.recording ? motion.trajectory(i) : null;
-        if (!tr || tr.points.length < 2) return;
-        const color = i === master ? [0.1, 0.6, 0.25, 0.95] : [0.15, 0.15, 0.2, 0.9];
-        const width = state.selected.has(i) ? 3 : 1.2;
-        const n = tr.points.length;
-        const closed = tr.gap < 0;
-        for (let k = 0; k < (closed ? n : n - 1); k++) {
-          if (k === tr.gap) continue;
-          pushLine(out, tr.points[k], tr.points[(k + 1) % n], width, color);
-        }
-        pushDisc(out, tr.points[0], 3.5, [0.05, 0.05, 0.05, 1]);
-      });
-      state.doc.pins.forEach((p, i) => {
-        const sel = state.selected.has(i);
-        pushDisc(out, p.to, sel ? 9 : 8, [0.05, 0.05, 0.05, 1]);
-        pushDisc(out, p.to, 6, p.side === 'back' ? [0.95, 0.55, 0.2, 1] : [0.9, 0.15, 0.15, 1]);
-      });
-    }
-    const b = state.band;
-    if (b) {
-      const c = [[b.from[0], b.from[1]], [b.to[0], b.from[1]], [b.to[0], b.to[1]], [b.from[0], b.to[1]]];
-      for (let k = 0; k < 4; k++) pushLine(out, c[k], c[(k + 1) % 4], 0.75, [0.05, 0.05, 0.05, 0.9]);
-    }
-  }
-  return new Float32Array(out);
-}
+/** The view's matrices for this frame (view.js). */
+function currentMatrices() { return matrices(state.view, cssSize(), modelCentre()); }
 
 // ---------------------------------------------------------------- workers
 let xyWorker = null, zWorker = null;
@@ -319,7 +198,7 @@ function onWorkerMessage(name, m) {
 }
 let builtJson = null;
 function rebuildIfNeeded() {
-  const json = sketchJson({ parts: state.doc.parts, pins: [] });
+  const json = sketchJson({ parts: state.doc.parts, pins: [] }, AREA);
   if (json === builtJson) { sendPins(); return; }
   builtJson = json;
   state.generation++;
@@ -409,14 +288,6 @@ function animateView(target) {
 
 // ---------------------------------------------------------------- pointer input
 const pens = new Set();
-function pointInPolygon(x, y, pts) {
-  let inside = false;
-  for (let i = 0, j = pts.length - 1; i < pts.length; j = i++) {
-    const [xi, yi] = pts[i], [xj, yj] = pts[j];
-    if ((yi > y) !== (yj > y) && x < xi + ((y - yi) * (xj - xi)) / (yj - yi)) inside = !inside;
-  }
-  return inside;
-}
 function partsUnder(x, y) {
   const out = [];
   state.doc.parts.forEach((p, i) => { if (p.points.length > 2 && pointInPolygon(x, y, p.points)) out.push(i); });
@@ -485,7 +356,7 @@ canvas.addEventListener('pointerdown', (e) => {
  *  pick runs on the rotated model, so a part's depth decides what is hit, and the bound point
  *  is the model-space point of that surface. */
 function bindInView(x, y, back) {
-  const { rot } = matrices();
+  const { rot } = currentMatrices();
   const hit = scene.pickInView(x, y, back, new Float32Array(rot));
   if (!hit) return null;
   const face = hit[0];
@@ -548,7 +419,7 @@ canvas.addEventListener('pointermove', (e) => {
   const pull = state.pulls.find((p) => p.id === e.pointerId);
   if (pull) {
     const s = sketchFromClient(e.clientX, e.clientY);
-    const { rot } = matrices();
+    const { rot } = currentMatrices();
     const dx = s.x - pull.start[0], dy = s.y - pull.start[1];
     pull.to = [pull.binding.point[0] + rot[0] * dx + rot[1] * dy, pull.binding.point[1] + rot[4] * dx + rot[5] * dy];
     sendPins();
@@ -605,7 +476,6 @@ canvas.addEventListener('wheel', (e) => {
 }
 attachCanvasListeners();
 
-function strokeLength(pts) { let l = 0; for (let i = 1; i < pts.length; i++) l += Math.hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]); return l; }
 function finishStroke(s, e) {
   const length = strokeLength(s.points);
   if (length < 8 || s.points.length < 4) {
@@ -735,7 +605,7 @@ const commands = {
   fit: () => fitView(),
   resetView: () => { state.view.yaw = 0; state.view.pitch = 0; fitView(); },
   open: () => $('openfile').click(),
-  save: () => download('sketch.json', sketchJson(), 'application/json'),
+  save: () => download('sketch.json', sketchJson(state.doc, AREA), 'application/json'),
   image: () => $('imagefile').click(),
   help: () => { const el = $('sheet'); el.hidden = !el.hidden; },
   record: () => {
@@ -803,73 +673,24 @@ function syncMotionButtons() {
   $('metronome').setAttribute('aria-pressed', !!metronome?.on);
   $('pins').setAttribute('aria-pressed', motion.showPins);
 }
-/** Whether two outlines overlap in 2D (a vertex of one inside the other, after a box test). */
-function overlaps(a, b) {
-  const box = (p) => p.reduce((m, [x, y]) => [Math.min(m[0], x), Math.min(m[1], y), Math.max(m[2], x), Math.max(m[3], y)], [Infinity, Infinity, -Infinity, -Infinity]);
-  const [ba, bb] = [box(a), box(b)];
-  if (ba[0] > bb[2] || bb[0] > ba[2] || ba[1] > bb[3] || bb[1] > ba[3]) return false;
-  return a.some(([x, y]) => pointInPolygon(x, y, b)) || b.some(([x, y]) => pointInPolygon(x, y, a));
-}
-/** Moves the selected layers (reference §3.2): ±1 passes the next layer each one overlaps; ±∞
- *  goes to the front or back. Selected layers keep their relative order. */
+/** Moves the selected layers one overlapping layer (±1) or to the front or back (±∞). */
 function moveLayers(step) {
   if (state.mode !== 'draw' || !state.selected.size) return;
   edit((d) => {
-    const order = d.parts.map((p, i) => ({ p, sel: state.selected.has(i) }));
-    const dir = Math.sign(step);
-    const limit = Number.isFinite(step) ? Math.abs(step) : Infinity;
-    const picks = order.map((o, i) => (o.sel ? i : -1)).filter((i) => i >= 0);
-    if (dir > 0) picks.reverse();
-    for (const start of picks) {
-      let i = order.findIndex((o) => o.p === d.parts[start]);
-      let passed = 0;
-      while (passed < limit) {
-        const j = i + dir;
-        if (j < 0 || j >= order.length || order[j].sel) break;
-        const counts = !Number.isFinite(step) || overlaps(order[i].p.points, order[j].p.points);
-        [order[i], order[j]] = [order[j], order[i]];
-        i = j;
-        if (counts) passed++;
-      }
-    }
-    d.parts = order.map((o) => o.p);
-    state.selected = new Set(order.map((o, i) => (o.sel ? i : -1)).filter((i) => i >= 0));
+    const moved = reorderLayers(d.parts, state.selected, step);
+    d.parts = moved.parts;
+    state.selected = moved.selected;
   });
 }
-/** Splits a part's closing segment into stretches that merge (inside another part by more than
- *  a pixel) and stretches that are drawn contour, for the overlay. */
+/** A part's closing stretches (geometry2d.js), kept until the next edit: the overlay asks for
+ *  them every frame. */
 const stretchCache = new Map();
 function closingStretches(i) {
   const key = `${i}:${state.doc.parts.length}`;
   if (stretchCache.has(key)) return stretchCache.get(key);
-  const result = computeStretches(i);
+  const result = computeStretches(state.doc.parts, i);
   stretchCache.set(key, result);
   return result;
-}
-function computeStretches(i) {
-  const pts = state.doc.parts[i].points;
-  const a = pts[pts.length - 1], b = pts[0];
-  const len = Math.hypot(b[0] - a[0], b[1] - a[1]);
-  const n = Math.max(1, Math.round(len / 3));
-  const others = state.doc.parts.filter((_, k) => k !== i && _.points.length > 2);
-  const distToEdges = (x, y, poly) => {
-    let best = Infinity;
-    for (let k = 0, m = poly.length - 1; k < poly.length; m = k++) {
-      const [x1, y1] = poly[m], [x2, y2] = poly[k];
-      const dx = x2 - x1, dy = y2 - y1, l2 = dx * dx + dy * dy;
-      const t = l2 ? Math.max(0, Math.min(1, ((x - x1) * dx + (y - y1) * dy) / l2)) : 0;
-      best = Math.min(best, Math.hypot(x - x1 - t * dx, y - y1 - t * dy));
-    }
-    return best;
-  };
-  const out = [];
-  for (let k = 0; k < n; k++) {
-    const t0 = k / n, t1 = (k + 1) / n, tm = (t0 + t1) / 2;
-    const p = [a[0] + (b[0] - a[0]) * tm, a[1] + (b[1] - a[1]) * tm];
-    const merging = others.some((o) => pointInPolygon(p[0], p[1], o.points) && distToEdges(p[0], p[1], o.points) > 1);
-    out.push({ from: [a[0] + (b[0] - a[0]) * t0, a[1] + (b[1] - a[1]) * t0], to: [a[0] + (b[0] - a[0]) * t1, a[1] + (b[1] - a[1]) * t1], merging });
-  }
-  return out;
 }
 function download(name, text, type) {
   const a = document.createElement('a');
@@ -883,7 +704,7 @@ $('openfile').addEventListener('change', async (e) => {
   e.target.value = '';
   if (!f) return;
   try {
-    const doc = parseSketch(await f.text());
+    const doc = parseSketch(await f.text(), checkMotions);
     edit((d) => { d.parts = doc.parts; d.pins = doc.pins; });
     state.selected.clear();
     showMessage(`Opened ${f.name}: ${doc.parts.length} parts.`, 3000);
@@ -983,7 +804,7 @@ function frame() {
     state.dirtyPositions = false;
   }
   if (state.image) {
-    const [x0, y0] = clipFromSketch2d(0, 0), [x1, y1] = clipFromSketch2d(AREA.w, AREA.h);
+    const [x0, y0] = clipFromSketch2d(state.view, cssSize(), 0, 0), [x1, y1] = clipFromSketch2d(state.view, cssSize(), AREA.w, AREA.h);
     scene.placeImage(x0, y0, x1, y1, state.mode === 'draw' ? 0.45 : 0);
   }
   let playing = false;
@@ -992,8 +813,11 @@ function frame() {
     playing = motion.tick(state.doc.pins);
     if (playing || motion.shift.size) sendPins();
   }
-  const { clip, view } = matrices();
-  scene.setOverlay(overlayVertices());
+  const { clip, view } = currentMatrices();
+  scene.setOverlay(overlayVertices({
+    mode: state.mode, area: AREA, view: state.view, size: cssSize(), doc: state.doc, selected: state.selected,
+    stroke: state.stroke, band: state.band, motion, closingStretches,
+  }));
   const alpha = state.mode === 'draw' ? 0 : 1;
   try {
     scene.render(new Float32Array(clip), new Float32Array(view), alpha);
@@ -1052,7 +876,7 @@ async function start() {
   fitView();
   const saved = (() => { try { return localStorage.getItem(STORAGE_KEY); } catch (_) { return null; } })();
   if (saved) {
-    try { state.doc = parseSketch(saved); } catch (_) { showMessage('The autosaved sketch could not be read; starting empty.'); }
+    try { state.doc = parseSketch(saved, checkMotions); } catch (_) { showMessage('The autosaved sketch could not be read; starting empty.'); }
   } else if (!TEST) {
     state.doc = exampleSketch();
   }
@@ -1114,7 +938,7 @@ function installTestHook() {
       get backend() { return scene ? scene.backend : null; },
       get lastError() { return state.lastError; },
       get canUndo() { return history.undo.length > 0; },
-      sketchJson: () => sketchJson(),
+      sketchJson: () => sketchJson(state.doc, AREA),
       loseDevice: () => { scene?.loseDevice(); requestDraw(); },
       clientFromSketch: (x, y) => clientFromSketch(x, y),
     }),
