@@ -56,7 +56,7 @@ export function computeStretches(parts, i) {
   const a = pts[pts.length - 1], b = pts[0];
   const len = Math.hypot(b[0] - a[0], b[1] - a[1]);
   const n = Math.max(1, Math.round(len / 3));
-  const others = parts.filter((_, k) => k !== i && _.points.length > 2);
+  const others = parts.filter((p, k) => k !== i && p.points.length > 2);
   const distToEdges = (x, y, poly) => {
     let best = Infinity;
     for (let k = 0, m = poly.length - 1; k < poly.length; m = k++) {

@@ -36,6 +36,7 @@ export const KEYS = [
   { keys: '-', what: 'Shift the selected pins\' motion one sample back', command: 'offsetEarlier', match: (e) => !ctrl(e) && (e.key === '-' || e.key === '_') },
   { keys: 'Ctrl+C', what: 'Copy the selected pin\'s motion', command: 'copyMotion', match: (e) => ctrl(e) && e.key.toLowerCase() === 'c' },
   { keys: 'Ctrl+V', what: 'Give the selected pins the copied motion', command: 'pasteMotion', match: (e) => ctrl(e) && e.key.toLowerCase() === 'v' },
+  { keys: 'N', what: 'Start over (undoable)', command: 'newProject', match: (e) => !ctrl(e) && e.key.toLowerCase() === 'n' },
   { keys: 'Ctrl+O', what: 'Open a sketch', command: 'open', match: (e) => ctrl(e) && e.key.toLowerCase() === 'o' },
   { keys: 'Ctrl+S', what: 'Save the sketch', command: 'save', match: (e) => ctrl(e) && e.key.toLowerCase() === 's' },
   { keys: '?', what: 'Show or hide this sheet', command: 'help', match: (e) => e.key === '?' },

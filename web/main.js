@@ -218,6 +218,7 @@ function bindPins() {
   if (lost) {
     // Their part is gone: the pins go with it (undoing the deletion brings both back).
     state.doc.pins = state.doc.pins.filter((_, i) => bindings[i]);
+    motion.load(state.doc.pins); // their motions go too; the rest keep their pins' indices
     state.selected.clear();
     autosave();
     showMessage(`${lost} pin${lost > 1 ? 's were' : ' was'} removed with ${lost > 1 ? 'their parts' : 'its part'}.`, 4000);
@@ -601,6 +602,13 @@ const commands = {
     if (!state.doc.pins.length) { xyWorker?.postMessage({ type: 'reset' }); return; }
     edit((d) => { d.pins.forEach((p) => { p.to = [...p.at]; }); });
     sendPins();
+  },
+  newProject: () => {
+    if (!state.doc.parts.length && !state.doc.pins.length) return;
+    setMode('draw');
+    edit((d) => { d.parts = []; d.pins = []; });
+    state.selected.clear();
+    showMessage('Started over. Ctrl+Z brings the previous work back.', 5000);
   },
   fit: () => fitView(),
   resetView: () => { state.view.yaw = 0; state.view.pitch = 0; fitView(); },

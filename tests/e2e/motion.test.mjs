@@ -177,6 +177,12 @@ test('double-click duplicates a part behind everything; again removes the copy',
     doc = JSON.parse(await sketchJson(page));
     assert.equal(doc.parts.length, 6, 'the second double-click removes the copy');
     assert.equal(doc.parts[5].name, 'head');
+    // N starts over; undo brings the work back.
+    await page.keyboard.press('n');
+    assert.equal(await page.evaluate(() => window.__mm.parts.length), 0);
+    assert.match(await page.textContent('#message'), /Started over/);
+    await page.keyboard.press('Control+z');
+    assert.equal(JSON.parse(await sketchJson(page)).parts.length, 6);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();
@@ -305,6 +311,21 @@ test('metronome, speed, turning and scaling trajectories, recording modes, rewin
     await page.keyboard.press(' ');
     await page.keyboard.press('Home');
     assert.equal((await mm(() => window.__mm.motion)).timeMs, 0);
+
+    // Deleting a leg in draw mode takes its pin; the head's motion stays with the head pin.
+    await page.keyboard.press(' ');
+    await page.keyboard.press('1');
+    const leg = await client(400, 500);
+    await page.mouse.click(leg.x, leg.y);
+    await page.keyboard.press('Delete');
+    assert.equal((await mm(() => window.__mm.parts)).length, 5);
+    await page.keyboard.press('3');
+    await page.waitForFunction(() => window.__mm.pins.length === 4, null, { timeout: 60_000 });
+    assert.equal((await mm(() => window.__mm.motion)).master, 3);
+    const h0 = (await mm(() => window.__mm.pins))[3].to;
+    await page.waitForTimeout(400);
+    const h1 = (await mm(() => window.__mm.pins))[3].to;
+    assert.ok(Math.hypot(h1[0] - h0[0], h1[1] - h0[1]) > 3, `the head pin still plays: ${h0} → ${h1}`);
 
     // The sheet lists the new keys.
     await page.keyboard.press('?');
