@@ -84,7 +84,15 @@ function afterEdit() {
   state.selected = new Set([...state.selected].filter((i) => i < (state.mode === 'animate' ? state.doc.pins.length : state.doc.parts.length)));
   autosave();
   if (state.mode !== 'draw') rebuildIfNeeded();
+  else prebuildSoon();
   requestDraw();
+}
+/** While drawing, the workers build the model shortly after the last edit (off the main
+ *  thread), so Inflate and Animate open at once on it. */
+let prebuildTimer = 0;
+function prebuildSoon() {
+  clearTimeout(prebuildTimer);
+  prebuildTimer = setTimeout(() => { if (state.mode === 'draw' && xyWorker) rebuildIfNeeded(); }, 250);
 }
 function undo() {
   if (!history.undo.length) return;
@@ -168,8 +176,10 @@ function onWorkerMessage(name, m) {
   if (m.type === 'panic') return workerCrashed(name, m.message);
   if (m.type === 'error') {
     if (m.generation !== undefined && m.generation !== state.generation) return;
-    fail(`Could not build the model: ${m.message}`);
     setStatus('');
+    // A build ahead of time while drawing says nothing until the user asks for the model.
+    if (state.mode === 'draw') { state.buildNotice = { error: `Could not build the model: ${m.message}` }; return; }
+    fail(`Could not build the model: ${m.message}`);
     return;
   }
   if (m.generation !== state.generation) return;
@@ -178,7 +188,10 @@ function onWorkerMessage(name, m) {
     state.xy = null; state.z = null;
     scene.setModel(m.mesh.positions, m.mesh.indices, m.mesh.facePart);
     state.bindings = [];
-    if (m.mesh.warnings.length) showMessage(m.mesh.warnings.join('\n'));
+    if (m.mesh.warnings.length) {
+      if (state.mode === 'draw') state.buildNotice = { warning: m.mesh.warnings.join('\n') };
+      else showMessage(m.mesh.warnings.join('\n'));
+    }
     setStatus(`${m.mesh.positions.length / 3} vertices`);
   } else if (m.type === 'xy') {
     state.xy = m.xy;
@@ -203,8 +216,9 @@ function rebuildIfNeeded() {
   builtJson = json;
   state.generation++;
   state.bindings = [];
+  state.buildNotice = null;
   if (!state.doc.parts.length) { scene.clearModel(); state.built = null; return; }
-  setStatus('Inflating…');
+  if (state.mode !== 'draw') setStatus('Inflating…');
   xyWorker.postMessage({ type: 'build', generation: state.generation, sketch: json });
   zWorker.postMessage({ type: 'build', generation: state.generation, sketch: json });
 }
@@ -264,8 +278,15 @@ function setMode(mode) {
   animateView(target);
   if (mode !== 'draw') {
     if (!state.doc.parts.length) { fail('Draw something first: the canvas is empty.'); state.mode = 'draw'; return setModeButtons(); }
+    clearTimeout(prebuildTimer);
     rebuildIfNeeded();
+    if (state.built?.generation !== state.generation) setStatus('Inflating…');
     sendPins();
+    // What a build ahead of time found is told now that the model is asked for.
+    const notice = state.buildNotice;
+    state.buildNotice = null;
+    if (notice?.error) fail(notice.error);
+    else if (notice?.warning) showMessage(notice.warning);
   }
   requestDraw();
 }
@@ -890,6 +911,7 @@ async function start() {
   }
   afterLoad();
   setModeButtons();
+  prebuildSoon();
   probeSent = performance.now(); probe.port2.postMessage(0);
   if (PANIC === 'xy' || PANIC === 'z') {
     setTimeout(() => (PANIC === 'xy' ? xyWorker : zWorker).postMessage({ type: 'panic' }), 50);

@@ -3,7 +3,7 @@
 // reload; rubber-band pin selection; double-click duplicate and its toggle.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, openApp, waitSettled, waitView, colorsAt, sketchJson, QUADRUPED } from './browser.mjs';
+import { startServer, openApp, waitSettled, waitView, colorsAt, sketchJson, drawMouse, QUADRUPED } from './browser.mjs';
 
 let server, base;
 before(async () => ({ server, base } = await startServer()));
@@ -166,6 +166,8 @@ test('double-click duplicates a part behind everything; again removes the copy',
   try {
     await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
     await page.waitForFunction(() => window.__mm.parts.length === 6);
+    // The workers build the model ahead of time while the user is still drawing.
+    await page.waitForFunction(() => window.__mm.mode === 'draw' && window.__mm.vertexCount > 5000, null, { timeout: 60_000 });
     const c = await page.evaluate(() => window.__mm.clientFromSketch(280, 230));
     await page.mouse.dblclick(c.x, c.y);
     let doc = JSON.parse(await sketchJson(page));
@@ -183,6 +185,16 @@ test('double-click duplicates a part behind everything; again removes the copy',
     assert.match(await page.textContent('#message'), /Started over/);
     await page.keyboard.press('Control+z');
     assert.equal(JSON.parse(await sketchJson(page)).parts.length, 6);
+
+    // A sketch that cannot be built says so when the model is asked for, not while drawing.
+    await page.keyboard.press('n');
+    await drawMouse(page, [[100, 100], [160, 100], [220, 100], [160, 100], [100, 100], [160, 100]]);
+    assert.equal(await page.evaluate(() => window.__mm.parts.length), 1);
+    await page.waitForTimeout(1500);
+    assert.doesNotMatch(await page.textContent('#message'), /Could not build/);
+    assert.equal(await page.evaluate(() => window.__mm.lastError), null);
+    await page.keyboard.press('2');
+    await page.waitForFunction(() => /Could not build the model/.test(document.getElementById('message').textContent), null, { timeout: 30_000 });
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();
