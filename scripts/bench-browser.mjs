@@ -90,6 +90,21 @@ try {
       await browser.close();
     }
   }
+  // Switching to animate after a pause in drawing: the workers have built the model already.
+  {
+    const { browser, page } = await openApp(base, backend === 'webgl2' ? '&backend=webgl2' : '');
+    try {
+      await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scaled(1))) });
+      await page.waitForFunction(() => window.__mm.parts.length === 6);
+      await page.waitForFunction(() => window.__mm.vertexCount > 0 && window.__mm.settled, null, { timeout: 120_000 });
+      const t0 = Date.now();
+      await page.keyboard.press('3');
+      await page.waitForFunction(() => window.__mm.mode === 'animate' && window.__mm.vertexCount > 0 && window.__mm.settled, null, { polling: 5 });
+      console.log(JSON.stringify({ name: 'browser/switch-after-pause@default', backend, ms: Date.now() - t0 }));
+    } finally {
+      await browser.close();
+    }
+  }
 } finally {
   server.close();
 }
