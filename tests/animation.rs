@@ -439,6 +439,15 @@ fn speed_average_and_trajectory_transforms() {
     assert!(play.positions()[1].unwrap().distance(slow.at_phase(0.25)) < 1e-6);
     play.advance(3.0 * cycle);
     assert!(play.positions()[1].unwrap().distance(slow.at_phase(0.0)) < 1e-6);
+    // Scrubbing keeps the lap: at ¼× in lap 1 of 4, half a cycle on is 3/8 of the loop.
+    let mut scrub = tl.clone();
+    scrub.rewind();
+    scrub.advance(1.2 * cycle);
+    scrub.seek(0.5);
+    assert!((scrub.time_s() - 1.5 * cycle).abs() < 1e-9);
+    assert!(scrub.positions()[1].unwrap().distance(slow.at_phase(0.375)) < 1e-6);
+    scrub.seek(f64::NAN);
+    assert!((scrub.time_s() - 1.5 * cycle).abs() < 1e-9, "NaN ignored");
     tl.change_speed(&[1], -9);
     assert_eq!(tl.track(1).unwrap().speed_log2, -3, "clamped at 1/8x");
 

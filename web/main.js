@@ -6,6 +6,7 @@ import { KEYS, shortcutSheet } from './keys.js';
 import { exampleSketch } from './example.js';
 import { Motion } from './motion.js';
 import { Metronome } from './metronome.js';
+import { TimelineBar } from './timeline-bar.js';
 import { sketchJson, parseSketch } from './sketch-file.js';
 import { pointInPolygon, strokeLength, reorderLayers, computeStretches } from './geometry2d.js';
 import { clipFromSketch2d, matrices } from './view.js';
@@ -48,6 +49,7 @@ const history = { undo: [], redo: [] };
 let scene = null;
 let motion = null; // the pin-motion driver (web/motion.js), once wasm is loaded
 let metronome = null;
+let timelineBar = null;
 
 // ---------------------------------------------------------------- messages
 let messageTimer = 0;
@@ -842,6 +844,7 @@ function frame() {
     playing = motion.tick(state.doc.pins);
     if (playing || motion.shift.size) sendPins();
   }
+  timelineBar?.update(state.mode);
   const { clip, view } = currentMatrices();
   scene.setOverlay(overlayVertices({
     mode: state.mode, area: AREA, view: state.view, size: cssSize(), doc: state.doc, selected: state.selected,
@@ -890,6 +893,7 @@ async function start() {
     clockMs: motion.clockNow(),
     cycleMs: motion.cycleMs,
   }));
+  timelineBar = new TimelineBar($('timeline'), motion, metronome, () => { state.dirtyPositions = true; requestDraw(); });
   $('bpm').addEventListener('change', (e) => { e.target.value = metronome.setBpm(Number(e.target.value)); });
   // Enter or Esc hands the keyboard back to the shortcuts.
   $('bpm').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') e.target.blur(); });

@@ -12,12 +12,14 @@ export class Motion {
     this.shift = new Map();    // pin index → [dx, dy]: a trajectory being dragged whole
     this.last = null;          // performance.now() of the previous tick
     this.clipboard = null;     // a motion as JSON (Ctrl+C / Ctrl+V)
+    this.dirty = false;        // played positions changed while paused (seek, rewind, edits)
   }
 
   /** Takes the pins' motions into the timeline; a message if one is corrupt (nothing taken). */
   load(pins) {
     try {
       this.tl.setTracks(JSON.stringify(pins.map((p) => p.motion ?? null)));
+      this.dirty = true;
       return null;
     } catch (err) {
       return String(err);
@@ -58,7 +60,8 @@ export class Motion {
   }
 
   /** One frame: the clock moves on by wall time (recording samples the dragged pins) and every
-   *  other animated pin goes to its played position. Returns whether anything moves. */
+   *  other animated pin goes to its played position. Returns whether any pin moved (playing,
+   *  recording, or a seek/edit while paused) — the page then sends the targets and draws on. */
   tick(pins, now = performance.now()) {
     const dt = this.last === null ? 0 : Math.max(0, now - this.last);
     this.last = now;
@@ -75,7 +78,9 @@ export class Motion {
       p.to = [pos[2 * i] + s[0], pos[2 * i + 1] + s[1]];
       any = true;
     });
-    return any && (this.tl.playing || this.tl.recording);
+    const moved = any && (this.tl.playing || this.tl.recording || this.dirty);
+    this.dirty = false;
+    return moved;
   }
 
   /** The pin's trajectory as points (shifted while dragged) and the sample not joined to the
@@ -108,7 +113,8 @@ export class Motion {
   }
   speed(indices, pins, steps) { this.tl.changeSpeed(new Uint32Array(indices), steps); this.store(pins); }
   rotateScale(indices, pins, angle, scale) { this.tl.rotateScale(new Uint32Array(indices), angle, scale); this.store(pins); }
-  rewind() { this.tl.rewind(); }
+  rewind() { this.tl.rewind(); this.dirty = true; }
+  seek(phase) { this.tl.seek(phase); this.dirty = true; }
   get timeMs() { return this.tl.timeMs; }
   /** The master clock now (ms): the last frame's, carried on by the time since while playing. */
   clockNow(now = performance.now()) {

@@ -23,6 +23,14 @@ function pushDisc(out, screen, c, radiusPx, color) {
   }
 }
 
+/** Stroke width (px) of segment k: 1.5 px, or with pen pressure from about 1 to 2.6 px (0.5,
+ *  a mouse's nominal pressure, draws the usual 1.5 px). */
+function strokeWidth(pressures, k) {
+  if (!pressures) return 1.5;
+  const p = ((pressures[k] ?? 0.5) + (pressures[k + 1] ?? 0.5)) / 2;
+  return 1.5 * (0.6 + 0.8 * p);
+}
+
 /** The overlay for one frame. `view` and `size` as in view.js; `doc`, `selected`, `stroke` and
  *  `band` from the page's state; `closingStretches(i)` gives part i's closing stretches
  *  (geometry2d.js); `motion` is the pin-motion driver (animate mode). */
@@ -36,7 +44,7 @@ export function overlayVertices({ mode, area, view, size, doc, selected, stroke,
       const sel = selected.has(i);
       const color = sel ? [0.1, 0.3, 0.95, 1] : [0.12, 0.12, 0.14, 1];
       const pts = p.points;
-      for (let k = 0; k + 1 < pts.length; k++) pushLine(out, screen, pts[k], pts[k + 1], 1.5, color);
+      for (let k = 0; k + 1 < pts.length; k++) pushLine(out, screen, pts[k], pts[k + 1], strokeWidth(p.pressures, k), color);
       if (pts.length > 2) {
         // Merging stretches of the closing segment in green; the rest is ordinary contour.
         for (const st of closingStretches(i)) {
@@ -44,7 +52,10 @@ export function overlayVertices({ mode, area, view, size, doc, selected, stroke,
         }
       }
     });
-    if (stroke) for (let k = 0; k + 1 < stroke.points.length; k++) pushLine(out, screen, stroke.points[k], stroke.points[k + 1], 1.5, stroke.behind ? [0.55, 0.55, 0.6, 1] : [0.12, 0.12, 0.14, 1]);
+    if (stroke) {
+      const pressures = stroke.pointerType === 'pen' ? stroke.pressures : null;
+      for (let k = 0; k + 1 < stroke.points.length; k++) pushLine(out, screen, stroke.points[k], stroke.points[k + 1], strokeWidth(pressures, k), stroke.behind ? [0.55, 0.55, 0.6, 1] : [0.12, 0.12, 0.14, 1]);
+    }
   } else if (mode === 'animate') {
     if (motion.showPins) {
       // Trajectories under the pins: 3 px when selected, the master's green, a dot at the

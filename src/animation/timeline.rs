@@ -194,6 +194,21 @@ impl Timeline {
         self.time_s = 0.0;
     }
 
+    /// Puts the clock at `phase` (0..1) of the current master cycle, keeping which of the
+    /// clock's cycles it is in (scrubbing; slowed motions stay where they were in their loop).
+    /// Ignored without a master or while recording.
+    pub fn seek(&mut self, phase: f64) {
+        let Some(c) = self.cycle_s().filter(|c| *c > 0.0) else {
+            return;
+        };
+        if self.recording.is_some() || !phase.is_finite() {
+            return;
+        }
+        let lap = (self.time_s / c).floor();
+        self.time_s = (lap + phase.clamp(0.0, 1.0 - 1e-9)) * c;
+        self.wrap_clock();
+    }
+
     fn wrap_clock(&mut self) {
         self.time_s = match self.cycle_s() {
             Some(c) if c > 0.0 => self.time_s.rem_euclid(c * SPAN_CYCLES),

@@ -157,6 +157,11 @@ impl Timeline {
         self.core.rewind();
     }
 
+    /// Puts the clock at `phase` (0..1) of the master cycle.
+    pub fn seek(&mut self, phase: f64) {
+        self.core.seek(phase);
+    }
+
     /// Doubles (+1) or halves (-1) the pins' playback speed (⅛× to 8×).
     #[wasm_bindgen(js_name = changeSpeed)]
     pub fn change_speed(&mut self, indices: &[u32], steps: i32) {

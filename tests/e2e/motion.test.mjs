@@ -283,6 +283,21 @@ test('metronome, speed, turning and scaling trajectories, recording modes, rewin
     }
     const lastGaps = last.slice(1).map((c, i) => c.at - last[i].at);
     assert.ok(lastGaps.every((g) => Math.abs(g - m.cycleMs / beats) < 15), `clicks fit the loop: ${lastGaps} vs ${m.cycleMs / beats}`);
+    // The loop bar: paused, pressing at a quarter and three quarters scrubs every motion there.
+    assert.equal(await page.isVisible('#timeline'), true);
+    assert.equal(await page.locator('#timeline .beats i').count(), beats, 'the beats are marked');
+    await page.keyboard.press(' ');
+    const bar = await page.locator('#timeline').boundingBox();
+    const scrubAt = async (f) => {
+      await page.mouse.click(bar.x + f * bar.width, bar.y + bar.height / 2);
+      await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+      return mm(() => ({ phase: window.__mm.motion.phase, to: window.__mm.pins[4].to, playing: window.__mm.motion.playing }));
+    };
+    const q1 = await scrubAt(0.25), q3 = await scrubAt(0.75);
+    assert.ok(Math.abs(q1.phase - 0.25) < 0.02 && Math.abs(q3.phase - 0.75) < 0.02, `scrubbed to ${q1.phase}, ${q3.phase}`);
+    assert.ok(Math.hypot(q3.to[0] - q1.to[0], q3.to[1] - q1.to[1]) > 20, `the pin follows the scrub: ${q1.to} → ${q3.to}`);
+    assert.equal(q3.playing, false, 'scrubbing leaves a paused loop paused');
+    await page.keyboard.press(' ');
     await page.keyboard.press('m');
     assert.equal((await mm(() => window.__mm.metronome)).on, false);
 
