@@ -153,27 +153,29 @@ fn overwrite_recording_is_phase_aligned_with_the_master() {
     let t1 = tl.track(1).unwrap();
     assert_eq!(t1.len(), len, "a track of the master's length");
     assert_eq!(tl.master(), Some(0));
-    let start_slot = (start_phase * len as f64).floor() as usize;
-    // Mid-recording slots hold the motion at their time since the start.
-    for k in 8..17 {
-        let slot = start_slot + k;
-        let truth = bump(k as f64 / SAMPLE_RATE_HZ);
+    let start = start_phase * len as f64; // in slots, fractional
+                                          // Mid-recording slots hold the motion at their own time since the start (to within the
+                                          // chord sag at 50 fps), not up to a sample early.
+    for slot in (start.ceil() as usize + 8)..(start.ceil() as usize + 17) {
+        let truth = bump((slot as f64 - start) / SAMPLE_RATE_HZ);
         assert!(
-            t1.sample(slot).distance(truth) < 0.5,
+            t1.sample(slot).distance(truth) < 0.3,
             "slot {slot}: {} vs {truth}",
             t1.sample(slot)
         );
     }
     // Far from the recorded stretch the pin rests where it started.
-    let far = (start_slot + len / 2 + 10) % len;
+    let far = (start as usize + len / 2 + 10) % len;
     assert!(t1.sample(far).distance(rest) < 1e-9);
-    // Played back, pin 1 is at the bottom of its bump when the master is 0.2 s past the start.
+    // Played back, pin 1 is where it was 0.25 s into the take (on the bump's way back up, where
+    // a sample of phase error would show as ~4 px, and clear of both smoothed seams) when the
+    // master is 0.25 s past the start.
     let mut play = tl.clone();
     let now = play.phase();
-    let target = (start_phase + 0.2 / play.cycle_s().unwrap()).rem_euclid(1.0);
+    let target = (start_phase + 0.25 / play.cycle_s().unwrap()).rem_euclid(1.0);
     play.advance((target - now).rem_euclid(1.0) * play.cycle_s().unwrap());
     let p = play.positions()[1].unwrap();
-    assert!(p.distance(bump(0.2)) < 1.0, "{p}");
+    assert!(p.distance(bump(0.25)) < 0.5, "{p} vs {}", bump(0.25));
 }
 
 #[test]
@@ -354,7 +356,19 @@ fn corrupt_motions_are_refused_whole() {
         speed_log2: 0,
         order: 2,
     };
-    for bad in [nan, empty, long] {
+    let huge_order = Track {
+        samples: vec![[0.0, 0.0]],
+        offset: 0,
+        speed_log2: 0,
+        order: u64::MAX,
+    };
+    let fast = Track {
+        samples: vec![[0.0, 0.0]],
+        offset: 0,
+        speed_log2: 9,
+        order: 3,
+    };
+    for bad in [nan, empty, long, huge_order, fast] {
         let msg = tl
             .set_tracks(vec![good[0].clone(), Some(bad)])
             .unwrap_err()
@@ -493,4 +507,64 @@ fn speed_average_and_trajectory_transforms() {
         "{}",
         t1.sample(mid)
     );
+}
+
+#[test]
+fn changing_speed_carries_on_from_where_the_pin_is() {
+    let mut tl = Timeline::new(2);
+    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
+        circle(t, 1.0)
+    })
+    .unwrap();
+    record(&mut tl, &[1], 1.0, 60.0, RecordMode::TimeScaled, |_, t| {
+        circle(t, 1.0) + DVec2::new(200.0, 0.0)
+    })
+    .unwrap();
+    let cycle = tl.cycle_s().unwrap();
+    let step = 2.0 * PI * 50.0 / 61.0; // one sample of the circle, px
+    tl.advance(5.3 * cycle);
+    for steps in [1, 1, -3, 2] {
+        let before = tl.positions()[1].unwrap();
+        tl.change_speed(&[1], steps);
+        let after = tl.positions()[1].unwrap();
+        assert!(
+            before.distance(after) < 0.6 * step,
+            "speed {steps}: jumped {:.1} px",
+            before.distance(after)
+        );
+        tl.advance(0.37 * cycle);
+    }
+}
+
+#[test]
+fn a_phase_recording_wraps_round_the_cycle_and_records_several_pins() {
+    let mut tl = Timeline::new(3);
+    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
+        circle(t, 1.0)
+    })
+    .unwrap();
+    let len = tl.track(0).unwrap().len();
+    let cycle = tl.cycle_s().unwrap();
+    tl.advance(0.8 * cycle);
+    let start = tl.phase() * len as f64;
+    // Two pins at once, for 0.5 s: the take runs past the last slot into the first ones.
+    let line = |p: usize, t: f64| DVec2::new(100.0 + 100.0 * p as f64 + 60.0 * t, 50.0 * p as f64);
+    record(&mut tl, &[1, 2], 0.5, 60.0, RecordMode::Overwrite, line).unwrap();
+    for p in [1, 2] {
+        let t = tl.track(p).unwrap();
+        assert_eq!(t.len(), len);
+        // Slots 5..15 are after the wrap: 0.5 s of take covers 0.8·len..len and 0..~10.
+        for slot in 5..15 {
+            let since = (slot as f64 + len as f64 - start) / SAMPLE_RATE_HZ;
+            // Clear of the smoothing where the take ends (±5 samples of 0.5 s).
+            if !(0.1..0.35).contains(&since) {
+                continue;
+            }
+            assert!(
+                t.sample(slot).distance(line(p, since)) < 1e-6 + 0.01,
+                "pin {p} slot {slot}: {}",
+                t.sample(slot)
+            );
+        }
+    }
 }

@@ -68,11 +68,56 @@ function setStatus(text) { $('status').textContent = text; }
 
 // ---------------------------------------------------------------- document & history
 function snapshot() { return JSON.stringify(state.doc); }
+let autosaveFailed = false;
 function autosave() {
-  try { localStorage.setItem(STORAGE_KEY, sketchJson(state.doc, AREA)); } catch (_) { /* storage full or denied */ }
+  try {
+    localStorage.setItem(STORAGE_KEY, sketchJson(state.doc, AREA));
+    autosaveFailed = false;
+  } catch (err) {
+    // Storage full or denied: say so once, so the user saves to a file before losing anything.
+    if (!autosaveFailed) showMessage(`Autosave failed (${err?.name ?? 'storage unavailable'}): save your work with Ctrl+S.`, 10000);
+    autosaveFailed = true;
+  }
+}
+/** Ends one pin drag. Kept: a take is stored, a whole-trajectory drag baked in, and the drag
+ *  becomes one undo step (none if the press changed nothing). Not kept: the take is dropped,
+ *  the pins go back to where the drag started, and there is nothing to undo. */
+function finishDrag(d, keep) {
+  if (keep) {
+    if (d.recording) {
+      const err = motion.end(state.doc.pins);
+      if (err) showMessage(`Nothing recorded: ${err}.`, 4000);
+    } else if (motion.shift.size) {
+      motion.commitShift(state.doc.pins);
+    }
+    if (snapshot() !== d.before) {
+      history.undo.push(d.before);
+      if (history.undo.length > 500) history.undo.shift();
+      history.redo.length = 0;
+    }
+  } else {
+    if (d.recording) {
+      motion.tl.cancelRecording();
+      motion.recorded = null;
+      motion.armed = false;
+    }
+    motion.shift.clear();
+    state.doc.pins.forEach((p, i) => { if (d.from[i]) p.to = [...d.from[i]]; });
+  }
+  d.recording = false;
+  syncMotionButtons();
+}
+/** Ends every pin drag in progress — for anything that changes the document or the mode
+ *  mid-drag, so a drag never goes on moving pins an edit may have renumbered. */
+function finishDrags(keep) {
+  for (const d of state.drags.values()) finishDrag(d, keep);
+  state.drags.clear();
 }
 /** Applies an edit as one undoable step. */
 function edit(fn) {
+  // An edit in the middle of a take ends the take first (kept), so nothing is lost and the
+  // drag does not go on moving pins the edit may have renumbered.
+  if (state.drags.size) finishDrags(true);
   history.undo.push(snapshot());
   if (history.undo.length > 500) history.undo.shift();
   history.redo.length = 0;
@@ -98,12 +143,15 @@ function prebuildSoon() {
 }
 function undo() {
   if (!history.undo.length) return;
+  // Undo in the middle of a take discards the take (that is what is being undone).
+  if (state.drags.size) finishDrags(false);
   history.redo.push(snapshot());
   state.doc = JSON.parse(history.undo.pop());
   afterEdit();
 }
 function redo() {
   if (!history.redo.length) return;
+  if (state.drags.size) finishDrags(true);
   history.undo.push(snapshot());
   state.doc = JSON.parse(history.redo.pop());
   afterEdit();
@@ -268,6 +316,7 @@ function pinUnder(sx, sy) {
 // ---------------------------------------------------------------- modes
 function setMode(mode) {
   if (state.mode === mode) return;
+  if (state.drags.size) { finishDrags(true); autosave(); }
   state.mode = mode;
   state.selected.clear();
   state.pulls = [];
@@ -359,16 +408,20 @@ canvas.addEventListener('pointerdown', (e) => {
         requestDraw();
         return;
       }
-      edit((d) => d.pins.push({ name: `pin-${d.pins.length}`, at: [s.x, s.y], to: [s.x, s.y], side: back ? 'back' : 'front' }));
+      edit((d) => {
+        const names = new Set(d.pins.map((p) => p.name));
+        let k = d.pins.length;
+        while (names.has(`pin-${k}`)) k++;
+        d.pins.push({ name: `pin-${k}`, at: [s.x, s.y], to: [s.x, s.y], side: back ? 'back' : 'front' });
+      });
       i = state.doc.pins.length - 1;
       state.bindings[i] = b;
-    } else {
-      history.undo.push(snapshot());
-      history.redo.length = 0;
     }
+    // The state before the drag, for undo; dropped again if the press changed nothing.
+    const before = snapshot();
     if (!e.shiftKey && !state.selected.has(i)) state.selected.clear();
     state.selected.add(i);
-    state.drags.set(e.pointerId, { pin: i, start: [s.x, s.y], from: state.doc.pins.map((p) => [...p.to]), record: motion.armed && state.drags.size === 0 });
+    state.drags.set(e.pointerId, { pin: i, start: [s.x, s.y], from: state.doc.pins.map((p) => [...p.to]), record: motion.armed && state.drags.size === 0, before });
     sendPins();
   } else if (state.mode === 'inflate') {
     const b = bindInView(s.x, s.y, e.button === 2);
@@ -472,17 +525,11 @@ function endPointer(e, cancelled) {
   const drag = state.drags.get(e.pointerId);
   if (drag) {
     state.drags.delete(e.pointerId);
-    if (drag.recording) {
-      const err = motion.end(state.doc.pins);
-      if (err) showMessage(`Nothing recorded: ${err}.`, 4000);
-      syncMotionButtons();
-      afterEdit();
-    } else if (motion.shift.size) {
-      motion.commitShift(state.doc.pins);
-      afterEdit();
-    } else {
-      autosave();
-    }
+    // A cancelled pointer (the system took it: a palm, a gesture) drops the drag; a release
+    // keeps it.
+    if (cancelled && drag.recording) showMessage('The recording was interrupted and discarded.', 4000);
+    finishDrag(drag, !cancelled);
+    afterEdit();
   }
   const k = state.pulls.findIndex((p) => p.id === e.pointerId);
   if (k >= 0) { state.pulls.splice(k, 1); sendPins(); }
@@ -592,8 +639,9 @@ const commands = {
         edit((d) => motion.remove(ids, d.pins));
         return;
       }
-      edit((d) => { d.pins = d.pins.filter(keep); });
-      state.bindings = state.bindings.filter(keep);
+      // The bindings go with their pins inside the edit, so the solver never gets a frame of
+      // pins bound to the wrong vertices.
+      edit((d) => { d.pins = d.pins.filter(keep); state.bindings = state.bindings.filter(keep); });
       state.selected.clear();
       sendPins();
     } else if (state.selected.size) {
@@ -793,6 +841,8 @@ let recovering = false;
 async function recoverFromDeviceLoss() {
   if (recovering) return;
   recovering = true;
+  // The old canvas will never see these pointers' release.
+  if (state.drags.size) { finishDrags(true); autosave(); }
   const old = scene;
   scene = null;
   const fresh = canvas.cloneNode(false);
@@ -972,6 +1022,7 @@ function installTestHook() {
       get backend() { return scene ? scene.backend : null; },
       get lastError() { return state.lastError; },
       get canUndo() { return history.undo.length > 0; },
+      get undoDepth() { return history.undo.length; },
       sketchJson: () => sketchJson(state.doc, AREA),
       loseDevice: () => { scene?.loseDevice(); requestDraw(); },
       clientFromSketch: (x, y) => clientFromSketch(x, y),

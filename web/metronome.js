@@ -54,8 +54,11 @@ export class Metronome {
     const looped = Number.isFinite(cycleMs);
     const clock = looped ? clockMs : performance.now() - this.freeOrigin;
     const [inMs, index, of, periodMs] = metronomeNextBeat(clock, looped ? cycleMs : NaN, this.bpm);
-    if (inMs > LOOKAHEAD_MS) return;
-    let at = this.ctx.currentTime + inMs / 1000;
+    // Scheduled early by the output latency so the click is heard on the beat (Bluetooth
+    // output can add 100–200 ms).
+    const latency = this.ctx.outputLatency || this.ctx.baseLatency || 0;
+    if (inMs > LOOKAHEAD_MS + latency * 1000) return;
+    let at = this.ctx.currentTime + Math.max(0, inMs / 1000 - latency);
     const period = periodMs / 1000;
     // One click per beat: the next beat is the one a period after the last scheduled.
     if (at < this.lastAt + period * 0.5) return;

@@ -73,8 +73,12 @@ struct Recording {
     /// The cycle the clock runs at meanwhile (re-recording the master keeps the old one).
     cycle_s: Option<f64>,
     elapsed_s: f64,
-    /// Samples taken so far (sample k is at k / rate seconds).
+    /// Samples taken so far (sample k is at `first_s` + k / rate seconds).
     taken: usize,
+    /// When the first sample falls: 0 for free-length takes; for phase-aligned ones the time to
+    /// the next slot boundary of the master cycle, so each sample is written to the slot whose
+    /// time it was taken at (not up to a sample early).
+    first_s: f64,
     last_at: Vec<DVec2>,
     order: u64,
 }
@@ -103,6 +107,10 @@ impl Timeline {
     pub fn set_tracks(&mut self, tracks: Vec<Option<Track>>) -> Result<(), TrackError> {
         for t in tracks.iter().flatten() {
             t.validate()?;
+        }
+        let mut tracks = tracks;
+        for t in tracks.iter_mut().flatten() {
+            t.offset = t.offset.rem_euclid(t.len() as i64);
         }
         self.tracks = tracks;
         self.recording = None;
@@ -254,17 +262,18 @@ impl Timeline {
         let master = self.master();
         let master_len = master.and_then(|m| self.track(m)).map(|t| t.len());
         let cycle_s = self.cycle_s();
-        let order = self
-            .tracks
-            .iter()
-            .flatten()
-            .map(|t| t.order + 1)
-            .max()
-            .unwrap_or(0);
+        let order = self.next_order();
         let rerecords_master = master.is_some_and(|m| pins.contains(&m));
+        let mut first_s = 0.0;
         let writing = match master_len {
             Some(len) if mode != RecordMode::TimeScaled && !rerecords_master => {
-                let start_slot = (self.phase() * len as f64).floor() as usize % len;
+                let slot = self.phase() * len as f64;
+                let fraction = slot - slot.floor();
+                let mut start_slot = slot.floor() as usize % len;
+                if fraction > 1e-9 {
+                    first_s = (1.0 - fraction) / SAMPLE_RATE_HZ;
+                    start_slot = (start_slot + 1) % len;
+                }
                 for (&p, &a) in pins.iter().zip(at) {
                     self.tracks[p] = Some(Track::new(vec![a; len], order));
                 }
@@ -289,10 +298,11 @@ impl Timeline {
             cycle_s,
             elapsed_s: 0.0,
             taken: 0,
+            first_s,
             last_at: at.to_vec(),
             order,
         });
-        // The first sample is where the pins are now.
+        // The first sample is where the pins are now (free-length takes).
         self.take_samples(0.0, at);
         Ok(())
     }
@@ -322,7 +332,7 @@ impl Timeline {
         let from_s = r.elapsed_s;
         r.elapsed_s += dt_s;
         loop {
-            let t = r.taken as f64 / SAMPLE_RATE_HZ;
+            let t = r.first_s + r.taken as f64 / SAMPLE_RATE_HZ;
             if t > r.elapsed_s + 1e-9 {
                 break;
             }
@@ -438,14 +448,35 @@ impl Timeline {
         }
     }
 
-    /// Doubles (`+1`) or halves (`-1`) the pins' playback speed, within ⅛× to 8×.
+    /// Doubles (`+1`) or halves (`-1`) the pins' playback speed, within ⅛× to 8×. The offset is
+    /// moved with it so each pin carries on from where it is (within a sample) instead of jumping
+    /// to where the new speed would have had it.
     pub fn change_speed(&mut self, pins: &[usize], steps: i32) {
         let range = super::track::SPEED_LOG2_RANGE;
+        let cycles = match self.cycle_s() {
+            Some(c) if c > 0.0 => self.time_s / c,
+            _ => 0.0,
+        };
         for &p in pins {
             if let Some(Some(t)) = self.tracks.get_mut(p) {
-                t.speed_log2 = (t.speed_log2 + steps).clamp(*range.start(), *range.end());
+                let old = t.speed_log2;
+                let new = (old + steps).clamp(*range.start(), *range.end());
+                let n = t.len() as f64;
+                let shift = (cycles * n * (2f64.powi(old) - 2f64.powi(new))).round() as i64;
+                t.speed_log2 = new;
+                t.offset = (t.offset + shift).rem_euclid(t.len() as i64);
             }
         }
+    }
+
+    /// The order a new motion gets: after every other (saturating; files are bounded).
+    fn next_order(&self) -> u64 {
+        self.tracks
+            .iter()
+            .flatten()
+            .map(|t| t.order.saturating_add(1))
+            .max()
+            .unwrap_or(0)
     }
 
     /// Turns (radians, clockwise on screen) and scales the pins' trajectories about their
@@ -486,13 +517,7 @@ impl Timeline {
     /// (`at`, canvas px). Pasted motions are newer than all others (never the master unless
     /// nothing else moves).
     pub fn paste(&mut self, pins: &[usize], at: &[DVec2], motion: &Track) {
-        let mut order = self
-            .tracks
-            .iter()
-            .flatten()
-            .map(|t| t.order + 1)
-            .max()
-            .unwrap_or(0);
+        let mut order = self.next_order();
         for (&p, &a) in pins.iter().zip(at) {
             if p >= self.tracks.len() {
                 continue;

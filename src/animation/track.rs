@@ -31,6 +31,10 @@ fn is_zero(v: &i32) -> bool {
     *v == 0
 }
 
+/// The largest recording order a file may hold (JavaScript's largest exact integer, as the
+/// page handles it).
+pub const MAX_ORDER: u64 = (1 << 53) - 1;
+
 /// The slowest and fastest playback speeds, as powers of two.
 pub const SPEED_LOG2_RANGE: std::ops::RangeInclusive<i32> = -3..=3;
 
@@ -40,6 +44,7 @@ pub enum TrackError {
     TooLong(usize),
     NonFinite(usize),
     Speed(i32),
+    Order(u64),
 }
 
 impl std::fmt::Display for TrackError {
@@ -52,6 +57,9 @@ impl std::fmt::Display for TrackError {
             ),
             TrackError::NonFinite(i) => {
                 write!(f, "sample {i} of a recorded motion is not a finite number")
+            }
+            TrackError::Order(o) => {
+                write!(f, "a recorded motion has order {o}, beyond {MAX_ORDER}")
             }
             TrackError::Speed(k) => {
                 write!(f, "a recorded motion has speed 2^{k}, outside 1/8x to 8x")
@@ -79,6 +87,9 @@ impl Track {
         }
         if self.samples.len() > MAX_SAMPLES {
             return Err(TrackError::TooLong(self.samples.len()));
+        }
+        if self.order > MAX_ORDER {
+            return Err(TrackError::Order(self.order));
         }
         if !SPEED_LOG2_RANGE.contains(&self.speed_log2) {
             return Err(TrackError::Speed(self.speed_log2));

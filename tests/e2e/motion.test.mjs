@@ -363,3 +363,69 @@ test('metronome, speed, turning and scaling trajectories, recording modes, rewin
     await browser.close();
   }
 });
+
+test('a take survives an edit mid-drag, undo mid-drag discards it, an interrupted take is dropped', { timeout: 300_000 }, async () => {
+  const { browser, page, errors } = await openApp(base, '&backend=webgl2');
+  const mm = (f, arg) => page.evaluate(f, arg);
+  const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+  try {
+    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+    await page.waitForFunction(() => window.__mm.parts.length === 6);
+    await page.keyboard.press('3');
+    await waitSettled(page, 5000);
+    await waitView(page);
+    const foot = await client(400, 590), head = await client(300, 250);
+    await page.mouse.click(foot.x, foot.y);
+    await page.mouse.click(head.x, head.y);
+    assert.equal((await mm(() => window.__mm.pins)).length, 2);
+
+    // A press on a pin that moves nothing adds no undo step.
+    const depth = await mm(() => window.__mm.undoDepth);
+    await page.mouse.click(foot.x, foot.y);
+    assert.equal(await mm(() => window.__mm.undoDepth), depth);
+
+    const take = async (during) => {
+      await page.keyboard.press('e');
+      await page.mouse.move(head.x, head.y);
+      await page.mouse.down();
+      for (let k = 1; k <= 15; k++) { await page.mouse.move(head.x - 2 * k, head.y + k); await page.waitForTimeout(20); }
+      assert.equal((await mm(() => window.__mm.motion)).recording, true);
+      await during();
+      for (let k = 1; k <= 5; k++) { await page.mouse.move(head.x + 3 * k, head.y); await page.waitForTimeout(20); }
+      await page.mouse.up();
+      return mm(() => ({ pins: window.__mm.pins, motion: window.__mm.motion }));
+    };
+    // Undo in the middle of the take discards it; the head pin is back where it was.
+    let r = await take(() => page.keyboard.press('Control+z'));
+    assert.equal(r.motion.recording, false);
+    assert.ok(!r.pins[1]?.animated, 'nothing recorded');
+    // An edit in the middle of the take (Reset pose) ends it first and keeps it.
+    r = await take(() => page.keyboard.press('r'));
+    assert.equal(r.motion.recording, false);
+    assert.ok(r.pins[1].animated, 'the take is kept');
+    const kept = r.pins[1].samples;
+    assert.ok(kept >= 6, `${kept} samples`);
+
+    // A cancelled touch (the system took the pointer) drops the take and says so.
+    await page.keyboard.press('Delete'); // the head pin's motion (selected) goes first
+    assert.ok(!(await mm(() => window.__mm.pins))[1].animated);
+    await page.keyboard.press('e');
+    const cdp = await page.context().newCDPSession(page);
+    const touch = (type, p) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: p ? [{ x: p.x, y: p.y, id: 7 }] : [] });
+    const at = (await mm(() => window.__mm.pins))[1].to;
+    const start = await client(...at);
+    await touch('touchStart', start);
+    for (let k = 1; k <= 15; k++) { await touch('touchMove', { x: start.x - 2 * k, y: start.y + k }); await page.waitForTimeout(20); }
+    assert.equal((await mm(() => window.__mm.motion)).recording, true);
+    await touch('touchCancel');
+    await cdp.detach();
+    await page.waitForFunction(() => /interrupted and discarded/.test(document.getElementById('message').textContent));
+    r = await mm(() => ({ pins: window.__mm.pins, motion: window.__mm.motion }));
+    assert.equal(r.motion.recording, false);
+    assert.ok(!r.pins[1].animated);
+    assert.ok(Math.hypot(r.pins[1].to[0] - at[0], r.pins[1].to[1] - at[1]) < 1e-6, 'the pin is back');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
