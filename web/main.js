@@ -79,6 +79,12 @@ function autosave() {
     autosaveFailed = true;
   }
 }
+/** Keeps the undo stack to 500 steps and about 64 MB of snapshots (long takes make big
+ *  documents), dropping the oldest. */
+function trimHistory() {
+  let chars = history.undo.reduce((n, s) => n + s.length, 0);
+  while (history.undo.length > 500 || (history.undo.length > 1 && chars > 32e6)) chars -= history.undo.shift().length;
+}
 /** Ends one pin drag. Kept: a take is stored, a whole-trajectory drag baked in, and the drag
  *  becomes one undo step (none if the press changed nothing). Not kept: the take is dropped,
  *  the pins go back to where the drag started, and there is nothing to undo. */
@@ -92,7 +98,7 @@ function finishDrag(d, keep) {
     }
     if (snapshot() !== d.before) {
       history.undo.push(d.before);
-      if (history.undo.length > 500) history.undo.shift();
+      trimHistory();
       history.redo.length = 0;
     }
   } else {
@@ -119,7 +125,7 @@ function edit(fn) {
   // drag does not go on moving pins the edit may have renumbered.
   if (state.drags.size) finishDrags(true);
   history.undo.push(snapshot());
-  if (history.undo.length > 500) history.undo.shift();
+  trimHistory();
   history.redo.length = 0;
   fn(state.doc);
   afterEdit();

@@ -68,9 +68,17 @@ export function overlayVertices({ mode, area, view, size, doc, selected, stroke,
         const width = selected.has(i) ? 3 : 1.2;
         const n = tr.points.length;
         const closed = tr.gap < 0;
+        // Segments shorter than ~1.5 screen px are merged, so a minutes-long take costs a few
+        // hundred triangles a frame, not tens of thousands.
+        const minStep = 1.5 / view.scale;
+        let from = tr.points[0];
         for (let k = 0; k < (closed ? n : n - 1); k++) {
-          if (k === tr.gap) continue;
-          pushLine(out, screen, tr.points[k], tr.points[(k + 1) % n], width, color);
+          const next = tr.points[(k + 1) % n];
+          if (k === tr.gap) { from = next; continue; }
+          const last = k === (closed ? n - 1 : n - 2) || k + 1 === tr.gap;
+          if (!last && Math.hypot(next[0] - from[0], next[1] - from[1]) < minStep) continue;
+          pushLine(out, screen, from, next, width, color);
+          from = next;
         }
         pushDisc(out, screen, tr.points[0], 3.5, [0.05, 0.05, 0.05, 1]);
       });
