@@ -103,9 +103,7 @@ function finishDrag(d, keep) {
     }
   } else {
     if (d.recording) {
-      motion.tl.cancelRecording();
-      motion.recorded = null;
-      motion.armed = false;
+      motion.cancel();
     }
     motion.shift.clear();
     state.doc.pins.forEach((p, i) => { if (d.from[i]) p.to = [...d.from[i]]; });

@@ -13,6 +13,8 @@ export class Motion {
     this.last = null;          // performance.now() of the previous tick
     this.clipboard = null;     // a motion as JSON (Ctrl+C / Ctrl+V)
     this.dirty = false;        // played positions changed while paused (seek, rewind, edits)
+    this.revision = 0;         // bumped whenever a motion changes; keys the trajectory cache
+    this.cache = new Map();    // pin index → {revision, points, gap}
   }
 
   /** Takes the pins' motions into the timeline; a message if one is corrupt (nothing taken). */
@@ -20,6 +22,7 @@ export class Motion {
     try {
       this.tl.setTracks(JSON.stringify(pins.map((p) => p.motion ?? null)));
       this.dirty = true;
+      this.revision++;
       return null;
     } catch (err) {
       return String(err);
@@ -28,6 +31,7 @@ export class Motion {
 
   /** Writes the timeline's motions back onto the pins. */
   store(pins) {
+    this.revision++;
     const tracks = JSON.parse(this.tl.tracksJson());
     pins.forEach((p, i) => { if (tracks[i]) p.motion = tracks[i]; else delete p.motion; });
   }
@@ -41,13 +45,23 @@ export class Motion {
   begin(indices, pins) {
     const at = new Float64Array(indices.flatMap((i) => pins[i].to));
     this.tl.beginRecording(new Uint32Array(indices), at, this.mode);
+    this.revision++;
     this.recorded = indices;
     this.last = performance.now();
+  }
+
+  /** Drops the take in progress; the motions are as before it. */
+  cancel() {
+    this.tl.cancelRecording();
+    this.recorded = null;
+    this.armed = false;
+    this.revision++;
   }
 
   /** Ends the recording; the error message if nothing was kept. */
   end(pins) {
     this.armed = false;
+    this.revision++;
     try {
       this.tl.endRecording();
       this.store(pins);
@@ -86,12 +100,19 @@ export class Motion {
   /** The pin's trajectory as points (shifted while dragged) and the sample not joined to the
    *  next (-1: closed). */
   trajectory(i) {
-    const t = this.tl.trajectory(i);
-    if (!t.length) return null;
-    const s = this.shift.get(i) ?? [0, 0];
-    const points = [];
-    for (let k = 1; k + 1 < t.length; k += 2) points.push([t[k] + s[0], t[k + 1] + s[1]]);
-    return { points, gap: t[0] };
+    // Fetched from the core only when the motion changed (a take being recorded changes every
+    // frame); a whole-trajectory drag is applied on top.
+    let c = this.cache.get(i);
+    if (!c || c.revision !== this.revision || this.recorded?.includes(i)) {
+      const t = this.tl.trajectory(i);
+      const points = [];
+      for (let k = 1; k + 1 < t.length; k += 2) points.push([t[k], t[k + 1]]);
+      c = { revision: this.revision, points, gap: t.length ? t[0] : -1 };
+      this.cache.set(i, c);
+    }
+    if (!c.points.length) return null;
+    const s = this.shift.get(i);
+    return { points: s ? c.points.map(([x, y]) => [x + s[0], y + s[1]]) : c.points, gap: c.gap };
   }
 
   /** Bakes the whole-trajectory drags into the motions. */
