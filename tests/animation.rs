@@ -568,3 +568,49 @@ fn a_phase_recording_wraps_round_the_cycle_and_records_several_pins() {
         }
     }
 }
+
+#[test]
+fn a_first_take_can_start_on_the_metronome_beat() {
+    // A two-second circle whose nearest beat came 0.1 s after the take started.
+    for beat in [0.1, -0.1, 0.0] {
+        let mut tl = Timeline::new(1);
+        let at = |t: f64| circle(t, 2.0);
+        tl.begin_recording(&[0], &[at(0.0)], RecordMode::Overwrite)
+            .unwrap();
+        for k in 1..=120 {
+            tl.record(1.0 / 60.0, &[at(k as f64 / 60.0)]);
+        }
+        tl.end_recording_on_beat(Some(beat)).unwrap();
+        let t = tl.track(0).unwrap();
+        // Sample 0 (the loop's start, beat one) is the pose at the beat. (The loop is 121
+        // samples long, so 0.1 s before its start is 121/60 − 0.1 s into it.)
+        let expected = at(beat.rem_euclid(121.0 / 60.0));
+        // Within the seam smoothing (about 1 px here); a sample off would be 2.6 px.
+        assert!(
+            t.sample(0).distance(expected) < 1.2,
+            "beat {beat}: {} vs {expected}",
+            t.sample(0)
+        );
+        // Playback carries on from the release: where the take ended (= where it started).
+        let p = tl.positions()[0].unwrap();
+        assert!(p.distance(at(2.0)) < 3.0, "beat {beat}: plays from {p}");
+        assert!((tl.time_s() - (-beat).rem_euclid(121.0 / 60.0)).abs() < 1.0 / 60.0);
+    }
+    // A later take (a master exists, not re-recorded) is phase-aligned and not turned.
+    let mut tl = Timeline::new(2);
+    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
+        circle(t, 1.0)
+    })
+    .unwrap();
+    let before = tl.track(0).unwrap().clone();
+    tl.begin_recording(&[1], &[DVec2::ZERO], RecordMode::TimeScaled)
+        .unwrap();
+    tl.record(0.5, &[DVec2::new(10.0, 0.0)]);
+    let clock = tl.time_s();
+    tl.end_recording_on_beat(Some(0.2)).unwrap();
+    assert_eq!(tl.track(0), Some(&before));
+    assert!(
+        (tl.time_s() - clock).abs() < 1e-9,
+        "the clock is left alone"
+    );
+}

@@ -143,7 +143,7 @@ fn timeline_records_plays_and_round_trips_motions() {
     for k in 1..=30 {
         tl.record(1000.0 / 60.0, &[100.0 + k as f64, 100.0]);
     }
-    tl.end_recording().unwrap();
+    tl.end_recording(f64::NAN).unwrap();
     assert_eq!(tl.master(), 1);
     assert!((tl.cycle_ms() - 31.0 / 60.0 * 1000.0).abs() < 1e-6);
     let pos = tl.positions();

@@ -486,7 +486,7 @@ canvas.addEventListener('pointermove', (e) => {
     const moving = (state.drags.size > 1 ? [d.pin] : [...state.selected]).filter((i) => state.doc.pins[i]);
     if (d.record && !d.recording && Math.hypot(delta[0], delta[1]) > 0) {
       // Armed (E): the first move starts recording the pins being dragged.
-      try { motion.begin(moving, state.doc.pins); d.recording = true; } catch (err) { d.record = false; fail(`Could not record: ${err}`); }
+      try { motion.begin(moving, state.doc.pins, metronome.freeBeatOffsetMs()); d.recording = true; } catch (err) { d.record = false; fail(`Could not record: ${err}`); }
       syncMotionButtons();
     }
     for (const i of moving) {

@@ -42,6 +42,15 @@ export class Metronome {
     return this.on;
   }
 
+  /** While running free (no loop yet): ms from now to the nearest beat, negative if it has
+   *  just passed; NaN otherwise. */
+  freeBeatOffsetMs(now = performance.now()) {
+    if (!this.on || Number.isFinite(this.source().cycleMs)) return NaN;
+    const period = 60000 / this.bpm;
+    const since = (((now - this.freeOrigin) % period) + period) % period;
+    return since < period / 2 ? -since : period - since;
+  }
+
   setBpm(bpm) {
     if (Number.isFinite(bpm)) this.bpm = Math.min(240, Math.max(30, bpm));
     return this.bpm;

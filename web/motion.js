@@ -41,8 +41,10 @@ export class Motion {
   get playing() { return this.tl.playing; }
   set playing(on) { this.tl.playing = on; }
 
-  /** Starts recording the given pins from where they are. */
-  begin(indices, pins) {
+  /** Starts recording the given pins from where they are. `beatMs`: from now to the nearest
+   *  free-running metronome beat (NaN without one), so a first loop starts on the beat. */
+  begin(indices, pins, beatMs = NaN) {
+    this.beatMs = beatMs;
     const at = new Float64Array(indices.flatMap((i) => pins[i].to));
     this.tl.beginRecording(new Uint32Array(indices), at, this.mode);
     this.revision++;
@@ -63,7 +65,7 @@ export class Motion {
     this.armed = false;
     this.revision++;
     try {
-      this.tl.endRecording();
+      this.tl.endRecording(this.beatMs ?? NaN);
       this.store(pins);
       return null;
     } catch (err) {

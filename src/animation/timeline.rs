@@ -371,6 +371,18 @@ impl Timeline {
     /// Ends the recording: the new motions are smoothed where their loop closes and kept. Too
     /// short a recording restores the motions there were before.
     pub fn end_recording(&mut self) -> Result<Vec<usize>, RecordError> {
+        self.end_recording_on_beat(None)
+    }
+
+    /// As [`Timeline::end_recording`]; when the take starts a new master cycle and `beat_s` is
+    /// given — the time from the take's start to the metronome beat nearest it (negative if the
+    /// beat came first) — the loop is turned so that it starts on that beat, and the clock is
+    /// set so that playback carries on from the release. The pose the user made on that beat
+    /// is then where the loop — and the metronome's beat one, fitted to it — begins.
+    pub fn end_recording_on_beat(
+        &mut self,
+        beat_s: Option<f64>,
+    ) -> Result<Vec<usize>, RecordError> {
         let Some(r) = self.recording.take() else {
             return Err(RecordError::NothingToRecord);
         };
@@ -378,20 +390,43 @@ impl Timeline {
             self.tracks = r.previous;
             return Err(RecordError::TooShort);
         }
-        let had_master = r.previous.iter().any(|t| t.is_some());
         match r.writing {
             Writing::Append { samples } => {
+                // A first take, or the master re-recorded, starts a new cycle.
+                let old_master = r
+                    .previous
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, t)| t.as_ref().map(|t| (t.order, i)))
+                    .min()
+                    .map(|(_, i)| i);
+                let new_cycle = old_master.is_none_or(|m| r.pins.contains(&m));
+                let len = samples.first().map_or(0, |s| s.len());
+                // Samples to turn by: the beat's offset, if it is within half the loop.
+                let turn = match beat_s {
+                    Some(b)
+                        if new_cycle
+                            && b.is_finite()
+                            && len > 0
+                            && b.abs() * SAMPLE_RATE_HZ < len as f64 / 2.0 =>
+                    {
+                        (b * SAMPLE_RATE_HZ).round() as i64
+                    }
+                    _ => 0,
+                };
                 for (k, &p) in r.pins.iter().enumerate() {
                     let order = r.previous[p].as_ref().map_or(r.order, |t| t.order);
                     let mut track = Track::new(samples[k].clone(), order);
                     track.smooth_around(0, SMOOTH_RADIUS, SMOOTH_PASSES);
+                    let n = track.len() as i64;
+                    track.samples.rotate_left(turn.rem_euclid(n) as usize);
                     track.quantize();
                     self.tracks[p] = Some(track);
                 }
-                if !had_master || r.pins.contains(&self.master().unwrap_or(usize::MAX)) {
-                    // A new cycle starts where the motion started, so playback carries on from
-                    // the release without a jump.
-                    self.time_s = 0.0;
+                if new_cycle {
+                    // The release is where the take started (the loop closes there), which is
+                    // sample 0 before the turn: playback carries on from it without a jump.
+                    self.time_s = (-turn).rem_euclid(len.max(1) as i64) as f64 / SAMPLE_RATE_HZ;
                 }
             }
             Writing::Phase { start_slot, .. } => {

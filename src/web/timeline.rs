@@ -124,10 +124,16 @@ impl Timeline {
         self.core.record(dt_ms / 1000.0, &points(at));
     }
 
-    /// Ends the recording; an error says why nothing was kept (too short).
+    /// Ends the recording; an error says why nothing was kept (too short). `beat_ms`: for a
+    /// take that starts the loop, the time from its start to the metronome beat nearest it
+    /// (the loop is turned to start on that beat); NaN for none.
     #[wasm_bindgen(js_name = endRecording)]
-    pub fn end_recording(&mut self) -> Result<(), JsValue> {
-        self.core.end_recording().map(|_| ()).map_err(err)
+    pub fn end_recording(&mut self, beat_ms: f64) -> Result<(), JsValue> {
+        let beat = beat_ms.is_finite().then_some(beat_ms / 1000.0);
+        self.core
+            .end_recording_on_beat(beat)
+            .map(|_| ())
+            .map_err(err)
     }
 
     #[wasm_bindgen(js_name = cancelRecording)]
