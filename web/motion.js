@@ -1,6 +1,6 @@
 // Recording and playing pin motions: a thin driver of the core's Timeline (src/animation).
-// Motions live on the document's pins (`pin.motion = {samples, offset, order}`, canvas px at
-// 60 samples per second) so undo, autosave and files carry them; the Timeline is rebuilt from
+// Motions live on the document's pins (`pin.motion = {samples, offset, order, speed_log2?}`,
+// canvas px at 60 samples per second) so undo, autosave and files carry them; the Timeline is rebuilt from
 // them after every edit.
 
 export class Motion {
@@ -36,7 +36,6 @@ export class Motion {
     pins.forEach((p, i) => { if (tracks[i]) p.motion = tracks[i]; else delete p.motion; });
   }
 
-  animated(pins) { return pins.some((p) => p.motion); }
   get recording() { return this.tl.recording; }
   get playing() { return this.tl.playing; }
   set playing(on) { this.tl.playing = on; }
