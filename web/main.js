@@ -113,15 +113,20 @@ function finishDrag(d, keep) {
 }
 /** Ends every pin drag in progress — for anything that changes the document or the mode
  *  mid-drag, so a drag never goes on moving pins an edit may have renumbered. */
-function finishDrags(keep) {
-  for (const d of state.drags.values()) finishDrag(d, keep);
-  state.drags.clear();
+function finishDrags(keep, onlyTakes = false) {
+  for (const [id, d] of state.drags) {
+    if (onlyTakes && !d.recording) continue;
+    finishDrag(d, keep);
+    state.drags.delete(id);
+  }
 }
-/** Applies an edit as one undoable step. */
-function edit(fn) {
+/** Applies an edit as one undoable step. `appendsPins`: the edit only adds pins (a finger
+ *  placing one while others drag), so other drags go on; a take still ends, as the timeline is
+ *  rebuilt. */
+function edit(fn, { appendsPins = false } = {}) {
   // An edit in the middle of a take ends the take first (kept), so nothing is lost and the
   // drag does not go on moving pins the edit may have renumbered.
-  if (state.drags.size) finishDrags(true);
+  if (state.drags.size) finishDrags(true, appendsPins);
   history.undo.push(snapshot());
   trimHistory();
   history.redo.length = 0;
@@ -417,7 +422,7 @@ canvas.addEventListener('pointerdown', (e) => {
         let k = d.pins.length;
         while (names.has(`pin-${k}`)) k++;
         d.pins.push({ name: `pin-${k}`, at: [s.x, s.y], to: [s.x, s.y], side: back ? 'back' : 'front' });
-      });
+      }, { appendsPins: true });
       i = state.doc.pins.length - 1;
       state.bindings[i] = b;
     }

@@ -229,16 +229,20 @@ test('two fingers drag two pins at once; redraw keeps a part\'s depth', { timeou
     const [a, b] = await page.evaluate(() => [window.__mm.clientFromSketch(400, 590), window.__mm.clientFromSketch(600, 590)]);
     const cdp = await page.context().newCDPSession(page);
     const touch = (type, pts) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: pts.map((p, id) => ({ x: p.x, y: p.y, id })) });
+    const c = await page.evaluate(() => window.__mm.clientFromSketch(500, 340));
     await touch('touchStart', [a, b]);
     for (let k = 1; k <= 10; k++) {
       await touch('touchMove', [{ x: a.x - 3 * k, y: a.y - 2 * k }, { x: b.x + 3 * k, y: b.y - 2 * k }]);
       await page.waitForTimeout(30);
+      // Halfway, a third finger places a pin on the body; the other two keep dragging.
+      if (k === 5) await touch('touchStart', [{ x: a.x - 3 * k, y: a.y - 2 * k }, { x: b.x + 3 * k, y: b.y - 2 * k }, c]);
     }
     await touch('touchEnd', []);
     await cdp.detach();
     const pins = await page.evaluate(() => window.__mm.pins);
-    assert.ok(pins[0].to[0] < pins[0].at[0] - 15, `left pin moved left: ${pins[0].to}`);
-    assert.ok(pins[1].to[0] > pins[1].at[0] + 15, `right pin moved right: ${pins[1].to}`);
+    assert.equal(pins.length, 3, 'the third finger placed a pin');
+    assert.ok(pins[0].to[0] < pins[0].at[0] - 25, `left pin moved left all the way: ${pins[0].to}`);
+    assert.ok(pins[1].to[0] > pins[1].at[0] + 25, `right pin moved right all the way: ${pins[1].to}`);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();
