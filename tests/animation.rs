@@ -29,6 +29,16 @@ fn record(
     tl.end_recording()
 }
 
+/// A timeline for `pins` pins whose pin 0 (the master) went once round the circle in 1 s.
+fn with_master(pins: usize) -> Timeline {
+    let mut tl = Timeline::new(pins);
+    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
+        circle(t, 1.0)
+    })
+    .unwrap();
+    tl
+}
+
 fn max_cyclic_step(t: &Track) -> f64 {
     (0..t.len())
         .map(|i| t.sample(i).distance(t.sample(i + 1)))
@@ -67,11 +77,7 @@ fn the_recorded_motion_does_not_depend_on_the_frame_rate() {
 
 #[test]
 fn playback_follows_wall_time_and_loops_without_a_jump() {
-    let mut tl = Timeline::new(1);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(1);
     let cycle = tl.cycle_s().unwrap();
     assert_eq!(tl.master(), Some(0));
     // Playback starts at the start of the motion.
@@ -134,11 +140,7 @@ fn an_open_motion_is_closed_by_a_smooth_blend() {
 
 #[test]
 fn overwrite_recording_is_phase_aligned_with_the_master() {
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     let len = tl.track(0).unwrap().len();
     tl.advance(0.25 * tl.cycle_s().unwrap());
     let start_phase = tl.phase();
@@ -180,11 +182,7 @@ fn overwrite_recording_is_phase_aligned_with_the_master() {
 
 #[test]
 fn time_scaled_recording_keeps_its_length_and_loops_once_per_cycle() {
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     record(&mut tl, &[1], 2.0, 60.0, RecordMode::TimeScaled, |_, t| {
         circle(t, 2.0) + DVec2::new(300.0, 0.0)
     })
@@ -203,11 +201,7 @@ fn time_scaled_recording_keeps_its_length_and_loops_once_per_cycle() {
 
 #[test]
 fn a_click_records_nothing_and_keeps_the_old_motion() {
-    let mut tl = Timeline::new(1);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(1);
     let before = tl.track(0).unwrap().clone();
     let err = record(&mut tl, &[0], 0.05, 60.0, RecordMode::Overwrite, |_, _| {
         DVec2::ZERO
@@ -234,11 +228,7 @@ fn a_click_records_nothing_and_keeps_the_old_motion() {
 
 #[test]
 fn the_pins_being_recorded_are_left_to_the_user() {
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     tl.begin_recording(&[0], &[DVec2::ZERO], RecordMode::Overwrite)
         .unwrap();
     assert!(tl.positions()[0].is_none());
@@ -292,11 +282,7 @@ fn the_master_after_a_deletion_is_the_oldest_remaining() {
 
 #[test]
 fn offset_translate_and_paste() {
-    let mut tl = Timeline::new(3);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(3);
     let original = tl.track(0).unwrap().clone();
     tl.offset(&[0], 6);
     assert!(
@@ -332,11 +318,7 @@ fn offset_translate_and_paste() {
 
 #[test]
 fn corrupt_motions_are_refused_whole() {
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     let good = tl.tracks().to_vec();
     let nan = Track {
         samples: vec![[1.0, 2.0], [f64::NAN, 0.0]],
@@ -427,11 +409,7 @@ fn the_metronome_runs_free_then_fits_the_loop() {
 
 #[test]
 fn speed_average_and_trajectory_transforms() {
-    let mut tl = Timeline::new(3);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(3);
     record(&mut tl, &[1], 1.0, 60.0, RecordMode::TimeScaled, |_, t| {
         circle(t, 1.0) + DVec2::new(200.0, 0.0)
     })
@@ -484,11 +462,7 @@ fn speed_average_and_trajectory_transforms() {
     assert_eq!(tl.track(0), Some(&after), "bad transforms are ignored");
 
     // Averaging: going over the same loop twice, 10 px apart, leaves ¾ of the way to the second.
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     let len = tl.track(0).unwrap().len() as f64 / SAMPLE_RATE_HZ;
     let lap = |t: f64| DVec2::new(500.0, 500.0 + if t < len { 0.0 } else { 10.0 });
     record(
@@ -511,11 +485,7 @@ fn speed_average_and_trajectory_transforms() {
 
 #[test]
 fn changing_speed_carries_on_from_where_the_pin_is() {
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     record(&mut tl, &[1], 1.0, 60.0, RecordMode::TimeScaled, |_, t| {
         circle(t, 1.0) + DVec2::new(200.0, 0.0)
     })
@@ -538,11 +508,7 @@ fn changing_speed_carries_on_from_where_the_pin_is() {
 
 #[test]
 fn a_phase_recording_wraps_round_the_cycle_and_records_several_pins() {
-    let mut tl = Timeline::new(3);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(3);
     let len = tl.track(0).unwrap().len();
     let cycle = tl.cycle_s().unwrap();
     tl.advance(0.8 * cycle);
@@ -597,11 +563,7 @@ fn a_first_take_can_start_on_the_metronome_beat() {
         assert!((tl.time_s() - (-beat).rem_euclid(121.0 / 60.0)).abs() < 1.0 / 60.0);
     }
     // A later take (a master exists, not re-recorded) is phase-aligned and not turned.
-    let mut tl = Timeline::new(2);
-    record(&mut tl, &[0], 1.0, 60.0, RecordMode::Overwrite, |_, t| {
-        circle(t, 1.0)
-    })
-    .unwrap();
+    let mut tl = with_master(2);
     let before = tl.track(0).unwrap().clone();
     tl.begin_recording(&[1], &[DVec2::ZERO], RecordMode::TimeScaled)
         .unwrap();

@@ -13,6 +13,17 @@ const C = [300, 210], R = 40; // the recorded circle (sketch px); it starts and 
 const onCircle = (a) => [C[0] + R * Math.sin(a), C[1] + R * Math.cos(a)];
 const green = (c) => c[1] > c[0] + 50 && c[1] > c[2] + 30;
 
+/** Opens the quadruped fixture without pins and, given a mode key, switches to it and waits for
+ *  the settled model and the end of the view transition. */
+async function loadQuadruped(page, modeKey) {
+  await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
+  await page.waitForFunction(() => window.__mm.parts.length === 6);
+  if (!modeKey) return;
+  await page.keyboard.press(modeKey);
+  await waitSettled(page, 5000);
+  await waitView(page);
+}
+
 for (const backend of ['webgpu', 'webgl2']) {
   const query = backend === 'webgl2' ? '&backend=webgl2' : '';
 
@@ -23,11 +34,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     const click = async (x, y) => { const c = await client(x, y); await page.mouse.click(c.x, c.y); };
     try {
       assert.equal(await mm(() => window.__mm.backend), backend);
-      await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
-      await page.waitForFunction(() => window.__mm.parts.length === 6);
-      await page.keyboard.press('3');
-      await waitSettled(page, 5000);
-      await waitView(page);
+      await loadQuadruped(page, '3');
       for (const [x, y] of [[400, 590], [600, 590], [360, 575], [560, 575]]) await click(x, y);
 
       // Rubber band from off the model around the four feet selects exactly them.
@@ -164,8 +171,7 @@ for (const backend of ['webgpu', 'webgl2']) {
 test('double-click duplicates a part behind everything; again removes the copy', { timeout: 120_000 }, async () => {
   const { browser, page, errors } = await openApp(base, '&backend=webgl2');
   try {
-    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
-    await page.waitForFunction(() => window.__mm.parts.length === 6);
+    await loadQuadruped(page);
     // The workers build the model ahead of time while the user is still drawing.
     await page.waitForFunction(() => window.__mm.mode === 'draw' && window.__mm.vertexCount > 5000, null, { timeout: 60_000 });
     const c = await page.evaluate(() => window.__mm.clientFromSketch(280, 230));
@@ -204,11 +210,7 @@ test('double-click duplicates a part behind everything; again removes the copy',
 test('inflate: a pull in the turned view grabs the part seen under the pointer', { timeout: 120_000 }, async () => {
   const { browser, page, errors } = await openApp(base, '&backend=webgl2');
   try {
-    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
-    await page.waitForFunction(() => window.__mm.parts.length === 6);
-    await page.keyboard.press('2');
-    await waitSettled(page, 5000);
-    await waitView(page);
+    await loadQuadruped(page, '2');
     // The near right leg (drawn in front of the body, magenta) seen at its left edge in the
     // turned view: the first magenta pixel of a scan across it.
     const row = Array.from({ length: 120 }, (_, k) => [540 + k, 560]);
@@ -239,11 +241,7 @@ test('metronome, speed, turning and scaling trajectories, recording modes, rewin
   const mm = (f, arg) => page.evaluate(f, arg);
   const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
   try {
-    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
-    await page.waitForFunction(() => window.__mm.parts.length === 6);
-    await page.keyboard.press('3');
-    await waitSettled(page, 5000);
-    await waitView(page);
+    await loadQuadruped(page, '3');
     for (const [x, y] of [[400, 590], [600, 590], [360, 575], [560, 575]]) { const c = await client(x, y); await page.mouse.click(c.x, c.y); }
 
     // Before any loop exists the metronome runs free at the tempo: 120 bpm is a click per 500 ms.
@@ -369,11 +367,7 @@ test('a take survives an edit mid-drag, undo mid-drag discards it, an interrupte
   const mm = (f, arg) => page.evaluate(f, arg);
   const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
   try {
-    await page.setInputFiles('#openfile', { name: 'q.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...QUADRUPED, pins: [] })) });
-    await page.waitForFunction(() => window.__mm.parts.length === 6);
-    await page.keyboard.press('3');
-    await waitSettled(page, 5000);
-    await waitView(page);
+    await loadQuadruped(page, '3');
     const foot = await client(400, 590), head = await client(300, 250);
     await page.mouse.click(foot.x, foot.y);
     await page.mouse.click(head.x, head.y);
