@@ -77,7 +77,7 @@ fn the_recorded_motion_does_not_depend_on_the_frame_rate() {
 
 #[test]
 fn playback_follows_wall_time_and_loops_without_a_jump() {
-    let mut tl = with_master(1);
+    let tl = with_master(1);
     let cycle = tl.cycle_s().unwrap();
     assert_eq!(tl.master(), Some(0));
     // Playback starts at the start of the motion.
