@@ -2,7 +2,7 @@
 // crashes, in headless Chromium — once on WebGPU and once on the WebGL2 fallback.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, openApp, drawMouse, drawPen, sketchJson, waitSettled, waitView, colorsAt, QUADRUPED } from './browser.mjs';
+import { startServer, openApp, drawMouse, drawPen, sketchJson, waitSettled, waitView, colorsAt, clickAt, QUADRUPED } from './browser.mjs';
 
 let server, base;
 before(async () => ({ server, base } = await startServer()));
@@ -77,7 +77,7 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.ok(inter / uni > 0.9, `silhouette IoU ${inter / uni}`);
 
       // Pins on the body and the four feet (as in the fixture), then drag a head pin.
-      const click = async (x, y) => { const c = await page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]); await page.mouse.click(c.x, c.y); };
+      const click = (x, y) => clickAt(page, x, y);
       for (const [x, y] of [[500, 340], [400, 590], [600, 590], [360, 575], [560, 575]]) await click(x, y);
       const head0 = await page.evaluate(() => window.__mm.clientFromSketch(300, 250));
       await page.mouse.move(head0.x, head0.y);
@@ -210,7 +210,7 @@ test('two fingers drag two pins at once; redraw keeps a part\'s depth', { timeou
     await page.waitForFunction(() => window.__mm.parts.length === 6);
 
     // Redraw the body (depth index 2) with a smaller outline.
-    const click = async (x, y) => { const c = await page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]); await page.mouse.click(c.x, c.y); };
+    const click = (x, y) => clickAt(page, x, y);
     await click(500, 300);
     await page.keyboard.press('4');
     const body = Array.from({ length: 120 }, (_, i) => [500 + 185 * Math.cos((i / 120) * 6.283), 340 + 95 * Math.sin((i / 120) * 6.283)]);

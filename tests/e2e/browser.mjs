@@ -52,6 +52,15 @@ export async function drawPen(page, points) {
   await cdp.detach();
 }
 
+/** Page (client) coordinates of a sketch point. */
+export const clientAt = (page, x, y) => page.evaluate(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+
+/** A mouse click at a sketch point. */
+export async function clickAt(page, x, y) {
+  const c = await clientAt(page, x, y);
+  await page.mouse.click(c.x, c.y);
+}
+
 export const sketchJson = (page) => page.evaluate(() => window.__mm.sketchJson());
 
 /** Waits until the model is built with at least `min` vertices and its depth settled. */

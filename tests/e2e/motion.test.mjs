@@ -3,7 +3,7 @@
 // reload; rubber-band pin selection; double-click duplicate and its toggle.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, openApp, waitSettled, waitView, colorsAt, sketchJson, drawMouse, QUADRUPED } from './browser.mjs';
+import { startServer, openApp, waitSettled, waitView, colorsAt, sketchJson, drawMouse, clientAt, clickAt, QUADRUPED } from './browser.mjs';
 
 let server, base;
 before(async () => ({ server, base } = await startServer()));
@@ -30,8 +30,8 @@ for (const backend of ['webgpu', 'webgl2']) {
   test(`${backend}: record a motion, play it with the model following, edit it, keep it`, { timeout: 600_000 }, async () => {
     const { browser, page, errors } = await openApp(base, query);
     const mm = (f, arg) => page.evaluate(f, arg);
-    const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
-    const click = async (x, y) => { const c = await client(x, y); await page.mouse.click(c.x, c.y); };
+    const client = (x, y) => clientAt(page, x, y);
+    const click = (x, y) => clickAt(page, x, y);
     try {
       assert.equal(await mm(() => window.__mm.backend), backend);
       await loadQuadruped(page, '3');
@@ -239,7 +239,7 @@ test('inflate: a pull in the turned view grabs the part seen under the pointer',
 test('metronome, speed, turning and scaling trajectories, recording modes, rewind', { timeout: 300_000 }, async () => {
   const { browser, page, errors } = await openApp(base, '&backend=webgl2');
   const mm = (f, arg) => page.evaluate(f, arg);
-  const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+  const client = (x, y) => clientAt(page, x, y);
   try {
     await loadQuadruped(page, '3');
     for (const [x, y] of [[400, 590], [600, 590], [360, 575], [560, 575]]) { const c = await client(x, y); await page.mouse.click(c.x, c.y); }
@@ -365,7 +365,7 @@ test('metronome, speed, turning and scaling trajectories, recording modes, rewin
 test('a take survives an edit mid-drag, undo mid-drag discards it, an interrupted take is dropped', { timeout: 300_000 }, async () => {
   const { browser, page, errors } = await openApp(base, '&backend=webgl2');
   const mm = (f, arg) => page.evaluate(f, arg);
-  const client = (x, y) => mm(([a, b]) => window.__mm.clientFromSketch(a, b), [x, y]);
+  const client = (x, y) => clientAt(page, x, y);
   try {
     await loadQuadruped(page, '3');
     const foot = await client(400, 590), head = await client(300, 250);
