@@ -467,8 +467,8 @@ fn bad_files_are_rejected_with_clear_messages() {
             "non-finite",
         ),
         (
-            r#"{"format":"monster-mash-sketch","version":1,"parts":[{"name":"a","points":[]},{"name":"a","points":[]}]}"#,
-            "unique",
+            r#"{"format":"monster-mash-sketch","version":1,"parts":[],"pins":[{"at":[1,2],"motion":{"samples":[],"offset":0,"order":0}}]}"#,
+            "recorded motions are damaged (pin 0: a recorded motion has no samples)",
         ),
         (
             r#"{"format":"monster-mash-sketch","version":1,"parts":[{"points":"x"}]}"#,
@@ -479,6 +479,41 @@ fn bad_files_are_rejected_with_clear_messages() {
         let err = format::parse(text).expect_err(text).to_string();
         assert!(err.contains(expect), "{text}: {err}");
     }
+}
+
+#[test]
+fn duplicate_part_names_are_made_unique_on_opening_and_said() {
+    let text = r#"{"format":"monster-mash-sketch","version":1,"parts":[{"name":"a","points":[]},{"name":"a","points":[]},{"name":"a-2","points":[]}]}"#;
+    let (s, notes) = format::parse_with_notes(text).unwrap();
+    let names: Vec<&str> = s.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["a", "a-3", "a-2"]);
+    assert_eq!(notes.len(), 1, "{notes:?}");
+    assert!(notes[0].contains("\"a-3\""), "{notes:?}");
+}
+
+#[test]
+fn pressures_motions_and_pin_parts_round_trip() {
+    let mut s = quadruped();
+    let n = s.parts[5].points.len();
+    s.parts[5].pressures = Some((0..n).map(|k| (k % 10) as f64 / 10.0).collect());
+    s.pins[0].part = Some("body".into());
+    let mut track = monster_mash::animation::Track::new(
+        vec![glam::DVec2::new(1.5, 2.25), glam::DVec2::new(3.0, 4.0)],
+        7,
+    );
+    track.offset = 1;
+    track.speed_log2 = -2;
+    s.pins[1].motion = Some(track);
+    let text = format::to_json(&s);
+    let back = format::parse(&text).unwrap();
+    assert_eq!(s, back);
+    assert_eq!(format::to_json(&back), text, "written byte for byte the same");
+    // Pressures that do not match the points are dropped with a note, not a refusal.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["parts"][5]["pressures"] = serde_json::json!([0.5]);
+    let (bad, notes) = format::parse_with_notes(&v.to_string()).unwrap();
+    assert_eq!(bad.parts[5].pressures, None);
+    assert!(notes[0].contains("pen pressures of part 5"), "{notes:?}");
 }
 
 #[test]

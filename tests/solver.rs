@@ -38,11 +38,8 @@ fn settled(s: &Sketch) -> ArapL {
 
 fn pin_spec(at: DVec2, to: Option<DVec2>) -> PinSpec {
     PinSpec {
-        name: None,
-        at,
         to,
-        side: Side::Front,
-        part: None,
+        ..PinSpec::at(at)
     }
 }
 

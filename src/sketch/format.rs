@@ -2,6 +2,7 @@
 //! whole-file validation and write back losslessly.
 
 use super::{PartStroke, PinSpec, Side, Sketch};
+use crate::animation::{Track, TrackError};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -19,8 +20,11 @@ pub enum FormatError {
     UnknownVersion(u64),
     /// A number that is NaN or infinite (or too large to represent).
     NonFinite(String),
-    /// Two parts share a name.
-    DuplicateName(String),
+    /// A pin's recorded motion cannot be played (empty, too long, non-finite, bad speed).
+    Motion {
+        pin: usize,
+        error: TrackError,
+    },
 }
 
 impl fmt::Display for FormatError {
@@ -36,8 +40,8 @@ impl fmt::Display for FormatError {
                 "sketch format version {v} is not supported (this build reads version {FORMAT_VERSION})"
             ),
             FormatError::NonFinite(at) => write!(f, "the sketch holds a non-finite number at {at}"),
-            FormatError::DuplicateName(n) => {
-                write!(f, "two parts are named \"{n}\"; part names must be unique")
+            FormatError::Motion { pin, error } => {
+                write!(f, "its recorded motions are damaged (pin {pin}: {error})")
             }
         }
     }
@@ -58,6 +62,9 @@ struct FilePart {
     points: Vec<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     inflation: Option<f64>,
+    /// This app's addition: pen pressure per point (0–1). Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pressures: Option<Vec<f64>>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -71,6 +78,9 @@ struct FilePin {
     side: Option<Side>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     part: Option<String>,
+    /// This app's addition: the pin's recorded looping motion. Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    motion: Option<Track>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -96,8 +106,17 @@ fn finite(v: [f64; 2], at: impl FnOnce() -> String) -> Result<DVec2, FormatError
 }
 
 /// Parses a sketch file. The format and version are checked before the body, so a file of another
-/// kind is named as such rather than as a shape error.
+/// kind is named as such rather than as a shape error. What was mended on the way (see
+/// [`parse_with_notes`]) is dropped.
 pub fn parse(text: &str) -> Result<Sketch, FormatError> {
+    parse_with_notes(text).map(|(s, _)| s)
+}
+
+/// Parses a sketch file and says what was mended so that it opens: a part name used twice is
+/// made unique (a model with two parts of one name could not be told apart), and pen pressures
+/// that do not match their points are dropped. Everything else that is wrong refuses the file
+/// as a whole with a reason.
+pub fn parse_with_notes(text: &str) -> Result<(Sketch, Vec<String>), FormatError> {
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
         let m = e.to_string();
         if m.contains("number out of range") {
@@ -106,6 +125,11 @@ pub fn parse(text: &str) -> Result<Sketch, FormatError> {
             FormatError::Parse(m)
         }
     })?;
+    from_value(value)
+}
+
+/// [`parse_with_notes`] of an already parsed JSON value (a project file embeds a sketch).
+pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), FormatError> {
     match value.get("format").and_then(|f| f.as_str()) {
         Some(FORMAT_NAME) => {}
         Some(other) => return Err(FormatError::UnknownFormat(format!("\"{other}\""))),
@@ -122,17 +146,29 @@ pub fn parse(text: &str) -> Result<Sketch, FormatError> {
     }
     let file: FileSketch =
         serde_json::from_value(value).map_err(|e| FormatError::Parse(e.to_string()))?;
+    let mut notes = Vec::new();
     let canvas = match file.canvas {
         Some(c) => finite([c.width, c.height], || "canvas".into())?,
         None => DEFAULT_CANVAS,
     };
     let mut parts = Vec::with_capacity(file.parts.len());
     let mut seen = std::collections::HashSet::new();
+    let given: std::collections::HashSet<String> =
+        file.parts.iter().filter_map(|p| p.name.clone()).collect();
     for (i, p) in file.parts.into_iter().enumerate() {
-        let name = p.name.unwrap_or_else(|| format!("part-{i}"));
-        if !seen.insert(name.clone()) {
-            return Err(FormatError::DuplicateName(name));
+        let mut name = p.name.unwrap_or_else(|| format!("part-{i}"));
+        if seen.contains(&name) {
+            let mut k = 2;
+            while seen.contains(&format!("{name}-{k}")) || given.contains(&format!("{name}-{k}")) {
+                k += 1;
+            }
+            let unique = format!("{name}-{k}");
+            notes.push(format!(
+                "two parts were named \"{name}\"; part {i} is now called \"{unique}\""
+            ));
+            name = unique;
         }
+        seen.insert(name.clone());
         let points = p
             .points
             .iter()
@@ -143,10 +179,26 @@ pub fn parse(text: &str) -> Result<Sketch, FormatError> {
         if !inflation.is_finite() {
             return Err(FormatError::NonFinite(format!("parts[{i}].inflation")));
         }
+        let pressures = match p.pressures {
+            Some(v)
+                if v.len() == points.len()
+                    && v.iter().all(|x| x.is_finite() && (0.0..=1.0).contains(x)) =>
+            {
+                Some(v)
+            }
+            Some(_) => {
+                notes.push(format!(
+                    "the pen pressures of part {i} (\"{name}\") do not match its points and were left out"
+                ));
+                None
+            }
+            None => None,
+        };
         parts.push(PartStroke {
             name,
             points,
             inflation,
+            pressures,
         });
     }
     let pins = file
@@ -154,6 +206,10 @@ pub fn parse(text: &str) -> Result<Sketch, FormatError> {
         .into_iter()
         .enumerate()
         .map(|(i, p)| {
+            if let Some(m) = &p.motion {
+                m.validate()
+                    .map_err(|error| FormatError::Motion { pin: i, error })?;
+            }
             Ok(PinSpec {
                 name: p.name,
                 at: finite(p.at, || format!("pins[{i}].at"))?,
@@ -163,19 +219,25 @@ pub fn parse(text: &str) -> Result<Sketch, FormatError> {
                     .transpose()?,
                 side: p.side.unwrap_or(Side::Front),
                 part: p.part,
+                motion: p.motion.map(|mut m| {
+                    m.offset = m.offset.rem_euclid(m.len() as i64);
+                    m
+                }),
             })
         })
         .collect::<Result<Vec<_>, FormatError>>()?;
-    Ok(Sketch {
-        canvas,
-        parts,
-        pins,
-    })
+    Ok((
+        Sketch {
+            canvas,
+            parts,
+            pins,
+        },
+        notes,
+    ))
 }
 
-/// Writes a sketch in the interchange format (compact JSON).
-pub fn to_json(sketch: &Sketch) -> String {
-    let file = FileSketch {
+fn file_of(sketch: &Sketch) -> FileSketch {
+    FileSketch {
         format: FORMAT_NAME.into(),
         version: FORMAT_VERSION,
         canvas: Some(FileCanvas {
@@ -189,6 +251,7 @@ pub fn to_json(sketch: &Sketch) -> String {
                 name: Some(p.name.clone()),
                 points: p.points.iter().map(|q| [q.x, q.y]).collect(),
                 inflation: (p.inflation != 1.0).then_some(p.inflation),
+                pressures: p.pressures.clone(),
             })
             .collect(),
         pins: sketch
@@ -200,8 +263,28 @@ pub fn to_json(sketch: &Sketch) -> String {
                 to: p.to.map(|t| [t.x, t.y]),
                 side: (p.side == Side::Back).then_some(Side::Back),
                 part: p.part.clone(),
+                motion: p.motion.clone(),
             })
             .collect(),
-    };
+    }
+}
+
+/// Writes a sketch in the interchange format (compact JSON), everything the app keeps included.
+pub fn to_json(sketch: &Sketch) -> String {
+    serde_json::to_string(&file_of(sketch)).unwrap_or_default()
+}
+
+/// [`to_json`] as a JSON value (for files that embed a sketch).
+pub fn to_value(sketch: &Sketch) -> serde_json::Value {
+    serde_json::to_value(file_of(sketch)).unwrap_or_default()
+}
+
+/// The sketch without pins: what the model is built from (pins never change the mesh).
+pub fn geometry_json(sketch: &Sketch) -> String {
+    let mut file = file_of(sketch);
+    file.pins.clear();
+    for p in &mut file.parts {
+        p.pressures = None;
+    }
     serde_json::to_string(&file).unwrap_or_default()
 }

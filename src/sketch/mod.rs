@@ -8,6 +8,7 @@ pub mod crossing;
 pub mod format;
 pub mod merge;
 
+use crate::animation::Track;
 use glam::DVec2;
 
 /// Which of a part's two surfaces: the one facing the viewer or the one facing away.
@@ -41,6 +42,20 @@ pub struct PartStroke {
     pub points: Vec<DVec2>,
     /// Thickness factor (1 = the default inflation).
     pub inflation: f64,
+    /// Pen pressure (0–1) per point, for strokes drawn with a pen; the modeling ignores it.
+    pub pressures: Option<Vec<f64>>,
+}
+
+impl PartStroke {
+    /// A part with the default inflation and no pressures.
+    pub fn new(name: impl Into<String>, points: Vec<DVec2>) -> Self {
+        PartStroke {
+            name: name.into(),
+            points,
+            inflation: 1.0,
+            pressures: None,
+        }
+    }
 }
 
 /// A control pin as the interchange format states it (canvas px).
@@ -55,6 +70,22 @@ pub struct PinSpec {
     pub side: Side,
     /// Bind to this part's surface rather than whichever is front-most.
     pub part: Option<String>,
+    /// A recorded looping motion of the pin's target (canvas px at 60 samples per second).
+    pub motion: Option<Track>,
+}
+
+impl PinSpec {
+    /// A pin bound at `at` (front side, any part), held where it is bound.
+    pub fn at(at: DVec2) -> Self {
+        PinSpec {
+            name: None,
+            at,
+            to: None,
+            side: Side::Front,
+            part: None,
+            motion: None,
+        }
+    }
 }
 
 /// A whole drawing: parts listed back to front (index 0 is the farthest from the viewer).
@@ -79,6 +110,12 @@ impl Sketch {
         for pin in &mut out.pins {
             pin.at *= s;
             pin.to = pin.to.map(|t| t * s);
+            if let Some(m) = &mut pin.motion {
+                for q in &mut m.samples {
+                    q[0] *= s;
+                    q[1] *= s;
+                }
+            }
         }
         out
     }

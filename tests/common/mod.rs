@@ -17,11 +17,7 @@ pub fn quadruped() -> Sketch {
 }
 
 pub fn part(name: &str, points: Vec<DVec2>) -> PartStroke {
-    PartStroke {
-        name: name.into(),
-        points,
-        inflation: 1.0,
-    }
+    PartStroke::new(name, points)
 }
 
 pub fn sketch(parts: Vec<PartStroke>) -> Sketch {
