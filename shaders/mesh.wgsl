@@ -3,7 +3,7 @@
 
 struct Uniforms {
     clip_from_model: mat4x4<f32>,
-    view_from_model: mat4x4<f32>,
+    eye_from_model: mat4x4<f32>,
     // x: outline strength, y: alpha, z, w: unused
     params: vec4<f32>,
 };
@@ -18,7 +18,7 @@ struct VertexIn {
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) normal_view: vec3<f32>,
+    @location(0) normal_eye: vec3<f32>,
     @location(1) color: vec3<f32>,
 };
 
@@ -26,14 +26,14 @@ struct VertexOut {
 fn vs_main(v: VertexIn) -> VertexOut {
     var out: VertexOut;
     out.clip = u.clip_from_model * vec4<f32>(v.position, 1.0);
-    out.normal_view = (u.view_from_model * vec4<f32>(v.normal, 0.0)).xyz;
+    out.normal_eye = (u.eye_from_model * vec4<f32>(v.normal, 0.0)).xyz;
     out.color = v.color;
     return out;
 }
 
 @fragment
 fn fs_main(v: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    var n = normalize(v.normal_view);
+    var n = normalize(v.normal_eye);
     if (!front) {
         n = -n;
     }

@@ -16,6 +16,7 @@ pub mod animation;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod clock;
+pub mod editor;
 pub mod formats;
 pub mod geometry;
 pub mod inflate;

@@ -507,7 +507,11 @@ fn pressures_motions_and_pin_parts_round_trip() {
     let text = format::to_json(&s);
     let back = format::parse(&text).unwrap();
     assert_eq!(s, back);
-    assert_eq!(format::to_json(&back), text, "written byte for byte the same");
+    assert_eq!(
+        format::to_json(&back),
+        text,
+        "written byte for byte the same"
+    );
     // Pressures that do not match the points are dropped with a note, not a refusal.
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["parts"][5]["pressures"] = serde_json::json!([0.5]);

@@ -1,6 +1,7 @@
 //! wasm-bindgen tests, run in headless Chromium (`cargo test --target wasm32-unknown-unknown
 //! --test wasm`): the core gives the same mesh in wasm as natively, the worker objects'
-//! protocol (xy → z exchange) round-trips, and an offscreen render returns the expected pixels.
+//! protocol (pins bound on the settled model, xy → z exchange) round-trips, the editor takes
+//! pointer events across the boundary, and an offscreen render returns the expected pixels.
 #![cfg(target_arch = "wasm32")]
 
 use monster_mash::web::workers::{XyWorker, ZWorker};
@@ -36,26 +37,33 @@ fn core_gives_the_native_mesh() {
 }
 
 #[wasm_bindgen_test]
-fn worker_objects_round_trip_xy_and_z() {
+fn worker_objects_bind_pins_on_the_settled_model_and_round_trip_xy_and_z() {
     let mut xy = XyWorker::new(QUADRUPED, f64::NAN).unwrap();
     let mut z = ZWorker::new(QUADRUPED, f64::NAN).unwrap();
     let mesh = xy.mesh();
     let positions = js_sys::Float32Array::from(get(&mesh, "positions")).to_vec();
     let n = positions.len() / 3;
-    // Pin one vertex and drag it 30 px left.
-    let v = 0usize;
-    xy.set_pins(&[v as f64, positions[0] as f64 - 30.0, positions[1] as f64])
-        .unwrap();
+    // Pins sent before the model is settled are held, then bound on the settled depths.
+    let pins =
+        r#"{"pins":[{"id":1,"at":[500,340],"to":[470,340]},{"id":2,"at":[990,20],"to":[990,20]}]}"#;
+    assert!(xy.set_pins(pins).unwrap().is_empty());
+    assert!(!xy.has_pins());
+    let lost = xy.settled(&z.z().to_vec()).unwrap();
+    assert_eq!(lost, vec![2.0], "nothing is under pin 2");
+    assert!(xy.has_pins());
     for _ in 0..10 {
         xy.step(50.0).unwrap();
     }
     let moved = xy.xy().to_vec();
     assert_eq!(moved.len(), 2 * n);
-    assert!(
-        (moved[0] - (positions[0] - 30.0)).abs() < 1e-3,
-        "pinned vertex at {}",
-        moved[0]
-    );
+    // The pinned triangle's vertices moved exactly with the pin, 30 px left.
+    let exact = (0..n)
+        .filter(|&v| {
+            (moved[2 * v] - positions[3 * v] + 30.0).abs() < 1e-3
+                && (moved[2 * v + 1] - positions[3 * v + 1]).abs() < 1e-3
+        })
+        .count();
+    assert!(exact >= 3, "{exact} vertices followed the pin exactly");
     z.set_xy(&moved);
     let report = z.step(1000.0).unwrap();
     let depth = z.z().to_vec();
@@ -63,6 +71,53 @@ fn worker_objects_round_trip_xy_and_z() {
     assert!(depth.iter().all(|d| d.is_finite()));
     let violation = get(&report, "maxViolation").as_f64().unwrap();
     assert!(violation < 0.01, "violation {violation}");
+    assert!(xy.set_pins("not json").is_err());
+}
+
+#[wasm_bindgen_test]
+fn the_editor_takes_pointer_events_and_hands_back_effects() {
+    use monster_mash::web::editor::WebEditor;
+    let mut e = WebEditor::new(false);
+    e.resize(1200.0, 900.0, 0.0);
+    // A circle drawn with the mouse, in screen px.
+    let c = e.screen_from_canvas(500.0, 400.0);
+    let at = |k: usize| {
+        let a = k as f64 / 40.0 * std::f64::consts::TAU;
+        (c[0] + 100.0 * a.cos(), c[1] + 100.0 * a.sin())
+    };
+    let (x, y) = at(0);
+    e.pointer_down(1, x, y, 0, "mouse", 0.5, false, false, false, 10.0);
+    let mut samples = Vec::new();
+    for k in 1..40 {
+        let (x, y) = at(k);
+        samples.extend([x, y, 0.5]);
+    }
+    e.pointer_move(1, &samples, 20.0);
+    let effects: serde_json::Value = serde_json::from_str(&e.pointer_up(1, 30.0)).unwrap();
+    let kinds: Vec<&str> = effects
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["type"].as_str().unwrap())
+        .collect();
+    assert!(
+        kinds.contains(&"autosave") && kinds.contains(&"toolbar"),
+        "{kinds:?}"
+    );
+    let doc: serde_json::Value = serde_json::from_str(&e.document_json()).unwrap();
+    assert_eq!(doc["parts"].as_array().unwrap().len(), 1);
+    // The build after the last edit, as the workers get it.
+    let effects: serde_json::Value = serde_json::from_str(&e.wake(1000.0)).unwrap();
+    let build = effects
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["type"] == "build")
+        .expect("a build");
+    assert!(build["sketch"].as_str().unwrap().contains("part-0"));
+    assert_eq!(e.command("no-such-command", 1000.0), "[]");
+    assert!(WebEditor::is_shortcut("z", false, true, false));
+    assert!(!WebEditor::is_shortcut("q", false, false, false));
 }
 
 #[wasm_bindgen_test]
@@ -124,50 +179,4 @@ async fn offscreen_render_returns_the_expected_pixels() {
         corner[3] == 0 || (corner[0] > 200 && corner[1] > 200 && corner[2] > 200),
         "corner {corner:?}"
     );
-}
-
-#[wasm_bindgen_test]
-fn timeline_records_plays_and_round_trips_motions() {
-    use monster_mash::web::timeline::Timeline;
-    let mut tl = Timeline::new();
-    tl.set_tracks("[null, null]").unwrap();
-    tl.begin_recording(&[1], &[100.0, 100.0], "overwrite")
-        .unwrap();
-    let mut other = Timeline::new();
-    other.set_tracks("[null]").unwrap();
-    let e = other
-        .begin_recording(&[0], &[0.0, 0.0], "sideways")
-        .unwrap_err();
-    assert!(e.as_string().unwrap().contains("unknown recording mode"));
-    // 500 ms in frames of 1000/60 ms, the pin moving right 1 px per frame.
-    for k in 1..=30 {
-        tl.record(1000.0 / 60.0, &[100.0 + k as f64, 100.0]);
-    }
-    tl.end_recording(f64::NAN).unwrap();
-    assert_eq!(tl.master(), 1);
-    assert!((tl.cycle_ms() - 31.0 / 60.0 * 1000.0).abs() < 1e-6);
-    let pos = tl.positions();
-    assert!(
-        pos.len() == 4
-            && pos[0].is_nan()
-            && pos[1].is_nan()
-            && pos[2].is_finite()
-            && pos[3].is_finite(),
-        "only pin 1 moves: {pos:?}"
-    );
-    // The trajectory: closed (gap -1), then x, y per sample.
-    let tr = tl.trajectory(1);
-    assert_eq!(tr[0], -1.0);
-    assert_eq!(tr.len(), 1 + 2 * 31);
-    assert!(tl.trajectory(0).is_empty());
-    // What the page stores comes back identical.
-    let json = tl.tracks_json();
-    let mut again = Timeline::new();
-    again.set_tracks(&json).unwrap();
-    assert_eq!(again.tracks_json(), json);
-    // A damaged set is refused with a message, keeping what was there.
-    let e = again.set_tracks("[{\"samples\": []}]").unwrap_err();
-    assert!(e.as_string().unwrap().contains("no samples"));
-    assert_eq!(again.tracks_json(), json);
-    assert!(again.set_tracks("not json").is_err());
 }

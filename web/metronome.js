@@ -1,68 +1,50 @@
 // The click track (paper §4): Web Audio clicks scheduled a little ahead on the audio clock, at
-// the times the core's metronome gives (src/animation/metronome.rs) — free at the tempo before
-// any motion exists, fitted to the master loop after. A timer, not the frame loop, drives it, so
-// it keeps time while nothing moves on screen.
+// the times the core's metronome gives (src/animation/metronome.rs) on the clock the editor
+// keeps — free at the tempo before any motion exists, fitted to the master loop after. A timer,
+// not the frame loop, drives it, so it keeps time while nothing moves on screen.
 import { metronomeNextBeat } from '../dist/pkg/monster_mash.js';
 
 const LOOKAHEAD_MS = 120;
 const TICK_MS = 25;
 
 export class Metronome {
-  /** `source()` says `{ active, clockMs, cycleMs }`: whether to click now, the clock to click
-   *  on (the master clock when a loop exists) and the loop length (NaN without one). */
-  constructor(source) {
-    this.source = source;
+  /** `clock(nowMs)` gives `[clockMs, cycleMs or NaN, bpm]` while it should click, else
+   *  undefined (the editor decides); `started()` tells the editor the audio runs from now. */
+  constructor(clock, started) {
+    this.clock = clock;
+    this.started = started;
     this.on = false;
-    this.bpm = 100;
     this.ctx = null;
     this.timer = 0;
     this.lastAt = -Infinity;   // audio time (s) of the last click scheduled
     this.clicks = [];          // the last few: {at (ms, audio clock), index, of, periodMs}
-    this.freeOrigin = 0;       // performance.now() when free running started
   }
 
-  toggle() {
-    this.on = !this.on;
-    if (this.on) {
-      try {
-        this.ctx ??= new AudioContext();
-        this.ctx.resume?.();
-      } catch (err) {
-        this.on = false;
-        throw new Error(`this browser cannot play audio (${err.message ?? err})`);
-      }
-      // The first click, beat one, comes right away.
-      this.freeOrigin = performance.now() + 30;
-      this.lastAt = -Infinity;
-      this.timer = setInterval(() => this.schedule(), TICK_MS);
-      this.schedule();
-    } else {
-      clearInterval(this.timer);
+  /** Starts or stops the audio; throws with a reason when the browser cannot play it. */
+  set(on) {
+    if (on === this.on) return;
+    this.on = on;
+    clearInterval(this.timer);
+    if (!on) return;
+    try {
+      this.ctx ??= new AudioContext();
+      this.ctx.resume?.();
+    } catch (err) {
+      this.on = false;
+      throw new Error(`this browser cannot play audio (${err.message ?? err})`);
     }
-    return this.on;
-  }
-
-  /** While running free (no loop yet): ms from now to the nearest beat, negative if it has
-   *  just passed; NaN otherwise. */
-  freeBeatOffsetMs(now = performance.now()) {
-    if (!this.on || Number.isFinite(this.source().cycleMs)) return NaN;
-    const period = 60000 / this.bpm;
-    const since = (((now - this.freeOrigin) % period) + period) % period;
-    return since < period / 2 ? -since : period - since;
-  }
-
-  setBpm(bpm) {
-    if (Number.isFinite(bpm)) this.bpm = Math.min(240, Math.max(30, bpm));
-    return this.bpm;
+    this.started();
+    this.lastAt = -Infinity;
+    this.timer = setInterval(() => this.schedule(), TICK_MS);
+    this.schedule();
   }
 
   schedule() {
     if (!this.on || !this.ctx) return;
-    const { active, clockMs, cycleMs } = this.source();
-    if (!active) { this.lastAt = -Infinity; return; }
-    const looped = Number.isFinite(cycleMs);
-    const clock = looped ? clockMs : performance.now() - this.freeOrigin;
-    const [inMs, index, of, periodMs] = metronomeNextBeat(clock, looped ? cycleMs : NaN, this.bpm);
+    const c = this.clock(performance.now());
+    if (!c) { this.lastAt = -Infinity; return; }
+    const [clockMs, cycleMs, bpm] = c;
+    const [inMs, index, of, periodMs] = metronomeNextBeat(clockMs, cycleMs, bpm);
     // Scheduled early by the output latency so the click is heard on the beat (Bluetooth
     // output can add 100–200 ms).
     const latency = this.ctx.outputLatency || this.ctx.baseLatency || 0;

@@ -1,32 +1,29 @@
 // The loop bar in animate mode: where the master cycle is, its beats when the metronome is on,
-// and scrubbing — press or drag on it to put every motion at that point of the loop (playback
-// pauses while scrubbing and resumes after if it was playing).
-import { metronomeNextBeat } from '../dist/pkg/monster_mash.js';
+// and scrubbing — press or drag on it to put every motion at that point of the loop (the editor
+// pauses playback while scrubbing and resumes after). DOM only: the editor keeps the clock.
 
 export class TimelineBar {
-  constructor(el, motion, metronome, onChange) {
+  /** `run(json)` carries out the editor's effects; `redraw()` asks for a frame. */
+  constructor(el, editor, run, redraw) {
     this.el = el;
-    this.motion = motion;
-    this.metronome = metronome;
-    this.onChange = onChange;
+    this.editor = editor;
     this.head = el.querySelector('.head');
     this.beats = el.querySelector('.beats');
     this.label = el.querySelector('.label');
     this.beatKey = '';
-    this.scrub = null;
+    this.scrubbing = null;
+    const phaseAt = (e) => { const r = el.getBoundingClientRect(); return Math.min(1, Math.max(0, (e.clientX - r.left) / r.width)); };
     el.addEventListener('pointerdown', (e) => {
       el.setPointerCapture(e.pointerId);
-      this.scrub = { id: e.pointerId, wasPlaying: motion.playing };
-      motion.playing = false;
-      this.seekTo(e);
+      this.scrubbing = e.pointerId;
+      run(editor.scrub(phaseAt(e), false, performance.now()));
     });
-    el.addEventListener('pointermove', (e) => { if (this.scrub?.id === e.pointerId) this.seekTo(e); });
+    el.addEventListener('pointermove', (e) => { if (this.scrubbing === e.pointerId) run(editor.scrub(phaseAt(e), false, performance.now())); });
     const end = (e) => {
-      if (this.scrub?.id !== e.pointerId) return;
-      motion.playing = this.scrub.wasPlaying;
-      motion.last = null;
-      this.scrub = null;
-      this.onChange();
+      if (this.scrubbing !== e.pointerId) return;
+      this.scrubbing = null;
+      run(editor.scrub(0, true, performance.now()));
+      redraw();
     };
     el.addEventListener('pointerup', end);
     el.addEventListener('pointercancel', end);
@@ -35,38 +32,32 @@ export class TimelineBar {
       if (e.key !== 'ArrowLeft' && e.key !== 'ArrowRight') return;
       e.preventDefault();
       e.stopPropagation();
-      const step = 1 / this.beatCount() * (e.key === 'ArrowLeft' ? -1 : 1);
-      motion.seek((motion.phase + step + 1) % 1);
-      this.onChange();
+      const m = JSON.parse(editor.motionJson());
+      if (m.cycleMs === null) return;
+      const step = (e.key === 'ArrowLeft' ? -1 : 1) / (m.beats || 16);
+      run(editor.scrub((m.phase + step + 1) % 1, false, performance.now()));
+      run(editor.scrub(0, true, performance.now()));
     });
   }
 
-  beatCount() {
-    const cycle = this.motion.cycleMs;
-    return this.metronome.on && Number.isFinite(cycle) ? metronomeNextBeat(0, cycle, this.metronome.bpm)[2] : 16;
-  }
-
-  seekTo(e) {
-    const r = this.el.getBoundingClientRect();
-    this.motion.seek(Math.min(1, Math.max(0, (e.clientX - r.left) / r.width)));
-    this.onChange();
-  }
-
   /** Shown in animate mode once a loop exists; called every frame. */
-  update(mode) {
-    const cycle = this.motion.cycleMs;
-    const show = mode === 'animate' && Number.isFinite(cycle) && !this.motion.recording;
+  update() {
+    const m = JSON.parse(this.editor.motionJson());
+    const show = this.editor.mode === 'animate' && m.cycleMs !== null && !m.recording;
     if (this.el.hidden === show) this.el.hidden = !show;
     if (!show) return;
-    const phase = this.motion.phase;
-    this.head.style.left = `${(phase * 100).toFixed(2)}%`;
-    this.el.setAttribute('aria-valuenow', Math.round(phase * 100));
-    const beats = this.metronome.on ? this.beatCount() : 0;
-    const key = `${beats}`;
-    if (key !== this.beatKey) {
-      this.beatKey = key;
-      this.beats.innerHTML = Array.from({ length: beats }, (_, k) => `<i style="left:${((k / beats) * 100).toFixed(3)}%"${k === 0 ? ' class="one"' : ''}></i>`).join('');
+    this.head.style.left = `${(m.phase * 100).toFixed(2)}%`;
+    this.el.setAttribute('aria-valuenow', Math.round(m.phase * 100));
+    const beats = m.metronome ? m.beats : 0;
+    if (`${beats}` !== this.beatKey) {
+      this.beatKey = `${beats}`;
+      this.beats.replaceChildren(...Array.from({ length: beats }, (_, k) => {
+        const tick = document.createElement('i');
+        tick.style.left = `${((k / beats) * 100).toFixed(3)}%`;
+        if (k === 0) tick.className = 'one';
+        return tick;
+      }));
     }
-    this.label.textContent = `${(cycle / 1000).toFixed(2)} s loop${this.motion.playing ? '' : ' · paused'}`;
+    this.label.textContent = `${(m.cycleMs / 1000).toFixed(2)} s loop${m.playing ? '' : ' · paused'}`;
   }
 }

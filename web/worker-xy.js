@@ -1,4 +1,5 @@
-// Worker xy: owns the xy half of ARAP-L. Receives pin targets, iterates while anything moves,
+// Worker xy: owns the xy half of ARAP-L. Builds the model, binds the pins (on the settled
+// depths worker z sends it) and holds their targets, iterates while anything moves and
 // publishes xy to the page and (over a MessageChannel) to worker z. Sleeps at rest.
 import init, { XyWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
 
@@ -8,6 +9,7 @@ let running = false;
 let dirty = false;
 let generation = 0;
 let lastPost = 0;
+let settledLater = null; // worker z's settled depths for a build this worker has not finished
 const stepTimes = [];
 const stepMs = [];
 self.__mmPanic = (message) => self.postMessage({ type: 'panic', worker: 'xy', message });
@@ -29,6 +31,10 @@ function stats(now) {
   return { fps: stepTimes.length, msMedian: sorted.length ? sorted[sorted.length >> 1] : 0 };
 }
 
+function lost(ids) {
+  if (ids.length) self.postMessage({ type: 'lost', generation, ids: Array.from(ids) });
+}
+
 function tick() {
   if (!solver) { running = false; return; }
   let report;
@@ -36,7 +42,7 @@ function tick() {
     report = solver.step(6);
   } catch (err) {
     running = false;
-    self.postMessage({ type: 'error', worker: 'xy', message: String(err?.message ?? err) });
+    self.postMessage({ type: 'solverError', worker: 'xy', message: String(err?.message ?? err) });
     return;
   }
   const now = performance.now();
@@ -57,12 +63,21 @@ function tick() {
   loop.port2.postMessage(0);
 }
 
+function settle(m) {
+  if (!solver || m.generation !== generation) { settledLater = m; return; }
+  settledLater = null;
+  lost(solver.settled(m.z));
+  dirty = true;
+  kick();
+}
+
 self.onmessage = async (e) => {
   await ready;
   const m = e.data;
   try {
     if (m.type === 'port') {
       zPort = m.port;
+      zPort.onmessage = (p) => { if (p.data.type === 'settled') settle(p.data); };
     } else if (m.type === 'build') {
       if (solver) solver.free();
       solver = null;
@@ -72,14 +87,15 @@ self.onmessage = async (e) => {
       solver = s;
       self.postMessage({ type: 'built', generation, mesh },
         [mesh.positions.buffer, mesh.indices.buffer, mesh.facePart.buffer, mesh.faceSide.buffer]);
+      if (settledLater?.generation === generation) settle(settledLater);
       dirty = true;
       kick();
     } else if (m.type === 'pins' && solver && m.generation === generation) {
-      solver.setPins(new Float64Array(m.pins));
+      lost(solver.setPins(m.pins));
       dirty = true;
       kick();
     } else if (m.type === 'reset' && solver) {
-      solver.setPins(new Float64Array(0));
+      solver.setPins('{}');
       solver.reset();
       dirty = true;
       kick();
@@ -87,6 +103,7 @@ self.onmessage = async (e) => {
       injectPanic('xy');
     }
   } catch (err) {
-    self.postMessage({ type: 'error', worker: 'xy', generation: m.generation, message: String(err?.message ?? err) });
+    const type = m.type === 'build' ? 'buildError' : 'solverError';
+    self.postMessage({ type, worker: 'xy', generation: m.generation, message: String(err?.message ?? err) });
   }
 };

@@ -1,8 +1,10 @@
 // Worker z: owns the depth half of ARAP-L (layering constraints, depth QP). Settles the model on
-// build, then re-solves depth whenever worker xy sends new xy; only the newest xy is used.
+// build — and hands the settled depths to worker xy, which binds the pins on them — then
+// re-solves depth whenever worker xy sends new xy; only the newest xy is used.
 import init, { ZWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
 
 let solver = null;
+let xyPort = null;
 let generation = 0;
 let pending = null;
 let running = false;
@@ -34,7 +36,7 @@ function tick() {
     stepTimes.push(performance.now());
     post(report, m.time);
   } catch (err) {
-    self.postMessage({ type: 'error', worker: 'z', message: String(err?.message ?? err) });
+    self.postMessage({ type: 'solverError', worker: 'z', message: String(err?.message ?? err) });
   }
   if (pending) loop.port2.postMessage(0); else running = false;
 }
@@ -51,13 +53,16 @@ self.onmessage = async (e) => {
   const m = e.data;
   try {
     if (m.type === 'port') {
-      m.port.onmessage = fromXy;
+      xyPort = m.port;
+      xyPort.onmessage = fromXy;
     } else if (m.type === 'build') {
       if (solver) solver.free();
       solver = null;
       generation = m.generation;
       pending = null;
       solver = new ZWorker(m.sketch, m.density ?? NaN);
+      const settled = solver.z();
+      xyPort?.postMessage({ type: 'settled', generation, z: settled }, [settled.buffer]);
       post({ maxViolation: 0, active: 0, ms: 0 }, performance.timeOrigin + performance.now());
     } else if (m.type === 'reset' && solver) {
       solver.reset();
@@ -65,6 +70,7 @@ self.onmessage = async (e) => {
       injectPanic('z');
     }
   } catch (err) {
-    self.postMessage({ type: 'error', worker: 'z', generation: m.generation, message: String(err?.message ?? err) });
+    const type = m.type === 'build' ? 'buildError' : 'solverError';
+    self.postMessage({ type, worker: 'z', generation: m.generation, message: String(err?.message ?? err) });
   }
 };

@@ -3,6 +3,8 @@
 //! (`shaders/mesh.wgsl`) and a 2D overlay (`shaders/overlay.wgsl`) for strokes, pins and
 //! trajectories, all on the GPU.
 
+pub mod overlay;
+
 use glam::Mat4;
 
 /// One model vertex: position (model px), outward normal, colour.
@@ -532,7 +534,7 @@ impl Renderer {
     pub fn render(
         &mut self,
         clip_from_model: Mat4,
-        view_from_model: Mat4,
+        eye_from_model: Mat4,
         background: [f64; 3],
         mesh_alpha: f32,
     ) -> Result<(), String> {
@@ -552,7 +554,7 @@ impl Renderer {
             &view,
             &self.depth,
             clip_from_model,
-            view_from_model,
+            eye_from_model,
             background,
             mesh_alpha,
         );
@@ -566,7 +568,7 @@ impl Renderer {
     pub async fn render_pixels(
         &mut self,
         clip_from_model: Mat4,
-        view_from_model: Mat4,
+        eye_from_model: Mat4,
         background: [f64; 3],
         mesh_alpha: f32,
         w: u32,
@@ -593,7 +595,7 @@ impl Renderer {
             &view,
             &depth,
             clip_from_model,
-            view_from_model,
+            eye_from_model,
             background,
             mesh_alpha,
         );
@@ -672,13 +674,13 @@ impl Renderer {
         target: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         clip_from_model: Mat4,
-        view_from_model: Mat4,
+        eye_from_model: Mat4,
         background: [f64; 3],
         mesh_alpha: f32,
     ) -> wgpu::CommandEncoder {
         let mut u = Vec::with_capacity(36);
         u.extend_from_slice(&clip_from_model.to_cols_array());
-        u.extend_from_slice(&view_from_model.to_cols_array());
+        u.extend_from_slice(&eye_from_model.to_cols_array());
         u.extend_from_slice(&[0.55, mesh_alpha, 0.0, 0.0]);
         self.queue.write_buffer(&self.uniforms, 0, &bytes(&u));
         let mut encoder = self

@@ -120,7 +120,10 @@ pub fn parse_with_notes(text: &str) -> Result<(Sketch, Vec<String>), FormatError
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
         let m = e.to_string();
         if m.contains("number out of range") {
-            FormatError::NonFinite(m)
+            FormatError::NonFinite(format!(
+                "{} (a number too large to represent)",
+                m.replace("number out of range at ", "")
+            ))
         } else {
             FormatError::Parse(m)
         }

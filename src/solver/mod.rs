@@ -9,6 +9,7 @@
 
 pub mod depth_qp;
 pub mod layering;
+pub mod pin_set;
 pub mod pinned;
 pub mod pins;
 pub mod rest;

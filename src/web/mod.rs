@@ -1,9 +1,10 @@
 //! The browser layer: wasm-bindgen entry points for the page and the two solver workers. It
 //! translates between JS values and the core; it decides nothing the core could.
 
+pub mod editor;
+pub mod metronome;
 pub mod panic;
 pub mod scene;
-pub mod timeline;
 pub mod workers;
 
 use crate::reconstruct::{reconstruct, ReconstructParams};

@@ -1,7 +1,9 @@
-//! The page's wasm object: the renderer plus the model the workers solve (for picking pins and
-//! drawing), composing each frame from the latest xy and z.
+//! The page's renderer object: draws what the editor shows — its model at the newest solved
+//! positions, the tracing image and the overlay — with its view's transforms.
 
-use crate::render::{Renderer, MESH_FLOATS};
+use super::editor::WebEditor;
+use crate::editor::ModelView;
+use crate::render::{overlay, Renderer, MESH_FLOATS};
 use glam::{DVec3, Mat4};
 use wasm_bindgen::prelude::*;
 
@@ -17,13 +19,18 @@ const PALETTE: [[f32; 3]; 8] = [
     [0.62, 0.62, 0.66],
 ];
 
+const BACKGROUND: [f64; 3] = [0.94, 0.94, 0.95];
+
 #[wasm_bindgen]
 pub struct Scene {
     renderer: Renderer,
+    /// (generation, revision) of the editor's model last uploaded.
+    synced: Option<(u64, u64)>,
     positions: Vec<DVec3>,
     faces: Vec<[u32; 3]>,
     colors: Vec<[f32; 3]>,
     vertex_buffer: Vec<f32>,
+    overlay_buffer: Vec<f32>,
 }
 
 #[wasm_bindgen]
@@ -39,10 +46,12 @@ impl Scene {
             .map_err(|e| JsValue::from_str(&e))?;
         Ok(Scene {
             renderer,
+            synced: None,
             positions: Vec::new(),
             faces: Vec::new(),
             colors: Vec::new(),
             vertex_buffer: Vec::new(),
+            overlay_buffer: Vec::new(),
         })
     }
 
@@ -64,14 +73,43 @@ impl Scene {
         self.renderer.lose_device();
     }
 
+    /// The drawing buffer's size (device px).
     pub fn resize(&mut self, w: u32, h: u32) {
         self.renderer.resize(w, h);
     }
 
-    /// Sets the model: rest positions (xyz px), indices, per-face part.
+    /// The image to trace over (RGBA8, `w × h`); an empty array clears it.
+    #[wasm_bindgen(js_name = setImage)]
+    pub fn set_image(&mut self, w: u32, h: u32, rgba: &[u8]) {
+        self.renderer
+            .set_image((!rgba.is_empty()).then_some((w, h, rgba)));
+    }
+
+    /// Draws a frame of what `editor` shows.
+    pub fn draw(&mut self, editor: &mut WebEditor) -> Result<(), JsValue> {
+        let e = editor.core_mut();
+        self.sync(e.model());
+        overlay::tessellate(&e.overlay(), e.view(), &mut self.overlay_buffer);
+        self.renderer.set_overlay(&self.overlay_buffer);
+        match e.image_placement() {
+            Some((rect, opacity)) => self.renderer.place_image(rect, opacity),
+            None => self.renderer.place_image([0.0; 4], 0.0),
+        }
+        let view = e.view();
+        self.renderer
+            .render(
+                view.clip_from_model(),
+                view.eye_from_model(),
+                BACKGROUND,
+                e.mesh_alpha(),
+            )
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// Sets a model directly: rest positions (xyz px), indices, per-face part (for tests of the
+    /// renderer alone).
     #[wasm_bindgen(js_name = setModel)]
     pub fn set_model(&mut self, positions: &[f32], indices: &[u32], face_part: &[u32]) {
-        let n = positions.len() / 3;
         self.positions = positions
             .chunks_exact(3)
             .map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
@@ -80,41 +118,69 @@ impl Scene {
             .chunks_exact(3)
             .map(|c| [c[0], c[1], c[2]])
             .collect();
-        self.colors = vec![PALETTE[0]; n];
-        for (f, &p) in self.faces.iter().zip(face_part) {
-            for &v in f {
-                if (v as usize) < n {
-                    self.colors[v as usize] = PALETTE[p as usize % PALETTE.len()];
-                }
-            }
-        }
+        self.colors = colors(self.positions.len(), &self.faces, face_part);
         self.fill_vertices();
         self.renderer.set_mesh(&self.vertex_buffer, indices);
+        self.synced = None;
     }
 
-    /// Clears the model (draw mode with nothing inflated).
-    #[wasm_bindgen(js_name = clearModel)]
-    pub fn clear_model(&mut self) {
-        self.positions.clear();
-        self.faces.clear();
-        self.renderer.set_mesh(&[], &[]);
+    /// Renders offscreen at `w × h` with the given transforms (column-major 4×4) and returns
+    /// RGBA8 pixels, rows top to bottom.
+    #[wasm_bindgen(js_name = renderPixels)]
+    pub async fn render_pixels(
+        &mut self,
+        clip_from_model: Vec<f32>,
+        eye_from_model: Vec<f32>,
+        mesh_alpha: f32,
+        w: u32,
+        h: u32,
+    ) -> Result<Vec<u8>, JsValue> {
+        self.renderer
+            .render_pixels(
+                mat4(&clip_from_model),
+                mat4(&eye_from_model),
+                BACKGROUND,
+                mesh_alpha,
+                w,
+                h,
+            )
+            .await
+            .map_err(|e| JsValue::from_str(&e))
     }
+}
 
-    /// Composes the current positions from the latest xy (interleaved) and z.
-    #[wasm_bindgen(js_name = updatePositions)]
-    pub fn update_positions(&mut self, xy: &[f32], z: &[f32]) {
-        let n = self.positions.len();
-        if xy.len() != 2 * n || z.len() != n {
+impl Scene {
+    /// Uploads the editor's model when it changed: the whole mesh for a new build, the
+    /// vertices (positions, normals) for new solved positions.
+    fn sync(&mut self, model: Option<&ModelView>) {
+        let Some(m) = model else {
+            if self.synced.is_some() || !self.faces.is_empty() {
+                self.positions.clear();
+                self.faces.clear();
+                self.renderer.set_mesh(&[], &[]);
+                self.synced = None;
+            }
+            return;
+        };
+        let key = (m.generation, m.revision);
+        if self.synced == Some(key) {
             return;
         }
-        for i in 0..n {
-            let (x, y, zz) = (xy[2 * i] as f64, xy[2 * i + 1] as f64, z[i] as f64);
-            if x.is_finite() && y.is_finite() && zz.is_finite() {
-                self.positions[i] = DVec3::new(x, y, zz);
-            }
+        let new_mesh = self.synced.is_none_or(|(g, _)| g != m.generation);
+        self.positions.clear();
+        self.positions
+            .extend((0..m.vertex_count() as u32).map(|v| m.position(v)));
+        if new_mesh {
+            self.faces = m.faces.clone();
+            self.colors = colors(self.positions.len(), &self.faces, &m.face_part);
+            self.fill_vertices();
+            let indices: Vec<u32> = self.faces.iter().flatten().copied().collect();
+            self.renderer.set_mesh(&self.vertex_buffer, &indices);
+        } else {
+            self.fill_vertices();
+            self.renderer.update_mesh(&self.vertex_buffer);
         }
-        self.fill_vertices();
-        self.renderer.update_mesh(&self.vertex_buffer);
+        self.synced = Some(key);
     }
 
     fn fill_vertices(&mut self) {
@@ -129,140 +195,19 @@ impl Scene {
             self.vertex_buffer.extend_from_slice(c);
         }
     }
+}
 
-    /// Current positions (xyz, px), for picking and tests.
-    pub fn positions(&self) -> js_sys::Float32Array {
-        let v: Vec<f32> = self
-            .positions
-            .iter()
-            .flat_map(|p| p.as_vec3().to_array())
-            .collect();
-        js_sys::Float32Array::from(&v[..])
-    }
-
-    /// The image to trace over (RGBA8, `w × h`); an empty array clears it.
-    #[wasm_bindgen(js_name = setImage)]
-    pub fn set_image(&mut self, w: u32, h: u32, rgba: &[u8]) {
-        self.renderer
-            .set_image((!rgba.is_empty()).then_some((w, h, rgba)));
-    }
-
-    /// Places the image: clip-space rectangle (x0, y0, x1, y1) and opacity.
-    #[wasm_bindgen(js_name = placeImage)]
-    pub fn place_image(&mut self, x0: f32, y0: f32, x1: f32, y1: f32, opacity: f32) {
-        self.renderer.place_image([x0, y0, x1, y1], opacity);
-    }
-
-    #[wasm_bindgen(js_name = setOverlay)]
-    pub fn set_overlay(&mut self, vertices: &[f32]) {
-        self.renderer.set_overlay(vertices);
-    }
-
-    /// Draws. `clip_from_model` is column-major (16 floats); the view rotation for normals is
-    /// derived from it by the caller and passed as `view_from_model`.
-    pub fn render(
-        &mut self,
-        clip_from_model: &[f32],
-        view_from_model: &[f32],
-        mesh_alpha: f32,
-    ) -> Result<(), JsValue> {
-        self.renderer
-            .render(
-                mat4(clip_from_model),
-                mat4(view_from_model),
-                [0.94, 0.94, 0.95],
-                mesh_alpha,
-            )
-            .map_err(|e| JsValue::from_str(&e))
-    }
-
-    /// Renders offscreen at `w × h` and returns RGBA8 pixels, rows top to bottom.
-    #[wasm_bindgen(js_name = renderPixels)]
-    pub async fn render_pixels(
-        &mut self,
-        clip_from_model: Vec<f32>,
-        view_from_model: Vec<f32>,
-        mesh_alpha: f32,
-        w: u32,
-        h: u32,
-    ) -> Result<Vec<u8>, JsValue> {
-        self.renderer
-            .render_pixels(
-                mat4(&clip_from_model),
-                mat4(&view_from_model),
-                [0.94, 0.94, 0.95],
-                mesh_alpha,
-                w,
-                h,
-            )
-            .await
-            .map_err(|e| JsValue::from_str(&e))
-    }
-
-    /// Picks the surface under a model-space point (px): `[face, w0, w1, w2, depth]` of the
-    /// front-most (or back-most) triangle, or `undefined`.
-    pub fn pick(&self, x: f64, y: f64, back: bool) -> Option<Vec<f64>> {
-        self.pick_with(glam::DVec2::new(x, y), back, |p| p)
-    }
-
-    /// Picks the surface under a point of a turned view: `view_from_model` (column-major 4×4,
-    /// px, z into the screen) maps the model before the test, so the triangle found is the one
-    /// the user sees under the pointer, whatever its depth. Same result layout as `pick`; the
-    /// depth is the view's.
-    #[wasm_bindgen(js_name = pickInView)]
-    pub fn pick_in_view(
-        &self,
-        x: f64,
-        y: f64,
-        back: bool,
-        view_from_model: &[f32],
-    ) -> Option<Vec<f64>> {
-        let m = mat4(view_from_model).as_dmat4();
-        self.pick_with(glam::DVec2::new(x, y), back, |p| m.transform_point3(p))
-    }
-
-    fn pick_with(
-        &self,
-        p: glam::DVec2,
-        back: bool,
-        view_from_model: impl Fn(glam::DVec3) -> glam::DVec3,
-    ) -> Option<Vec<f64>> {
-        let mut best: Option<(u32, [f64; 3], f64)> = None;
-        for (fi, f) in self.faces.iter().enumerate() {
-            let [a, b, c] = f.map(|i| view_from_model(self.positions[i as usize]));
-            let lo = a.min(b).min(c);
-            let hi = a.max(b).max(c);
-            if p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {
-                continue;
-            }
-            let Some(w) = crate::geometry::triangle_grid::barycentric(
-                p,
-                a.truncate(),
-                b.truncate(),
-                c.truncate(),
-            ) else {
-                continue;
-            };
-            if w.iter().any(|&x| x < 0.0) {
-                continue;
-            }
-            let z = w[0] * a.z + w[1] * b.z + w[2] * c.z;
-            let better = best.is_none_or(|(_, _, bz)| if back { z > bz } else { z < bz });
-            if better {
-                best = Some((fi as u32, w, z));
+/// Per-vertex colour from the part of (one of) its faces.
+fn colors(n: usize, faces: &[[u32; 3]], face_part: &[u32]) -> Vec<[f32; 3]> {
+    let mut c = vec![PALETTE[0]; n];
+    for (f, &p) in faces.iter().zip(face_part) {
+        for &v in f {
+            if let Some(slot) = c.get_mut(v as usize) {
+                *slot = PALETTE[p as usize % PALETTE.len()];
             }
         }
-        best.map(|(f, w, z)| vec![f as f64, w[0], w[1], w[2], z])
     }
-
-    /// The vertices of face `f`.
-    #[wasm_bindgen(js_name = faceVertices)]
-    pub fn face_vertices(&self, f: u32) -> Vec<u32> {
-        self.faces
-            .get(f as usize)
-            .map(|t| t.to_vec())
-            .unwrap_or_default()
-    }
+    c
 }
 
 /// A column-major 4×4 matrix from JS (identity if malformed).

@@ -1,11 +1,13 @@
 //! The two solver workers' wasm objects. Each worker reconstructs the model from the same
 //! sketch (deterministic, so both hold identical meshes) and owns one half of ARAP-L; they
-//! exchange plain position arrays (xy → z over a `MessageChannel`, see `web/worker-*.js`).
+//! exchange plain position arrays (xy → z over a `MessageChannel`, see `web/worker-*.js`), and
+//! z hands xy the settled depths once, on which xy binds the pins.
 
 use super::{clock, panic};
 use crate::mesh::Model;
 use crate::reconstruct::{reconstruct, ReconstructParams};
-use crate::sketch::{format, Side};
+use crate::sketch::format;
+use crate::solver::pin_set::{PinSet, PinsMessage};
 use crate::solver::xy::XySolver;
 use crate::solver::z::ZSolver;
 use crate::solver::{Budget, RestModel, SolverParams, StepReport};
@@ -55,30 +57,19 @@ fn report(r: &StepReport) -> JsValue {
 /// The mesh as the page needs it: rest positions (xyz, px, model space), triangle indices, per
 /// face the part and side (0 front, 1 back), part names, warnings.
 fn mesh_object(m: &Model, warnings: &[String], build_ms: f64) -> JsValue {
+    let b = crate::editor::BuiltModel::from_model(0, m, warnings.to_vec());
     let o = js_sys::Object::new();
-    let pos: Vec<f32> = m
-        .positions
-        .iter()
-        .flat_map(|p| p.as_vec3().to_array())
-        .collect();
-    let idx: Vec<u32> = m.faces.iter().flatten().copied().collect();
-    let part: Vec<u32> = m
-        .face_surface
-        .iter()
-        .map(|&s| m.surfaces[s as usize].part as u32)
-        .collect();
-    let side: Vec<u8> = m
-        .face_surface
-        .iter()
-        .map(|&s| u8::from(m.surfaces[s as usize].side == Side::Back))
-        .collect();
-    set(&o, "positions", js_sys::Float32Array::from(&pos[..]));
-    set(&o, "indices", js_sys::Uint32Array::from(&idx[..]));
-    set(&o, "facePart", js_sys::Uint32Array::from(&part[..]));
-    set(&o, "faceSide", js_sys::Uint8Array::from(&side[..]));
+    set(
+        &o,
+        "positions",
+        js_sys::Float32Array::from(&b.positions[..]),
+    );
+    set(&o, "indices", js_sys::Uint32Array::from(&b.indices[..]));
+    set(&o, "facePart", js_sys::Uint32Array::from(&b.face_part[..]));
+    set(&o, "faceSide", js_sys::Uint8Array::from(&b.face_side[..]));
     let names = js_sys::Array::new();
-    for p in &m.parts {
-        names.push(&JsValue::from_str(&p.name));
+    for p in &b.parts {
+        names.push(&JsValue::from_str(p));
     }
     set(&o, "parts", names);
     let w = js_sys::Array::new();
@@ -97,6 +88,10 @@ pub struct XyWorker {
     warnings: Vec<String>,
     build_ms: f64,
     solver: XySolver,
+    /// The pins, bound on the settled model once z has settled it.
+    pins: Option<PinSet>,
+    /// The newest pins message, held until the model is settled.
+    pending: PinsMessage,
 }
 
 #[wasm_bindgen]
@@ -112,6 +107,8 @@ impl XyWorker {
             warnings,
             build_ms,
             solver,
+            pins: None,
+            pending: PinsMessage::default(),
         })
     }
 
@@ -120,15 +117,47 @@ impl XyWorker {
         mesh_object(&self.model, &self.warnings, self.build_ms)
     }
 
-    /// Pins as a flat array of (vertex, x, y) triples (px).
+    /// The settled depths from worker z (px): pins bind on the model with them, from now on.
+    /// Returns the ids of pins with nothing under them.
+    pub fn settled(&mut self, z: &[f32]) -> Result<Vec<f64>, JsValue> {
+        if z.len() != self.model.vertex_count() {
+            return Err(err("the settled depths do not fit the model"));
+        }
+        let mut settled = self.model.clone();
+        for (p, &d) in settled.positions.iter_mut().zip(z) {
+            if d.is_finite() {
+                p.z = d as f64;
+            }
+        }
+        self.pins = Some(PinSet::new(settled));
+        let pending = std::mem::take(&mut self.pending);
+        self.apply(pending)
+    }
+
+    /// The pins and pulls to hold (JSON of `solver::pin_set::PinsMessage`). Before the model is
+    /// settled they are kept and applied then. Returns the ids of pins with nothing under them.
     #[wasm_bindgen(js_name = setPins)]
-    pub fn set_pins(&mut self, flat: &[f64]) -> Result<(), JsValue> {
-        let pins: Vec<(u32, DVec2)> = flat
-            .chunks_exact(3)
-            .filter(|c| c.iter().all(|v| v.is_finite()) && c[0] >= 0.0)
-            .map(|c| (c[0] as u32, DVec2::new(c[1], c[2])))
-            .collect();
-        self.solver.set_pins(&pins).map_err(err)
+    pub fn set_pins(&mut self, json: &str) -> Result<Vec<f64>, JsValue> {
+        let msg: PinsMessage = serde_json::from_str(json)
+            .map_err(|e| err(format!("the pins could not be read ({e})")))?;
+        self.apply(msg)
+    }
+
+    fn apply(&mut self, msg: PinsMessage) -> Result<Vec<f64>, JsValue> {
+        let Some(pins) = self.pins.as_mut() else {
+            self.pending = msg;
+            return Ok(Vec::new());
+        };
+        let t = pins.targets(&msg);
+        self.pending = msg;
+        self.solver.set_pins(&t.targets).map_err(err)?;
+        Ok(t.lost.iter().map(|&id| id as f64).collect())
+    }
+
+    /// Whether any vertex is held.
+    #[wasm_bindgen(getter, js_name = hasPins)]
+    pub fn has_pins(&self) -> bool {
+        self.solver.pin_count() > 0
     }
 
     pub fn reset(&mut self) {

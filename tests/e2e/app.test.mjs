@@ -161,7 +161,7 @@ for (const backend of ['webgpu', 'webgl2']) {
       const badMotion = { ...QUADRUPED, pins: [{ ...QUADRUPED.pins[0], motion: { samples: [], offset: 0, order: 0 } }] };
       await page.setInputFiles('#openfile', { name: 'motion.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(badMotion)) });
       await page.waitForFunction(() => /motion\.json/.test(document.getElementById('message').textContent));
-      assert.match(await page.textContent('#message'), /recorded motions are damaged \(a recorded motion has no samples\)/);
+      assert.match(await page.textContent('#message'), /recorded motions are damaged \(pin 0: a recorded motion has no samples\)/);
       assert.equal(await sketchJson(page), before);
       await page.setInputFiles('#openfile', { name: 'quadruped.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(QUADRUPED)) });
       await page.waitForFunction(() => window.__mm.parts.length === 6);

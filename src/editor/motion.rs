@@ -1,0 +1,198 @@
+//! Recording and playing the pins' motions: the editor's driver of the core's [`Timeline`].
+//! Motions live on the document's pins (`PinSpec::motion`), so undo, autosave and files carry
+//! them; the timeline is handed them again after every change of the pin list. Pins are named
+//! by their index in that list (a take in progress ends before any edit renumbers them).
+
+use crate::animation::{RecordError, RecordMode, Timeline, Track, TrackError};
+use crate::sketch::PinSpec;
+use glam::DVec2;
+use std::collections::HashMap;
+
+#[derive(Debug, Clone)]
+pub struct Motion {
+    pub timeline: Timeline,
+    /// The next pin drag records (`E`).
+    pub armed: bool,
+    /// Pin index → offset of a trajectory being dragged whole (canvas px).
+    pub shift: HashMap<usize, DVec2>,
+    /// The host time of the previous tick (ms).
+    last_ms: Option<f64>,
+    /// A copied motion (`Ctrl+C`).
+    pub clipboard: Option<Track>,
+    /// Played positions changed while paused (a seek, a rewind, an edit): the pins move once.
+    dirty: bool,
+    /// Bumped whenever a motion changes (trajectories are cached on it).
+    pub revision: u64,
+    /// The pins of the take in progress.
+    pub recorded: Vec<usize>,
+    /// From the take's start to the nearest free-running metronome beat (s).
+    beat_s: Option<f64>,
+}
+
+impl Default for Motion {
+    fn default() -> Self {
+        Motion {
+            timeline: Timeline::new(0),
+            armed: false,
+            shift: HashMap::new(),
+            last_ms: None,
+            clipboard: None,
+            dirty: false,
+            revision: 0,
+            recorded: Vec::new(),
+            beat_s: None,
+        }
+    }
+}
+
+impl Motion {
+    /// Takes the pins' motions into the timeline; all or nothing.
+    pub fn load(&mut self, pins: &[PinSpec]) -> Result<(), TrackError> {
+        self.timeline
+            .set_tracks(pins.iter().map(|p| p.motion.clone()).collect())?;
+        self.recorded.clear();
+        self.dirty = true;
+        self.revision += 1;
+        Ok(())
+    }
+
+    /// Writes the timeline's motions back onto the pins.
+    pub fn store(&mut self, pins: &mut [PinSpec]) {
+        self.revision += 1;
+        for (p, t) in pins.iter_mut().zip(self.timeline.tracks()) {
+            p.motion = t.clone();
+        }
+    }
+
+    pub fn is_recording(&self) -> bool {
+        self.timeline.is_recording()
+    }
+
+    pub fn is_playing(&self) -> bool {
+        self.timeline.is_playing()
+    }
+
+    pub fn set_playing(&mut self, on: bool) {
+        self.timeline.set_playing(on);
+        self.last_ms = None;
+    }
+
+    /// The clock restarts from the next tick (a pause in ticking is not played through).
+    pub fn restart_clock(&mut self) {
+        self.last_ms = None;
+    }
+
+    /// Starts recording `indices` from where they are now. `beat_s`: from now to the nearest
+    /// free-running metronome beat, so a first loop starts on the beat.
+    pub fn begin(
+        &mut self,
+        indices: &[usize],
+        pins: &[PinSpec],
+        mode: RecordMode,
+        beat_s: Option<f64>,
+        now_ms: f64,
+    ) -> Result<(), RecordError> {
+        let at: Vec<DVec2> = indices
+            .iter()
+            .filter_map(|&i| pins.get(i).map(|p| p.to.unwrap_or(p.at)))
+            .collect();
+        self.timeline.begin_recording(indices, &at, mode)?;
+        self.beat_s = beat_s;
+        self.recorded = indices.to_vec();
+        self.revision += 1;
+        self.last_ms = Some(now_ms);
+        Ok(())
+    }
+
+    /// Drops the take in progress; the motions are as before it.
+    pub fn cancel(&mut self) {
+        self.timeline.cancel_recording();
+        self.recorded.clear();
+        self.armed = false;
+        self.revision += 1;
+    }
+
+    /// Ends the take and keeps it on the pins; an error says why nothing was kept.
+    pub fn end(&mut self, pins: &mut [PinSpec]) -> Result<(), RecordError> {
+        self.armed = false;
+        self.recorded.clear();
+        let r = self.timeline.end_recording_on_beat(self.beat_s.take());
+        self.store(pins);
+        r.map(|_| ())
+    }
+
+    /// One frame at host time `now_ms`: the clock moves on by wall time (a take samples the
+    /// dragged pins) and every other animated pin goes to its played position. Whether any pin
+    /// moved (playing, recording, or once after a seek or edit while paused).
+    pub fn tick(&mut self, pins: &mut [PinSpec], now_ms: f64) -> bool {
+        let dt = self.last_ms.map_or(0.0, |l| (now_ms - l).max(0.0));
+        self.last_ms = Some(now_ms);
+        if self.timeline.is_recording() {
+            let at: Vec<DVec2> = self
+                .recorded
+                .iter()
+                .filter_map(|&i| pins.get(i).map(|p| p.to.unwrap_or(p.at)))
+                .collect();
+            self.timeline.record(dt / 1000.0, &at);
+        } else {
+            self.timeline.advance(dt / 1000.0);
+        }
+        let mut any = false;
+        for (i, (p, pos)) in pins.iter_mut().zip(self.timeline.positions()).enumerate() {
+            if let Some(pos) = pos {
+                p.to = Some(pos + self.shift.get(&i).copied().unwrap_or(DVec2::ZERO));
+                any = true;
+            }
+        }
+        let moved = any && (self.timeline.is_playing() || self.is_recording() || self.dirty);
+        self.dirty = false;
+        moved
+    }
+
+    /// Pin `i`'s trajectory as drawn (shifted while dragged) and the sample not joined to the
+    /// next (`None`: a closed loop).
+    pub fn trajectory(&self, i: usize) -> Option<(Vec<DVec2>, Option<usize>)> {
+        let (mut points, gap) = self.timeline.trajectory(i)?;
+        if let Some(s) = self.shift.get(&i) {
+            for p in &mut points {
+                *p += *s;
+            }
+        }
+        Some((points, gap))
+    }
+
+    /// Bakes the whole-trajectory drags into the motions.
+    pub fn commit_shift(&mut self, pins: &mut [PinSpec]) {
+        for (&i, &d) in &self.shift {
+            self.timeline.translate(&[i], d);
+        }
+        self.shift.clear();
+        self.store(pins);
+    }
+
+    pub fn rewind(&mut self) {
+        self.timeline.rewind();
+        self.dirty = true;
+        self.last_ms = None;
+    }
+
+    pub fn seek(&mut self, phase: f64) {
+        self.timeline.seek(phase);
+        self.dirty = true;
+    }
+
+    /// The master clock at host time `now_ms` (ms): the last tick's, carried on by the time
+    /// since while it runs.
+    pub fn clock_ms(&self, now_ms: f64) -> f64 {
+        let moving = self.timeline.is_recording() || self.timeline.is_playing();
+        let since = match self.last_ms {
+            Some(l) if moving => (now_ms - l).max(0.0),
+            _ => 0.0,
+        };
+        self.timeline.time_s() * 1000.0 + since
+    }
+
+    pub fn cycle_ms(&self) -> Option<f64> {
+        self.timeline.cycle_s().map(|c| c * 1000.0)
+    }
+}

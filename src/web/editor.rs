@@ -1,0 +1,441 @@
+//! The page's handle on the editor: translates DOM events and worker messages into
+//! [`Input`]s and hands back the editor's [`Effect`]s as JSON for the page to carry out. It
+//! decides nothing.
+//!
+//! Positions are screen px (CSS px of the canvas, origin top-left), times `performance.now()`
+//! milliseconds.
+
+use crate::editor::input::PointerSample;
+use crate::editor::{
+    BuiltModel, Button, Command, Editor, Effect, Input, Modifiers, PointerDown, PointerKind, Start,
+};
+use crate::sketch::Side;
+use glam::DVec2;
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen]
+pub struct WebEditor {
+    core: Editor,
+}
+
+fn json(effects: &[Effect]) -> String {
+    serde_json::to_string(effects).unwrap_or_else(|_| "[]".into())
+}
+
+fn to_json<T: Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_else(|_| "null".into())
+}
+
+fn modifiers(shift: bool, ctrl: bool, alt: bool) -> Modifiers {
+    Modifiers { shift, ctrl, alt }
+}
+
+fn strings(v: &js_sys::Array) -> Vec<String> {
+    v.iter().filter_map(|s| s.as_string()).collect()
+}
+
+#[wasm_bindgen]
+impl WebEditor {
+    /// `example`: start with the example character (a first visit), else empty.
+    #[wasm_bindgen(constructor)]
+    pub fn new(example: bool) -> WebEditor {
+        super::panic::install();
+        WebEditor {
+            core: Editor::new(if example {
+                Start::Example
+            } else {
+                Start::Empty
+            }),
+        }
+    }
+
+    fn handle(&mut self, input: Input, now: f64) -> String {
+        json(&self.core.handle(input, now))
+    }
+
+    /// Restores autosaved work (a sketch file's text).
+    pub fn restore(&mut self, text: &str) -> String {
+        json(&self.core.restore(text))
+    }
+
+    /// `button`: 0 primary, 1 middle, 2 secondary; `kind`: "mouse", "pen" or "touch".
+    #[allow(clippy::too_many_arguments)]
+    #[wasm_bindgen(js_name = pointerDown)]
+    pub fn pointer_down(
+        &mut self,
+        id: i32,
+        x: f64,
+        y: f64,
+        button: u8,
+        kind: &str,
+        pressure: f64,
+        shift: bool,
+        ctrl: bool,
+        alt: bool,
+        now: f64,
+    ) -> String {
+        let button = match button {
+            1 => Button::Middle,
+            2 => Button::Secondary,
+            _ => Button::Primary,
+        };
+        let kind = match kind {
+            "pen" => PointerKind::Pen,
+            "touch" => PointerKind::Touch,
+            _ => PointerKind::Mouse,
+        };
+        self.handle(
+            Input::PointerDown(PointerDown {
+                id,
+                at: DVec2::new(x, y),
+                button,
+                kind,
+                pressure,
+                modifiers: modifiers(shift, ctrl, alt),
+            }),
+            now,
+        )
+    }
+
+    /// `samples`: x, y, pressure for each coalesced position.
+    #[wasm_bindgen(js_name = pointerMove)]
+    pub fn pointer_move(&mut self, id: i32, samples: &[f64], now: f64) -> String {
+        let samples = samples
+            .chunks_exact(3)
+            .map(|c| PointerSample {
+                at: DVec2::new(c[0], c[1]),
+                pressure: c[2],
+            })
+            .collect();
+        self.handle(Input::PointerMove { id, samples }, now)
+    }
+
+    #[wasm_bindgen(js_name = pointerUp)]
+    pub fn pointer_up(&mut self, id: i32, now: f64) -> String {
+        self.handle(Input::PointerUp { id }, now)
+    }
+
+    #[wasm_bindgen(js_name = pointerCancel)]
+    pub fn pointer_cancel(&mut self, id: i32, now: f64) -> String {
+        self.handle(Input::PointerCancel { id }, now)
+    }
+
+    pub fn wheel(&mut self, x: f64, y: f64, delta_y: f64, now: f64) -> String {
+        self.handle(
+            Input::Wheel {
+                at: DVec2::new(x, y),
+                delta_y,
+            },
+            now,
+        )
+    }
+
+    /// Whether a key press is the editor's (the page then prevents its default).
+    #[wasm_bindgen(js_name = isShortcut)]
+    pub fn is_shortcut(key: &str, shift: bool, ctrl: bool, alt: bool) -> bool {
+        Editor::is_shortcut(key, modifiers(shift, ctrl, alt))
+    }
+
+    #[wasm_bindgen(js_name = keyDown)]
+    pub fn key_down(
+        &mut self,
+        key: &str,
+        shift: bool,
+        ctrl: bool,
+        alt: bool,
+        repeat: bool,
+        now: f64,
+    ) -> String {
+        self.handle(
+            Input::KeyDown {
+                key: key.into(),
+                modifiers: modifiers(shift, ctrl, alt),
+                repeat,
+            },
+            now,
+        )
+    }
+
+    #[wasm_bindgen(js_name = keyUp)]
+    pub fn key_up(&mut self, key: &str, now: f64) -> String {
+        self.handle(Input::KeyUp { key: key.into() }, now)
+    }
+
+    /// A toolbar command by name (see `editor::Command::name`); an unknown name does nothing.
+    pub fn command(&mut self, name: &str, now: f64) -> String {
+        match Command::from_name(name) {
+            Some(c) => self.handle(Input::Command(c), now),
+            None => "[]".into(),
+        }
+    }
+
+    pub fn resize(&mut self, w: f64, h: f64, now: f64) -> String {
+        self.handle(
+            Input::Resize {
+                size: DVec2::new(w, h),
+            },
+            now,
+        )
+    }
+
+    pub fn wake(&mut self, now: f64) -> String {
+        self.handle(Input::Wake, now)
+    }
+
+    pub fn frame(&mut self, now: f64) -> String {
+        self.handle(Input::Frame, now)
+    }
+
+    /// A file the user chose: its name and text.
+    pub fn open(&mut self, name: &str, text: &str, now: f64) -> String {
+        self.handle(
+            Input::Open {
+                name: name.into(),
+                text: text.into(),
+            },
+            now,
+        )
+    }
+
+    #[wasm_bindgen(js_name = imageLoaded)]
+    pub fn image_loaded(&mut self, ok: bool, now: f64) -> String {
+        self.handle(Input::ImageLoaded(ok), now)
+    }
+
+    pub fn tempo(&mut self, bpm: f64, now: f64) -> String {
+        self.handle(Input::Tempo(bpm), now)
+    }
+
+    pub fn scrub(&mut self, phase: f64, end: bool, now: f64) -> String {
+        self.handle(Input::Scrub { phase, end }, now)
+    }
+
+    /// The metronome's audio started (creating it can take a while): beat one is now.
+    #[wasm_bindgen(js_name = metronomeStarted)]
+    pub fn metronome_started(&mut self, now: f64) -> String {
+        self.handle(Input::MetronomeStarted, now)
+    }
+
+    #[wasm_bindgen(js_name = metronomeFailed)]
+    pub fn metronome_failed(&mut self, message: &str, now: f64) -> String {
+        self.handle(Input::MetronomeFailed(message.into()), now)
+    }
+
+    /// A worker's build: rest positions (xyz px), indices, per face part and side (0 front, 1
+    /// back), part names, warnings.
+    #[allow(clippy::too_many_arguments)]
+    #[wasm_bindgen(js_name = modelBuilt)]
+    pub fn model_built(
+        &mut self,
+        generation: f64,
+        positions: Vec<f32>,
+        indices: Vec<u32>,
+        face_part: Vec<u32>,
+        face_side: Vec<u8>,
+        parts: js_sys::Array,
+        warnings: js_sys::Array,
+        now: f64,
+    ) -> String {
+        self.handle(
+            Input::ModelBuilt(BuiltModel {
+                generation: generation as u64,
+                positions,
+                indices,
+                face_part,
+                face_side,
+                parts: strings(&parts),
+                warnings: strings(&warnings),
+            }),
+            now,
+        )
+    }
+
+    #[wasm_bindgen(js_name = buildFailed)]
+    pub fn build_failed(&mut self, generation: f64, message: &str, now: f64) -> String {
+        self.handle(
+            Input::BuildFailed {
+                generation: generation as u64,
+                message: message.into(),
+            },
+            now,
+        )
+    }
+
+    #[wasm_bindgen(js_name = solverFailed)]
+    pub fn solver_failed(&mut self, worker: &str, message: &str, now: f64) -> String {
+        self.handle(
+            Input::SolverFailed {
+                worker: worker.into(),
+                message: message.into(),
+            },
+            now,
+        )
+    }
+
+    pub fn xy(&mut self, generation: f64, xy: Vec<f32>, now: f64) -> String {
+        self.handle(
+            Input::Xy {
+                generation: generation as u64,
+                xy,
+            },
+            now,
+        )
+    }
+
+    pub fn z(&mut self, generation: f64, z: Vec<f32>, now: f64) -> String {
+        self.handle(
+            Input::Z {
+                generation: generation as u64,
+                z,
+            },
+            now,
+        )
+    }
+
+    #[wasm_bindgen(js_name = pinsLost)]
+    pub fn pins_lost(&mut self, generation: f64, ids: Vec<f64>, now: f64) -> String {
+        self.handle(
+            Input::PinsLost {
+                generation: generation as u64,
+                ids: ids.iter().map(|&i| i as u64).collect(),
+            },
+            now,
+        )
+    }
+
+    /// Whether frames should keep coming (something moves).
+    #[wasm_bindgen(js_name = wantsFrames)]
+    pub fn wants_frames(&self) -> bool {
+        self.core.wants_frames()
+    }
+
+    /// The document as a sketch file (autosave, tests).
+    #[wasm_bindgen(js_name = documentJson)]
+    pub fn document_json(&self) -> String {
+        self.core.document_json()
+    }
+
+    /// The drawing area (canvas px): `[width, height]`.
+    #[wasm_bindgen(js_name = canvasSize)]
+    pub fn canvas_size(&self) -> Vec<f64> {
+        self.core.canvas_size().to_array().to_vec()
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn mode(&self) -> String {
+        self.core.mode().name().into()
+    }
+
+    #[wasm_bindgen(js_name = toolbarJson)]
+    pub fn toolbar_json(&self) -> String {
+        to_json(&self.core.toolbar())
+    }
+
+    #[wasm_bindgen(js_name = motionJson)]
+    pub fn motion_json(&self) -> String {
+        to_json(&self.core.motion_state())
+    }
+
+    /// The key table for the shortcut sheet: `[{keys, also?, what}]`.
+    #[wasm_bindgen(js_name = shortcutsJson)]
+    pub fn shortcuts_json() -> String {
+        to_json(&crate::editor::keys::shortcuts())
+    }
+
+    /// What the end-to-end tests read (`window.__mm`).
+    #[wasm_bindgen(js_name = testStateJson)]
+    pub fn test_state_json(&self) -> String {
+        let e = &self.core;
+        let d = e.document();
+        let parts: Vec<_> = d
+            .parts()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| serde_json::json!({ "name": p.name, "depth": i }))
+            .collect();
+        let pins: Vec<_> = d
+            .pins()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let to = p.to.unwrap_or(p.at);
+                serde_json::json!({
+                    "name": p.name.clone().unwrap_or_else(|| format!("pin-{i}")),
+                    "at": [p.at.x, p.at.y],
+                    "to": [to.x, to.y],
+                    "side": p.side.name(),
+                    "part": p.part,
+                    "animated": p.motion.is_some(),
+                    "samples": p.motion.as_ref().map_or(0, |m| m.len()),
+                })
+            })
+            .collect();
+        let m = e.model();
+        to_json(&serde_json::json!({
+            "mode": e.mode().name(),
+            "parts": parts,
+            "pins": pins,
+            "selectedParts": e.selected_parts(),
+            "selectedPins": e.selected_pins(),
+            "motion": e.motion_state(),
+            "pulls": e.pull_parts(),
+            "vertexCount": m.map_or(0, |m| m.vertex_count()),
+            "settled": m.is_some_and(|m| m.settled),
+            "viewAnimating": e.view().is_turning(),
+            "canUndo": e.history().can_undo(),
+            "undoDepth": e.history().depth(),
+            "lastError": e.last_error(),
+            "redrawTarget": e.redraw_target(),
+        }))
+    }
+
+    /// Screen px of a canvas point.
+    #[wasm_bindgen(js_name = screenFromCanvas)]
+    pub fn screen_from_canvas(&self, x: f64, y: f64) -> Vec<f64> {
+        self.core
+            .view()
+            .screen_from_canvas(DVec2::new(x, y))
+            .to_array()
+            .to_vec()
+    }
+
+    /// Canvas px of a screen point.
+    #[wasm_bindgen(js_name = canvasFromScreen)]
+    pub fn canvas_from_screen(&self, x: f64, y: f64) -> Vec<f64> {
+        self.core
+            .view()
+            .canvas_from_screen(DVec2::new(x, y))
+            .to_array()
+            .to_vec()
+    }
+
+    /// Where the surface point of `part`'s `side` ("front" or "back") that rested nearest
+    /// (x, y) is now (canvas px).
+    #[wasm_bindgen(js_name = surfacePointNow)]
+    pub fn surface_point_now(&self, part: &str, side: &str, x: f64, y: f64) -> Option<Vec<f64>> {
+        let side = if side == "back" {
+            Side::Back
+        } else {
+            Side::Front
+        };
+        self.core
+            .model()?
+            .surface_point_now(part, side, DVec2::new(x, y))
+            .map(|p| p.to_array().to_vec())
+    }
+
+    /// The metronome's clock: `[clock_ms, cycle_ms or NaN, bpm]`, or `undefined` while silent.
+    #[wasm_bindgen(js_name = metronomeClock)]
+    pub fn metronome_clock(&self, now: f64) -> Option<Vec<f64>> {
+        self.core
+            .metronome_clock(now)
+            .map(|(clock, cycle, bpm)| vec![clock, cycle.unwrap_or(f64::NAN), bpm])
+    }
+}
+
+impl WebEditor {
+    pub fn core_mut(&mut self) -> &mut Editor {
+        &mut self.core
+    }
+}

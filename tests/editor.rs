@@ -1,0 +1,1457 @@
+//! The editor driven as a user drives it, natively: strokes, taps, double-taps, pin drags,
+//! takes, keys and undo go in as pointer and key events; the harness plays the page and the two
+//! workers (it builds, settles, binds the pins the editor sends and solves), and the tests assert
+//! on the document, the selection, the messages and the solved positions.
+
+mod common;
+
+use common::{ellipse, limb, Rng, QUADRUPED};
+use glam::DVec2;
+use monster_mash::clock::NoClock;
+use monster_mash::editor::input::PointerSample;
+use monster_mash::editor::{
+    BuiltModel, Button, Command, Editor, Effect, Input, Mode, Modifiers, PointerDown, PointerKind,
+    Start, Tone,
+};
+use monster_mash::mesh::Model;
+use monster_mash::reconstruct::{reconstruct, ReconstructParams};
+use monster_mash::sketch::format;
+use monster_mash::solver::pin_set::{PinSet, PinsMessage};
+use monster_mash::solver::{ArapL, Budget, SolverParams};
+
+/// The page and both workers, in one thread.
+struct Harness {
+    editor: Editor,
+    now: f64,
+    density: f64,
+    /// The built model: its settled rest, the solver and the pins bound on it.
+    solver: Option<(u64, Model, ArapL, PinSet)>,
+    messages: Vec<(String, Tone)>,
+    status: String,
+    autosaves: usize,
+    builds: usize,
+    last_pins: Option<PinsMessage>,
+    lost: Vec<u64>,
+    downloads: Vec<String>,
+    /// Inputs to feed back (worker results), in order.
+    queue: Vec<Input>,
+}
+
+const SCREEN: DVec2 = DVec2::new(1200.0, 900.0);
+
+impl Harness {
+    fn new(start: Start) -> Self {
+        let mut h = Harness {
+            editor: Editor::new(start),
+            now: 1000.0,
+            density: 20.0,
+            solver: None,
+            messages: Vec::new(),
+            status: String::new(),
+            autosaves: 0,
+            builds: 0,
+            last_pins: None,
+            lost: Vec::new(),
+            downloads: Vec::new(),
+            queue: Vec::new(),
+        };
+        h.input(Input::Resize { size: SCREEN });
+        h
+    }
+
+    fn empty() -> Self {
+        Self::new(Start::Empty)
+    }
+
+    fn input(&mut self, i: Input) {
+        let effects = self.editor.handle(i, self.now);
+        self.run(effects);
+        while !self.queue.is_empty() {
+            let q = std::mem::take(&mut self.queue);
+            for i in q {
+                let effects = self.editor.handle(i, self.now);
+                self.run(effects);
+            }
+        }
+    }
+
+    fn run(&mut self, effects: Vec<Effect>) {
+        for e in effects {
+            match e {
+                Effect::Build { generation, sketch } => self.build(generation, &sketch),
+                Effect::ClearModel => self.solver = None,
+                Effect::Pins { generation, pins } => {
+                    let msg: PinsMessage = serde_json::from_str(&pins).expect("pins message");
+                    self.last_pins = Some(msg.clone());
+                    self.set_pins(generation, &msg);
+                }
+                Effect::ResetPose => {}
+                Effect::Message { text, tone, .. } => self.messages.push((text, tone)),
+                Effect::Status { text } => self.status = text,
+                Effect::Autosave => self.autosaves += 1,
+                Effect::Download { text, .. } => self.downloads.push(text),
+                _ => {}
+            }
+        }
+    }
+
+    /// Worker xy builds and worker z settles; the page is told both.
+    fn build(&mut self, generation: u64, sketch: &str) {
+        self.builds += 1;
+        let s = match format::parse(sketch) {
+            Ok(s) => s,
+            Err(e) => {
+                self.queue.push(Input::BuildFailed {
+                    generation,
+                    message: e.to_string(),
+                });
+                return;
+            }
+        };
+        let rec = match reconstruct(&s, &ReconstructParams::with_density(self.density), &NoClock) {
+            Ok(r) => r,
+            Err(e) => {
+                self.queue.push(Input::BuildFailed {
+                    generation,
+                    message: e.to_string(),
+                });
+                return;
+            }
+        };
+        let warnings = rec.warnings.iter().map(|w| w.message.clone()).collect();
+        let built = BuiltModel::from_model(generation, &rec.model, warnings);
+        let mut solver = ArapL::new(rec.model, SolverParams::default()).expect("solver");
+        solver.settle(60, 0.01, &NoClock).expect("settles");
+        let settled = solver.posed_model();
+        let z: Vec<f32> = solver.z.z.iter().map(|&z| z as f32).collect();
+        self.solver = Some((generation, settled.clone(), solver, PinSet::new(settled)));
+        self.queue.push(Input::ModelBuilt(built));
+        self.queue.push(Input::Z { generation, z });
+    }
+
+    fn set_pins(&mut self, generation: u64, msg: &PinsMessage) {
+        let Some((g, _, solver, pins)) = self.solver.as_mut() else {
+            return;
+        };
+        if *g != generation {
+            return;
+        }
+        let t = pins.targets(msg);
+        let targets: Vec<_> = t.targets.iter().map(|&(v, xy)| (v, xy, None)).collect();
+        solver.set_pins(&targets).expect("pins set");
+        if !t.lost.is_empty() {
+            self.lost = t.lost.clone();
+            self.queue.push(Input::PinsLost {
+                generation,
+                ids: t.lost,
+            });
+        }
+    }
+
+    /// `n` solver frames, their positions sent to the page.
+    fn solve(&mut self, n: usize) {
+        let Some((g, _, solver, _)) = self.solver.as_mut() else {
+            return;
+        };
+        for _ in 0..n {
+            solver
+                .step(
+                    Budget {
+                        ms: f64::INFINITY,
+                        iterations: Some(8),
+                    },
+                    &NoClock,
+                )
+                .expect("step");
+        }
+        let g = *g;
+        let xy: Vec<f32> = solver
+            .xy
+            .xy
+            .iter()
+            .flat_map(|p| [p.x as f32, p.y as f32])
+            .collect();
+        let z: Vec<f32> = solver.z.z.iter().map(|&z| z as f32).collect();
+        self.input(Input::Xy { generation: g, xy });
+        self.input(Input::Z { generation: g, z });
+    }
+
+    fn screen(&self, p: DVec2) -> DVec2 {
+        self.editor.view().screen_from_canvas(p)
+    }
+
+    fn down(&mut self, id: i32, p: DVec2, button: Button, modifiers: Modifiers) {
+        let at = self.screen(p);
+        self.input(Input::PointerDown(PointerDown {
+            id,
+            at,
+            button,
+            kind: PointerKind::Mouse,
+            pressure: 0.5,
+            modifiers,
+        }));
+    }
+
+    fn move_to(&mut self, id: i32, p: DVec2) {
+        let at = self.screen(p);
+        self.input(Input::PointerMove {
+            id,
+            samples: vec![PointerSample { at, pressure: 0.5 }],
+        });
+    }
+
+    fn up(&mut self, id: i32) {
+        self.input(Input::PointerUp { id });
+    }
+
+    /// A mouse stroke through `points` (canvas px), 8 ms between samples.
+    fn draw_with(&mut self, points: &[DVec2], button: Button, modifiers: Modifiers) {
+        self.down(1, points[0], button, modifiers);
+        for &p in &points[1..] {
+            self.now += 8.0;
+            self.move_to(1, p);
+        }
+        self.up(1);
+        self.now += 20.0;
+    }
+
+    fn draw(&mut self, points: &[DVec2]) {
+        self.draw_with(points, Button::Primary, Modifiers::default());
+    }
+
+    /// A click, and long enough after it that the next is not a double-click.
+    fn tap_with(&mut self, p: DVec2, button: Button, modifiers: Modifiers) {
+        self.down(1, p, button, modifiers);
+        self.up(1);
+        self.now += 500.0;
+    }
+
+    fn tap(&mut self, p: DVec2) {
+        self.tap_with(p, Button::Primary, Modifiers::default());
+    }
+
+    fn double_tap(&mut self, p: DVec2) {
+        self.down(1, p, Button::Primary, Modifiers::default());
+        self.up(1);
+        self.now += 120.0;
+        self.down(1, p, Button::Primary, Modifiers::default());
+        self.up(1);
+        self.now += 500.0;
+    }
+
+    fn key(&mut self, key: &str) {
+        self.key_with(key, Modifiers::default());
+    }
+
+    fn key_with(&mut self, key: &str, modifiers: Modifiers) {
+        self.input(Input::KeyDown {
+            key: key.into(),
+            modifiers,
+            repeat: false,
+        });
+        self.input(Input::KeyUp { key: key.into() });
+    }
+
+    fn ctrl(&mut self, key: &str) {
+        self.key_with(
+            key,
+            Modifiers {
+                ctrl: true,
+                ..Default::default()
+            },
+        );
+    }
+
+    fn command(&mut self, c: Command) {
+        self.input(Input::Command(c));
+    }
+
+    fn undo(&mut self) {
+        self.ctrl("z");
+    }
+
+    fn redo(&mut self) {
+        self.ctrl("y");
+    }
+
+    /// Frames for `ms` of host time at 60 Hz.
+    fn frames(&mut self, ms: f64) {
+        let end = self.now + ms;
+        while self.now < end {
+            self.now += 1000.0 / 60.0;
+            self.input(Input::Frame);
+        }
+    }
+
+    /// Drags a pin from `from` to `to` in `steps` moves, a frame between moves.
+    fn drag(&mut self, from: DVec2, to: DVec2, steps: usize) {
+        self.down(7, from, Button::Primary, Modifiers::default());
+        for k in 1..=steps {
+            self.frames(16.0);
+            self.move_to(7, from.lerp(to, k as f64 / steps as f64));
+        }
+        self.frames(16.0);
+        self.up(7);
+    }
+
+    fn json(&self) -> String {
+        self.editor.document_json()
+    }
+
+    fn part_names(&self) -> Vec<String> {
+        self.editor
+            .document()
+            .parts()
+            .iter()
+            .map(|p| p.name.clone())
+            .collect()
+    }
+
+    fn last_message(&self) -> &str {
+        self.messages.last().map_or("", |(m, _)| m.as_str())
+    }
+
+    fn open(&mut self, name: &str, text: &str) {
+        self.input(Input::Open {
+            name: name.into(),
+            text: text.into(),
+        });
+    }
+
+    /// Opens the quadruped (no pins), goes to animate mode and lets the view turn.
+    fn quadruped_animate(&mut self) {
+        let mut s = format::parse(QUADRUPED).unwrap();
+        s.pins.clear();
+        self.open("q.json", &format::to_json(&s));
+        self.key("3");
+        assert_eq!(self.editor.mode(), Mode::Animate);
+        assert!(self.editor.model().is_some_and(|m| m.settled));
+        self.frames(600.0);
+    }
+
+    /// The face the xy worker bound pin `i` to, and its part name.
+    fn bound_part(&mut self, i: usize) -> Option<String> {
+        let msg = self.last_pins.clone()?;
+        let (_, model, _, pins) = self.solver.as_mut()?;
+        let one = PinsMessage {
+            pins: vec![msg.pins.get(i)?.clone()],
+            pulls: vec![],
+        };
+        let t = pins.targets(&one);
+        let v = t.targets.first()?.0;
+        Some(
+            model.parts[model.vertex_part[v as usize] as usize]
+                .name
+                .clone(),
+        )
+    }
+}
+
+fn circle(c: (f64, f64), r: f64) -> Vec<DVec2> {
+    ellipse(DVec2::new(c.0, c.1), DVec2::splat(r), 48)
+}
+
+fn p(x: f64, y: f64) -> DVec2 {
+    DVec2::new(x, y)
+}
+
+const SHIFT: Modifiers = Modifiers {
+    shift: true,
+    ctrl: false,
+    alt: false,
+};
+
+// ---------------------------------------------------------------------------------- drawing
+
+#[test]
+fn strokes_become_parts_in_front_and_behind_in_the_drawn_order() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    // Behind (the toolbar toggle): inserted behind the back-most part the stroke touched.
+    h.command(Command::Behind);
+    h.draw(&limb(p(380.0, 480.0), 40.0, 150.0));
+    h.command(Command::Behind);
+    // Alt draws behind too; the right button as well.
+    h.draw_with(
+        &limb(p(560.0, 480.0), 40.0, 150.0),
+        Button::Primary,
+        Modifiers {
+            alt: true,
+            ..Default::default()
+        },
+    );
+    h.draw(&circle((300.0, 300.0), 50.0));
+    let d = h.editor.document();
+    let firsts: Vec<DVec2> = d.parts().iter().map(|p| p.points[0]).collect();
+    assert_eq!(d.parts().len(), 4);
+    // Each leg went right behind the body, the back-most part it touched.
+    assert!(firsts[0].distance(p(380.0, 480.0)) < 1.0, "{firsts:?}");
+    assert!(firsts[1].distance(p(560.0, 480.0)) < 1.0, "{firsts:?}");
+    assert!(firsts[2].distance(p(650.0, 400.0)) < 1.0, "{firsts:?}");
+    assert_eq!(h.part_names(), ["part-1", "part-2", "part-0", "part-3"]);
+    // Mouse strokes carry no pressure; points are kept to 1/100 px.
+    assert!(d.parts().iter().all(|p| p.pressures.is_none()));
+    assert!(d.parts()[0]
+        .points
+        .iter()
+        .all(|q| (q.x * 100.0 - (q.x * 100.0).round()).abs() < 1e-6));
+}
+
+#[test]
+fn pen_strokes_keep_their_pressure() {
+    let mut h = Harness::empty();
+    let pts = circle((400.0, 400.0), 80.0);
+    let at = h.screen(pts[0]);
+    h.input(Input::PointerDown(PointerDown {
+        id: 3,
+        at,
+        button: Button::Primary,
+        kind: PointerKind::Pen,
+        pressure: 0.4,
+        modifiers: Modifiers::default(),
+    }));
+    let samples: Vec<PointerSample> = pts[1..]
+        .iter()
+        .map(|&q| PointerSample {
+            at: h.screen(q),
+            pressure: 0.6,
+        })
+        .collect();
+    // Coalesced: all samples in one move event.
+    h.input(Input::PointerMove { id: 3, samples });
+    h.up(3);
+    let part = &h.editor.document().parts()[0];
+    let pr = part.pressures.as_ref().expect("pressures");
+    assert_eq!(pr.len(), part.points.len());
+    assert_eq!(pr[0], 0.4);
+    assert!(pr[1..].iter().all(|&x| x == 0.6));
+    let back = format::parse(&h.json()).unwrap();
+    assert_eq!(back.parts[0].pressures.as_ref(), Some(pr));
+}
+
+#[test]
+fn taps_select_front_most_or_back_most_and_shift_toggles() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    h.draw(&circle((520.0, 400.0), 60.0));
+    h.tap(p(520.0, 400.0));
+    assert_eq!(h.editor.selected_parts(), [1]);
+    h.tap_with(p(520.0, 400.0), Button::Secondary, Modifiers::default());
+    assert_eq!(h.editor.selected_parts(), [0]);
+    h.tap_with(p(520.0, 400.0), Button::Primary, SHIFT);
+    assert_eq!(h.editor.selected_parts(), [0, 1]);
+    h.tap_with(p(520.0, 400.0), Button::Primary, SHIFT);
+    assert_eq!(h.editor.selected_parts(), [0], "Shift+tap toggles off");
+    h.tap(p(900.0, 100.0));
+    assert!(
+        h.editor.selected_parts().is_empty(),
+        "a tap off every part deselects"
+    );
+    // Taps are no edits.
+    assert_eq!(h.editor.history().depth(), 2);
+}
+
+#[test]
+fn double_tap_duplicates_behind_and_again_removes_the_copy() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    h.draw(&limb(p(400.0, 480.0), 40.0, 150.0));
+    h.double_tap(p(420.0, 600.0));
+    assert_eq!(h.editor.document().parts().len(), 3);
+    assert_eq!(h.part_names()[0], "part-1-2");
+    assert_eq!(
+        h.editor.document().parts()[0].points,
+        h.editor.document().parts()[2].points
+    );
+    assert_eq!(h.editor.selected_parts(), [0]);
+    h.double_tap(p(420.0, 600.0));
+    assert_eq!(h.editor.document().parts().len(), 2);
+    assert!(
+        h.last_message().contains("Removed \"part-1-2\""),
+        "{}",
+        h.last_message()
+    );
+}
+
+#[test]
+fn layer_keys_pass_the_next_overlapping_layer_and_home_end_go_all_the_way() {
+    let mut h = Harness::empty();
+    h.draw(&circle((200.0, 200.0), 60.0)); // 0
+    h.draw(&circle((600.0, 600.0), 60.0)); // 1: overlaps nothing
+    h.draw(&circle((240.0, 200.0), 60.0)); // 2: overlaps 0
+    h.tap(p(180.0, 200.0)); // part 0 only
+    assert_eq!(h.editor.selected_parts(), [0]);
+    h.key("PageUp");
+    // Passed part 1 (no overlap, does not count) and part 2 (overlaps): now on top.
+    assert_eq!(h.part_names(), ["part-1", "part-2", "part-0"]);
+    assert_eq!(h.editor.selected_parts(), [2]);
+    h.key("End");
+    assert_eq!(h.part_names(), ["part-0", "part-1", "part-2"]);
+    h.key("Home");
+    assert_eq!(h.part_names(), ["part-1", "part-2", "part-0"]);
+    h.undo();
+    h.undo();
+    h.undo();
+    assert_eq!(h.part_names(), ["part-0", "part-1", "part-2"]);
+}
+
+#[test]
+fn delete_removes_the_selected_parts_or_else_the_last_drawn() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    h.command(Command::Behind);
+    h.draw(&limb(p(400.0, 480.0), 40.0, 150.0)); // drawn last, but behind (index 0)
+    h.command(Command::Behind);
+    h.key("Delete");
+    assert_eq!(
+        h.part_names(),
+        ["part-0"],
+        "the most recently drawn went, not the top one"
+    );
+    assert!(h.last_message().contains("the last part drawn"));
+    h.undo();
+    h.tap(p(500.0, 300.0));
+    h.key("Backspace");
+    assert_eq!(h.part_names(), ["part-1"]);
+}
+
+#[test]
+fn d_duplicates_the_selection_behind_everything() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    h.draw(&circle((300.0, 300.0), 50.0));
+    h.ctrl("a");
+    h.key("d");
+    assert_eq!(h.part_names(), ["part-0-2", "part-1-3", "part-0", "part-1"]);
+    assert!(h.editor.selected_parts().is_empty());
+}
+
+#[test]
+fn redraw_replaces_the_selected_part_in_place_and_its_target_cannot_go_stale() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    h.draw(&circle((300.0, 300.0), 50.0));
+    h.tap(p(500.0, 500.0));
+    h.key("4");
+    assert_eq!(h.editor.redraw_target(), Some(0));
+    assert!(h.status.contains("Redraw \"part-0\""), "{}", h.status);
+    h.draw(&circle((500.0, 420.0), 120.0));
+    let d = h.editor.document();
+    assert_eq!(
+        h.part_names(),
+        ["part-0", "part-1"],
+        "same name, same depth"
+    );
+    assert!(d.parts()[0].points[0].distance(p(620.0, 420.0)) < 1.0);
+    assert_eq!(h.editor.redraw_target(), None);
+    assert_eq!(h.status, "");
+
+    // The target goes when its part is deleted: the next stroke is a new part (it used to
+    // replace whatever part took that index).
+    h.tap(p(300.0, 300.0));
+    h.key("4");
+    assert_eq!(h.editor.redraw_target(), Some(1));
+    h.key("Delete");
+    assert_eq!(h.editor.redraw_target(), None);
+    h.draw(&circle((800.0, 200.0), 40.0));
+    assert_eq!(h.editor.document().parts().len(), 2);
+    assert!(h.editor.document().parts()[0].points[0].distance(p(620.0, 420.0)) < 1.0);
+
+    // ... and when an undo takes its part away, and on a mode switch.
+    h.tap(p(800.0, 200.0));
+    h.key("4");
+    h.undo(); // the circle at (800, 200) is gone
+    assert_eq!(h.editor.redraw_target(), None);
+    h.tap(p(500.0, 420.0));
+    h.key("4");
+    assert_eq!(h.editor.redraw_target(), Some(0));
+    h.key("2");
+    h.key("1");
+    assert_eq!(h.editor.redraw_target(), None);
+}
+
+#[test]
+fn escape_cancels_a_stroke_in_progress() {
+    let mut h = Harness::empty();
+    let pts = circle((500.0, 400.0), 100.0);
+    h.down(1, pts[0], Button::Primary, Modifiers::default());
+    for &q in &pts[1..20] {
+        h.move_to(1, q);
+    }
+    h.key("Escape");
+    h.up(1);
+    assert!(h.editor.document().parts().is_empty());
+    assert_eq!(h.editor.history().depth(), 0);
+}
+
+#[test]
+fn space_held_with_a_drag_pans_and_a_tap_of_space_plays() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    let offset = h.editor.view().offset;
+    h.input(Input::KeyDown {
+        key: " ".into(),
+        modifiers: Modifiers::default(),
+        repeat: false,
+    });
+    let a = h.screen(p(100.0, 100.0));
+    h.input(Input::PointerDown(PointerDown {
+        id: 1,
+        at: a,
+        button: Button::Primary,
+        kind: PointerKind::Mouse,
+        pressure: 0.5,
+        modifiers: Modifiers::default(),
+    }));
+    h.input(Input::PointerMove {
+        id: 1,
+        samples: vec![PointerSample {
+            at: a + DVec2::new(40.0, 25.0),
+            pressure: 0.5,
+        }],
+    });
+    h.up(1);
+    let playing = h.editor.motion_state().playing;
+    h.input(Input::KeyUp { key: " ".into() });
+    assert_eq!(
+        h.editor.view().offset,
+        offset + DVec2::new(40.0, 25.0),
+        "panned"
+    );
+    assert_eq!(h.editor.document().parts().len(), 1, "no stroke was drawn");
+    assert_eq!(
+        h.editor.motion_state().playing,
+        playing,
+        "a pan is not a play/pause"
+    );
+    h.key(" ");
+    assert_eq!(
+        h.editor.motion_state().playing,
+        !playing,
+        "a tap of Space toggles"
+    );
+}
+
+#[test]
+fn wheel_zooms_about_the_pointer() {
+    let mut h = Harness::empty();
+    let at = h.screen(p(300.0, 200.0));
+    let before = h.editor.view().scale;
+    h.input(Input::Wheel {
+        at,
+        delta_y: -200.0,
+    });
+    assert!(h.editor.view().scale > before * 1.3);
+    let back = h.editor.view().canvas_from_screen(at);
+    assert!(back.distance(p(300.0, 200.0)) < 1e-9, "{back}");
+}
+
+// ---------------------------------------------------------------------------------- modes
+
+#[test]
+fn inflate_or_animate_on_an_empty_canvas_says_so_and_stays_in_draw() {
+    let mut h = Harness::empty();
+    h.key("2");
+    assert_eq!(h.editor.mode(), Mode::Draw);
+    assert!(h.last_message().contains("Draw something first"));
+    assert_eq!(h.editor.toolbar().mode, Mode::Draw);
+    h.key("3");
+    assert_eq!(h.editor.mode(), Mode::Draw);
+    assert!(
+        !h.editor.view().is_turning(),
+        "the view does not turn for nothing"
+    );
+}
+
+#[test]
+fn delete_in_inflate_mode_says_where_deleting_is_and_removes_nothing() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    h.key("2");
+    assert_eq!(h.editor.mode(), Mode::Inflate);
+    h.key("Delete");
+    assert_eq!(h.editor.document().parts().len(), 1);
+    assert!(h
+        .last_message()
+        .contains("Nothing to delete in Inflate mode"));
+}
+
+#[test]
+fn a_failed_build_is_told_and_never_leaves_inflating_for_ever() {
+    let mut h = Harness::empty();
+    // Too small to inflate: every part is rejected, so the build fails.
+    h.draw(&[
+        p(100.0, 100.0),
+        p(103.0, 100.0),
+        p(106.0, 100.5),
+        p(109.0, 100.0),
+        p(112.0, 100.0),
+    ]);
+    assert_eq!(h.editor.document().parts().len(), 1);
+    // The build ahead of time (while drawing) says nothing yet.
+    h.now += 300.0;
+    h.input(Input::Wake);
+    assert!(h.messages.iter().all(|(_, t)| *t != Tone::Error));
+    h.key("2");
+    assert_eq!(h.editor.mode(), Mode::Inflate, "the mode stays usable");
+    assert!(
+        h.last_message().starts_with("Could not build the model"),
+        "{}",
+        h.last_message()
+    );
+    assert!(h.last_message().contains("Draw mode (1)"));
+    assert_ne!(h.status, "Inflating…");
+    // A failure while in the mode is told at once too.
+    h.key("1");
+    h.draw(&[
+        p(300.0, 100.0),
+        p(303.0, 100.0),
+        p(306.0, 100.5),
+        p(309.0, 100.0),
+        p(312.0, 100.0),
+    ]);
+    h.key("3");
+    assert!(h.last_message().starts_with("Could not build the model"));
+    assert_ne!(h.status, "Inflating…");
+}
+
+#[test]
+fn a_solver_failure_is_not_called_a_build_failure() {
+    let mut h = Harness::empty();
+    h.input(Input::SolverFailed {
+        worker: "xy".into(),
+        message: "the linear system is singular".into(),
+    });
+    assert!(
+        h.last_message().starts_with("The pose solver stopped"),
+        "{}",
+        h.last_message()
+    );
+    assert_eq!(
+        h.editor.last_error(),
+        Some(h.last_message()),
+        "the test hook's lastError"
+    );
+}
+
+#[test]
+fn warnings_of_a_build_ahead_of_time_wait_for_the_mode_switch() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    // A second part that is only a sliver: modelled without it, with a warning.
+    h.draw(&[
+        p(800.0, 100.0),
+        p(804.0, 100.0),
+        p(808.0, 100.2),
+        p(812.0, 100.0),
+    ]);
+    h.now += 300.0;
+    h.input(Input::Wake);
+    assert!(h.builds >= 1, "built ahead of time");
+    let before = h.messages.len();
+    h.key("2");
+    assert!(h.messages.len() > before || h.messages.iter().any(|(m, _)| m.contains("part")));
+    assert!(h.editor.model().is_some());
+}
+
+// ---------------------------------------------------------------------------------- pins
+
+#[test]
+fn two_pins_whose_triangles_share_a_vertex_held_still_move_nothing() {
+    let mut h = Harness::new(Start::Empty);
+    h.density = 12.0;
+    h.quadruped_animate();
+    // Zoomed in (a pin's pick radius is 20 screen px), two clicks 7 px apart on the body:
+    // their triangles share vertices at this density.
+    let at = h.screen(p(503.0, 340.0));
+    h.input(Input::Wheel {
+        at,
+        delta_y: -1000.0,
+    });
+    assert!(h.editor.view().scale > 3.0);
+    h.tap(p(500.0, 340.0));
+    h.tap(p(507.0, 340.0));
+    assert_eq!(h.editor.document().pins().len(), 2);
+    let msg = h.last_pins.clone().unwrap();
+    assert_eq!(msg.pins.len(), 2);
+    let rest: Vec<DVec2> = h.solver.as_ref().unwrap().1.positions_2d();
+    h.solve(20);
+    let (_, _, solver, _) = h.solver.as_ref().unwrap();
+    let moved = solver
+        .xy
+        .xy
+        .iter()
+        .zip(&rest)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(moved < 0.01, "a vertex moved {moved} px");
+}
+
+#[test]
+fn pins_bind_on_the_part_pressed_whatever_the_depth_after_a_rebuild() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    // The near front leg over the body: front-most there is the leg.
+    h.tap(p(400.0, 470.0));
+    let pin = h.editor.document().pins()[0].clone();
+    assert_eq!(pin.part.as_deref(), Some("frontLegL"), "{pin:?}");
+    assert_eq!(h.bound_part(0).as_deref(), Some("frontLegL"));
+    // A rebuild (an edit and its undo) binds it again, on the same part.
+    h.key("1");
+    h.draw(&circle((900.0, 150.0), 30.0));
+    h.undo();
+    h.key("3");
+    assert_eq!(h.bound_part(0).as_deref(), Some("frontLegL"));
+}
+
+#[test]
+fn undoing_a_pin_deletion_gives_every_pin_its_own_binding_back() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    for q in [p(500.0, 340.0), p(400.0, 590.0), p(300.0, 250.0)] {
+        h.tap(q);
+    }
+    assert_eq!(h.editor.document().pins().len(), 3);
+    let parts: Vec<_> = (0..3).map(|i| h.bound_part(i)).collect();
+    assert_eq!(parts[0].as_deref(), Some("body"));
+    assert_eq!(parts[2].as_deref(), Some("head"));
+    // Select the leg pin and delete it, then undo.
+    h.tap(p(400.0, 590.0));
+    assert_eq!(h.editor.selected_pins(), [1]);
+    h.key("Delete");
+    assert_eq!(h.editor.document().pins().len(), 2);
+    assert_eq!(
+        h.bound_part(1).as_deref(),
+        Some("head"),
+        "pin 1 is now the head pin"
+    );
+    h.undo();
+    assert_eq!(h.editor.document().pins().len(), 3);
+    let again: Vec<_> = (0..3).map(|i| h.bound_part(i)).collect();
+    assert_eq!(again, parts);
+}
+
+#[test]
+fn opening_a_file_with_other_pins_binds_the_new_pins() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(500.0, 340.0));
+    let mut s = format::parse(QUADRUPED).unwrap();
+    s.pins.truncate(0);
+    s.pins
+        .push(monster_mash::sketch::PinSpec::at(p(300.0, 250.0)));
+    h.open("other.json", &format::to_json(&s));
+    h.frames(100.0);
+    assert_eq!(h.editor.document().pins().len(), 1);
+    assert_eq!(h.bound_part(0).as_deref(), Some("head"));
+}
+
+#[test]
+fn pins_of_a_deleted_part_go_with_it_and_come_back_with_undo() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(300.0, 250.0)); // head
+    h.tap(p(500.0, 340.0)); // body
+    h.key("1");
+    h.tap(p(290.0, 240.0));
+    assert_eq!(h.part_names()[h.editor.selected_parts()[0]], "head");
+    h.key("Delete");
+    assert_eq!(h.editor.document().pins().len(), 1);
+    assert!(
+        h.last_message().contains("1 pin went"),
+        "{}",
+        h.last_message()
+    );
+    h.undo();
+    assert_eq!(h.editor.document().pins().len(), 2);
+    // A pin without a part (from a file) whose surface is gone is dropped when bound.
+    let mut s = format::parse(QUADRUPED).unwrap();
+    s.pins = vec![monster_mash::sketch::PinSpec::at(p(950.0, 50.0))];
+    h.open("far.json", &format::to_json(&s));
+    h.key("3");
+    assert!(h.editor.document().pins().is_empty());
+    assert!(
+        h.last_message().contains("pin was removed"),
+        "{}",
+        h.last_message()
+    );
+}
+
+#[test]
+fn a_click_on_a_pin_selects_it_shift_click_toggles_and_a_band_selects_inside() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    for q in [
+        p(400.0, 590.0),
+        p(600.0, 590.0),
+        p(360.0, 575.0),
+        p(560.0, 575.0),
+        p(500.0, 340.0),
+    ] {
+        h.tap(q);
+    }
+    assert_eq!(h.editor.document().pins().len(), 5);
+    assert_eq!(h.editor.selected_pins(), [4]);
+    h.tap_with(p(400.0, 590.0), Button::Primary, SHIFT);
+    assert_eq!(h.editor.selected_pins(), [0, 4]);
+    h.tap_with(p(400.0, 590.0), Button::Primary, SHIFT);
+    assert_eq!(
+        h.editor.selected_pins(),
+        [4],
+        "Shift-click deselects a selected pin"
+    );
+    // A drag from off the model: a rubber band around the feet.
+    h.down(2, p(330.0, 700.0), Button::Primary, Modifiers::default());
+    h.move_to(2, p(480.0, 640.0));
+    h.move_to(2, p(620.0, 560.0));
+    h.up(2);
+    assert_eq!(h.editor.selected_pins(), [0, 1, 2, 3]);
+    // Clicks near a pin (within 20 screen px) pick it rather than placing another.
+    let near = p(400.0, 590.0) + DVec2::new(8.0, 0.0) / h.editor.view().scale;
+    h.tap(near);
+    assert_eq!(h.editor.document().pins().len(), 5);
+}
+
+#[test]
+fn dragging_a_pin_poses_the_model_and_is_one_undo_step() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    for q in [p(500.0, 340.0), p(400.0, 590.0), p(600.0, 590.0)] {
+        h.tap(q);
+    }
+    h.tap(p(300.0, 250.0));
+    let depth = h.editor.history().depth();
+    h.drag(p(300.0, 250.0), p(240.0, 200.0), 10);
+    assert_eq!(h.editor.history().depth(), depth + 1, "a drag is one step");
+    let pin = &h.editor.document().pins()[3];
+    assert!(pin.to.unwrap().distance(p(240.0, 200.0)) < 1e-6);
+    h.solve(30);
+    let now = h
+        .editor
+        .model()
+        .unwrap()
+        .surface_point_now("head", monster_mash::sketch::Side::Front, p(300.0, 250.0))
+        .unwrap();
+    // The surface vertex that rested nearest the pressed point (within half an edge of it).
+    assert!(
+        now.distance(p(240.0, 200.0)) < 8.0,
+        "the head followed: {now}"
+    );
+    assert!(
+        now.distance(p(300.0, 250.0)) > 70.0,
+        "the head followed: {now}"
+    );
+    // A press that changes nothing is no step.
+    h.tap(p(240.0, 200.0));
+    assert_eq!(h.editor.history().depth(), depth + 1);
+    h.undo();
+    assert!(
+        h.editor.document().pins()[3]
+            .to
+            .unwrap()
+            .distance(p(300.0, 250.0))
+            < 1e-6
+    );
+}
+
+#[test]
+fn two_fingers_drag_two_pins_and_a_third_places_a_pin_without_ending_them() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(400.0, 590.0));
+    h.tap(p(600.0, 590.0));
+    let touch = |h: &mut Harness, id: i32, q: DVec2| {
+        let at = h.screen(q);
+        h.input(Input::PointerDown(PointerDown {
+            id,
+            at,
+            button: Button::Primary,
+            kind: PointerKind::Touch,
+            pressure: 0.5,
+            modifiers: Modifiers::default(),
+        }));
+    };
+    touch(&mut h, 10, p(400.0, 590.0));
+    touch(&mut h, 11, p(600.0, 590.0));
+    for k in 1..=10 {
+        let k = k as f64;
+        h.move_to(10, p(400.0 - 3.0 * k, 590.0 - 2.0 * k));
+        h.move_to(11, p(600.0 + 3.0 * k, 590.0 - 2.0 * k));
+        if k == 5.0 {
+            touch(&mut h, 12, p(500.0, 340.0));
+        }
+    }
+    h.up(10);
+    h.up(11);
+    h.up(12);
+    let pins = h.editor.document().pins();
+    assert_eq!(pins.len(), 3);
+    assert!(
+        pins[0].to.unwrap().distance(p(370.0, 570.0)) < 1e-6,
+        "{:?}",
+        pins[0].to
+    );
+    assert!(
+        pins[1].to.unwrap().distance(p(630.0, 570.0)) < 1e-6,
+        "{:?}",
+        pins[1].to
+    );
+}
+
+#[test]
+fn inflate_pulls_are_temporary_and_grab_what_the_turned_view_shows() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.key("2");
+    h.frames(600.0);
+    assert!(h.editor.view().yaw > 0.5);
+    let at = p(500.0, 340.0);
+    h.down(4, at, Button::Primary, Modifiers::default());
+    assert_eq!(h.editor.pull_parts(), [Some("body".to_string())]);
+    h.move_to(4, at + DVec2::new(30.0, 0.0));
+    let msg = h.last_pins.clone().unwrap();
+    assert!(
+        msg.pins.is_empty(),
+        "animate pins are not held in inflate mode"
+    );
+    assert_eq!(msg.pulls.len(), 1);
+    h.up(4);
+    assert!(h.last_pins.as_ref().unwrap().pulls.is_empty());
+    assert_eq!(
+        h.editor.history().depth(),
+        1,
+        "pulls change nothing in the document"
+    );
+}
+
+// ---------------------------------------------------------------------------------- motion
+
+/// Records a circle on the head pin: 72 moves 20 ms apart (1.44 s), frames between.
+fn record_circle(h: &mut Harness) {
+    h.key("e");
+    assert!(h.editor.motion_state().armed);
+    let c = p(300.0, 210.0);
+    let on = |a: f64| c + 40.0 * DVec2::new(a.sin(), a.cos());
+    h.down(9, on(0.0), Button::Primary, Modifiers::default());
+    for k in 1..=72 {
+        h.now += 20.0;
+        h.move_to(9, on(k as f64 / 72.0 * std::f64::consts::TAU));
+        h.input(Input::Frame);
+    }
+    h.up(9);
+}
+
+#[test]
+fn a_recorded_motion_plays_by_wall_time_and_survives_undo_redo_and_reload() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    for q in [p(500.0, 340.0), p(400.0, 590.0), p(600.0, 590.0)] {
+        h.tap(q);
+    }
+    record_circle(&mut h);
+    let m = h.editor.motion_state();
+    assert!(!m.armed && !m.recording, "a release ends and disarms");
+    let pins = h.editor.document().pins();
+    assert_eq!(pins.len(), 4);
+    let samples = pins[3].motion.as_ref().expect("recorded").len();
+    // 1.44 s at 60 samples per second of host time.
+    assert!((samples as f64 - 86.4).abs() <= 2.0, "{samples} samples");
+    assert_eq!(m.master, Some(3));
+    // Playing: the pin goes round by wall time.
+    let a = pins[3].to.unwrap();
+    h.frames(300.0);
+    let b = h.editor.document().pins()[3].to.unwrap();
+    assert!(a.distance(b) > 10.0, "the pin moves while playing");
+    h.key(" ");
+    let c = h.editor.document().pins()[3].to.unwrap();
+    h.frames(300.0);
+    assert_eq!(h.editor.document().pins()[3].to.unwrap(), c, "paused");
+    h.undo();
+    assert!(h.editor.document().pins()[3].motion.is_none());
+    h.redo();
+    assert_eq!(
+        h.editor.document().pins()[3]
+            .motion
+            .as_ref()
+            .map(|t| t.len()),
+        Some(samples)
+    );
+    // Reload: a new editor restores the autosaved document with its motion.
+    let saved = h.json();
+    let mut r = Harness::empty();
+    let effects = r.editor.restore(&saved);
+    r.run(effects);
+    assert_eq!(r.json(), saved);
+}
+
+#[test]
+fn an_edit_mid_take_keeps_it_undo_mid_take_discards_it_and_a_cancelled_take_is_dropped() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(500.0, 340.0));
+    // An edit mid-take (a finger places a pin) ends the take first and keeps it.
+    h.key("e");
+    h.down(9, p(300.0, 250.0), Button::Primary, Modifiers::default());
+    for k in 1..=20 {
+        h.now += 20.0;
+        h.move_to(9, p(300.0 - k as f64, 250.0));
+        h.input(Input::Frame);
+    }
+    h.down(8, p(600.0, 590.0), Button::Primary, Modifiers::default());
+    assert!(!h.editor.motion_state().recording);
+    assert!(
+        h.editor.document().pins()[1].motion.is_some(),
+        "the take was kept"
+    );
+    h.up(8);
+    h.up(9);
+    // Undo mid-take discards the take.
+    let before = h.json();
+    h.key("e");
+    h.down(9, p(600.0, 590.0), Button::Primary, Modifiers::default());
+    for k in 1..=20 {
+        h.now += 20.0;
+        h.move_to(9, p(600.0 + k as f64, 590.0));
+        h.input(Input::Frame);
+    }
+    h.undo();
+    assert!(!h.editor.motion_state().recording);
+    h.up(9);
+    assert_ne!(h.json(), before, "the undo undid the step before the take");
+    // A cancelled pointer drops the take and says so.
+    h.redo();
+    let before = h.json();
+    h.key("e");
+    h.down(9, p(600.0, 590.0), Button::Primary, Modifiers::default());
+    for k in 1..=20 {
+        h.now += 20.0;
+        h.move_to(9, p(600.0 + k as f64, 590.0));
+        h.input(Input::Frame);
+    }
+    h.input(Input::PointerCancel { id: 9 });
+    assert!(h.last_message().contains("interrupted and discarded"));
+    assert_eq!(h.json(), before);
+}
+
+#[test]
+fn motion_keys_edit_the_selected_motion_as_undoable_steps() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(500.0, 340.0));
+    record_circle(&mut h);
+    let t0 = h.editor.document().pins()[1].motion.clone().unwrap();
+    h.key("+");
+    assert_eq!(
+        h.editor.document().pins()[1]
+            .motion
+            .as_ref()
+            .unwrap()
+            .offset,
+        (t0.offset + 1).rem_euclid(t0.len() as i64)
+    );
+    h.key("]");
+    assert_eq!(
+        h.editor.document().pins()[1]
+            .motion
+            .as_ref()
+            .unwrap()
+            .speed_log2,
+        1
+    );
+    h.key(".");
+    h.key(">");
+    let t = h.editor.document().pins()[1].motion.clone().unwrap();
+    assert_ne!(t.samples, t0.samples);
+    for _ in 0..4 {
+        h.undo();
+    }
+    assert_eq!(h.editor.document().pins()[1].motion.as_ref(), Some(&t0));
+    // Copy and paste onto the body pin; Delete removes motions before pins.
+    h.ctrl("c");
+    h.tap(p(500.0, 340.0));
+    h.ctrl("v");
+    assert_eq!(
+        h.editor.document().pins()[0]
+            .motion
+            .as_ref()
+            .map(|t| t.len()),
+        Some(t0.len())
+    );
+    h.key("Delete");
+    assert!(h.editor.document().pins()[0].motion.is_none());
+    assert_eq!(h.editor.document().pins().len(), 2, "the pin stays");
+    h.key("Delete");
+    assert_eq!(h.editor.document().pins().len(), 1);
+    // Without a motion selected, a hint.
+    h.key("Escape");
+    h.key("+");
+    assert!(h
+        .last_message()
+        .contains("Select a pin with a recorded motion"));
+}
+
+#[test]
+fn recording_modes_cycle_and_are_kept_in_the_settings() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    assert_eq!(h.editor.toolbar().record_mode, "overwrite");
+    h.key("t");
+    assert_eq!(h.editor.toolbar().record_mode, "average");
+    h.key("t");
+    assert_eq!(h.editor.toolbar().record_mode, "time-scaled");
+    // Undo does not change a setting.
+    h.undo();
+    assert_eq!(h.editor.toolbar().record_mode, "time-scaled");
+    h.input(Input::Tempo(500.0));
+    assert_eq!(h.editor.toolbar().bpm, 240.0);
+    h.input(Input::Tempo(f64::NAN));
+    assert_eq!(h.editor.toolbar().bpm, 240.0);
+}
+
+#[test]
+fn new_project_starts_over_and_undo_brings_the_work_back() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    let before = h.json();
+    h.key("n");
+    assert!(h.editor.document().parts().is_empty());
+    h.undo();
+    assert_eq!(h.json(), before);
+}
+
+// ---------------------------------------------------------------------------------- files
+
+#[test]
+fn files_open_with_the_core_reader_and_bad_ones_change_nothing() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    let before = h.json();
+    h.open(
+        "broken.json",
+        r#"{"format": "monster-mash-sketch", "version": 1, "parts": [{"points": "oops"}"#,
+    );
+    assert!(h.last_message().starts_with("Could not open broken.json"));
+    assert_eq!(h.json(), before);
+    // A pin with a bad `at` refuses the file with the reason (it used to be dropped silently).
+    h.open(
+        "pin.json",
+        r#"{"format":"monster-mash-sketch","version":1,"parts":[],"pins":[{"at":[1e999,0]}]}"#,
+    );
+    assert!(
+        h.last_message().contains("too large"),
+        "{}",
+        h.last_message()
+    );
+    h.open(
+        "pin.json",
+        r#"{"format":"monster-mash-sketch","version":1,"parts":[],"pins":[{"at":[1]}]}"#,
+    );
+    assert!(
+        h.last_message().contains("expected an array of length 2"),
+        "{}",
+        h.last_message()
+    );
+    assert_eq!(h.json(), before);
+    // Two parts of one name open, made unique, and say so.
+    let dup = r#"{"format":"monster-mash-sketch","version":1,"parts":[{"name":"leg","points":[[100,100],[200,100],[150,200]]},{"name":"leg","points":[[300,100],[400,100],[350,200]]}]}"#;
+    h.open("dup.json", dup);
+    assert_eq!(h.part_names(), ["leg", "leg-2"]);
+    assert!(h.last_message().contains("leg-2"));
+    // Pins keep their part through open and save.
+    let mut s = format::parse(QUADRUPED).unwrap();
+    s.pins[0].part = Some("body".into());
+    h.open("q.json", &format::to_json(&s));
+    h.command(Command::Save);
+    let saved = format::parse(h.downloads.last().unwrap()).unwrap();
+    assert_eq!(saved.pins[0].part.as_deref(), Some("body"));
+    assert_eq!(saved.parts.len(), 6);
+}
+
+#[test]
+fn an_unreadable_autosave_starts_empty_and_says_so() {
+    let mut h = Harness::new(Start::Example);
+    let effects = h.editor.restore("{not json");
+    h.run(effects);
+    assert!(h.editor.document().parts().is_empty());
+    assert!(h
+        .last_message()
+        .contains("autosaved sketch could not be read"));
+}
+
+#[test]
+fn the_example_character_builds() {
+    let mut h = Harness::new(Start::Example);
+    assert_eq!(h.editor.document().parts().len(), 6);
+    h.key("3");
+    let m = h.editor.model().expect("built");
+    assert!(m.settled);
+    assert!(m.vertex_count() > 500);
+}
+
+// ---------------------------------------------------------------------------------- keys
+
+#[test]
+fn the_shortcut_sheet_shows_one_key_cap_per_key_and_says_the_rest_in_words() {
+    let sheet = monster_mash::editor::keys::shortcuts();
+    for s in &sheet {
+        for k in &s.keys {
+            assert!(
+                !k.contains('(') && !k.contains(" or "),
+                "a key cap reads {k:?}"
+            );
+        }
+    }
+    let behind = sheet.iter().find(|s| s.command == Command::Behind).unwrap();
+    assert_eq!(behind.keys, ["B"]);
+    assert!(behind.also.unwrap().contains("Alt"));
+    let v = sheet.iter().find(|s| s.command == Command::Rotate).unwrap();
+    assert!(v.what.contains("pan it (Draw)"), "{}", v.what);
+    // Every command a key names is one the editor carries out.
+    for s in &sheet {
+        assert_eq!(Command::from_name(s.command.name()), Some(s.command));
+    }
+}
+
+// ---------------------------------------------------------------------------------- random edits
+
+/// One random user action in draw or animate mode.
+fn random_action(h: &mut Harness, rng: &mut Rng) {
+    let r = rng.range(0.0, 1.0);
+    let q = p(rng.range(150.0, 850.0), rng.range(150.0, 650.0));
+    match h.editor.mode() {
+        Mode::Draw => {
+            if r < 0.35 {
+                let s = rng.range(25.0, 70.0);
+                let pts = ellipse(q, DVec2::new(s, s * rng.range(0.6, 1.4)), 16);
+                if rng.range(0.0, 1.0) < 0.2 {
+                    h.command(Command::Behind);
+                    h.draw(&pts);
+                    h.command(Command::Behind);
+                } else {
+                    h.draw(&pts);
+                }
+            } else if r < 0.45 {
+                h.key("Delete");
+            } else if r < 0.6 {
+                h.tap(q);
+                h.key(["PageUp", "PageDown", "Home", "End"][(rng.next_u64() % 4) as usize]);
+            } else if r < 0.65 {
+                h.tap(q);
+                h.key("d");
+            } else if r < 0.7 {
+                h.double_tap(q);
+            } else if r < 0.75 {
+                h.tap(q);
+                h.key("4");
+                let s = rng.range(25.0, 60.0);
+                h.draw(&ellipse(q, DVec2::splat(s), 16));
+            } else if r < 0.85 {
+                h.undo();
+            } else if r < 0.9 {
+                h.redo();
+            } else if !h.editor.document().parts().is_empty() {
+                h.key("3");
+            }
+        }
+        _ => {
+            if r < 0.4 {
+                h.tap(q);
+            } else if r < 0.6 {
+                let to = q + DVec2::new(rng.range(-30.0, 30.0), rng.range(-30.0, 30.0));
+                h.drag(q, to, 3);
+            } else if r < 0.7 {
+                h.key("Delete");
+            } else if r < 0.8 {
+                h.undo();
+            } else if r < 0.85 {
+                h.redo();
+            } else if r < 0.9 {
+                h.key("1");
+            } else {
+                h.tap(q);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_thousand_random_edit_sequences_undo_to_nothing_and_redo_to_the_last() {
+    let empty = Harness::empty().json();
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut pins_checked = 0;
+    for seq in 0..1000 {
+        let mut h = Harness::empty();
+        h.density = 28.0;
+        // Most sequences stay in draw mode (no builds: fast); one in ten animates: a few parts,
+        // then pins placed, dragged, deleted, undone and redone.
+        let animate = seq % 10 == 0;
+        if animate {
+            for _ in 0..3 {
+                let q = p(rng.range(300.0, 700.0), rng.range(250.0, 550.0));
+                h.draw(&ellipse(
+                    q,
+                    DVec2::new(rng.range(60.0, 120.0), rng.range(50.0, 90.0)),
+                    24,
+                ));
+            }
+            h.key("3");
+        }
+        let steps = 6 + (rng.next_u64() % 10) as usize;
+        for _ in 0..steps {
+            random_action(&mut h, &mut rng);
+            if !animate && h.editor.mode() != Mode::Draw {
+                h.key("1");
+            }
+            if animate && h.editor.mode() != Mode::Animate {
+                h.key("3");
+            }
+            for p in h.editor.document().parts() {
+                assert!(
+                    p.points.iter().all(|q| q.is_finite()),
+                    "seq {seq}: NaN point"
+                );
+            }
+            for p in h.editor.document().pins() {
+                assert!(
+                    p.at.is_finite() && p.to.unwrap().is_finite(),
+                    "seq {seq}: NaN pin"
+                );
+            }
+            if h.editor.mode() == Mode::Animate {
+                // Every pin is bound to a face of its own part.
+                for i in 0..h.editor.document().pins().len() {
+                    let part = h.editor.document().pins()[i].part.clone();
+                    assert_eq!(h.bound_part(i), part, "seq {seq}: pin {i}");
+                    pins_checked += 1;
+                }
+            }
+        }
+        h.key("1");
+        // The newest document: anything undone at the end of the sequence is redone first.
+        let mut guard = 0;
+        while h.editor.history().can_redo() && guard < 1000 {
+            h.redo();
+            guard += 1;
+        }
+        let last = h.json();
+        while h.editor.history().can_undo() && guard < 1000 {
+            h.undo();
+            guard += 1;
+        }
+        assert_eq!(
+            h.json(),
+            empty,
+            "seq {seq}: undo of everything is the empty document"
+        );
+        while h.editor.history().can_redo() && guard < 2000 {
+            h.redo();
+            guard += 1;
+        }
+        assert_eq!(
+            h.json(),
+            last,
+            "seq {seq}: redo of everything is the last document"
+        );
+    }
+    assert!(pins_checked > 300, "only {pins_checked} pins checked");
+}
