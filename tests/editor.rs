@@ -1455,3 +1455,25 @@ fn a_thousand_random_edit_sequences_undo_to_nothing_and_redo_to_the_last() {
     }
     assert!(pins_checked > 300, "only {pins_checked} pins checked");
 }
+
+#[test]
+fn the_example_scene_is_the_example_character() {
+    let scene = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/scenes/example/sketch.json"
+    ))
+    .expect("tests/scenes/example/sketch.json");
+    let example = Editor::new(Start::Example).document_json();
+    if std::env::var_os("MM_WRITE_SCENES").is_some() {
+        std::fs::write(
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/tests/scenes/example/sketch.json"
+            ),
+            &example,
+        )
+        .unwrap();
+        return;
+    }
+    assert_eq!(scene, example, "regenerate with MM_WRITE_SCENES=1");
+}

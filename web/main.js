@@ -10,6 +10,7 @@ const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
 const FORCE_WEBGL = params.get('backend') === 'webgl2';
 const PANIC = params.get('panic');
+const NO_GRAPHICS = TEST && params.get('graphics') === 'fail'; // tests: as if set-up failed
 const STORAGE_KEY = 'monster-mash/sketch-v1';
 const $ = (id) => document.getElementById(id);
 const now = () => performance.now();
@@ -23,6 +24,7 @@ let lastError = null;
 let image = null; // the tracing image as decoded ({w, h, rgba}), kept to restore a lost device
 const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 };
 const shown = []; // times of frames drawn in the last second
+let xyToAck = false; // an xy result came in since the last frame: tell worker xy it was drawn
 
 // ---------------------------------------------------------------- the editor's effects
 function run(json) {
@@ -127,8 +129,8 @@ const workers = {
     }
   },
   build(generation, sketch) {
-    this.xy.postMessage({ type: 'build', generation, sketch });
-    this.z.postMessage({ type: 'build', generation, sketch });
+    this.xy?.postMessage({ type: 'build', generation, sketch });
+    this.z?.postMessage({ type: 'build', generation, sketch });
   },
 };
 function crashed(name, message) {
@@ -151,6 +153,7 @@ function onWorker(name, m) {
     case 'lost': run(editor.pinsLost(m.generation, Float64Array.from(m.ids), t)); break;
     case 'xy':
       stats.xyFps = m.stats.fps; stats.xyMs = m.stats.msMedian;
+      xyToAck = true;
       run(editor.xy(m.generation, m.xy, t));
       break;
     case 'z':
@@ -265,6 +268,12 @@ function frame() {
   }
   shown.push(t);
   while (shown.length && shown[0] < t - 1000) shown.shift();
+  if (xyToAck) {
+    // The solver is paced to what is shown: one more solution per frame drawn.
+    xyToAck = false;
+    const interval = shown.length > 1 ? (t - shown[0]) / (shown.length - 1) : 16;
+    workers.xy?.postMessage({ type: 'frame', intervalMs: interval });
+  }
   if (editor.wantsFrames()) requestDraw();
 }
 let recovering = false;
@@ -329,6 +338,7 @@ async function start() {
   buildSheet();
   if (TEST) installTestHook();
   try {
+    if (NO_GRAPHICS) throw new Error('graphics disabled for this test');
     scene = await Scene.create(canvas, FORCE_WEBGL);
   } catch (err) {
     showMessage(`This browser cannot draw the model: ${err}`, 60000, 'error');

@@ -1,6 +1,8 @@
 // Worker xy: owns the xy half of ARAP-L. Builds the model, binds the pins (on the settled
 // depths worker z sends it) and holds their targets, iterates while anything moves and
-// publishes xy to the page and (over a MessageChannel) to worker z. Sleeps at rest.
+// publishes xy to the page and (over a MessageChannel) to worker z. Paced to the display: it
+// solves again only when the page has drawn what it sent (a credit per frame shown), spending
+// the frame's time on more iterations instead of solutions nobody sees. Sleeps at rest.
 import init, { XyWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
 
 let solver = null;
@@ -8,7 +10,11 @@ let zPort = null;
 let running = false;
 let dirty = false;
 let generation = 0;
-let lastPost = 0;
+// Results the page may have in hand that it has not drawn yet: one being drawn, one in flight.
+const MAX_CREDITS = 2;
+let credits = MAX_CREDITS;
+// Milliseconds a step may take: a share of the page's frame interval (it tells us).
+let budgetMs = 6;
 let settledLater = null; // worker z's settled depths for a build this worker has not finished
 const stepTimes = [];
 const stepMs = [];
@@ -19,7 +25,7 @@ const loop = new MessageChannel();
 loop.port1.onmessage = tick;
 
 function kick() {
-  if (!running && solver) {
+  if (!running && solver && credits > 0) {
     running = true;
     loop.port2.postMessage(0);
   }
@@ -36,10 +42,10 @@ function lost(ids) {
 }
 
 function tick() {
-  if (!solver) { running = false; return; }
+  if (!solver || credits <= 0) { running = false; return; }
   let report;
   try {
-    report = solver.step(6);
+    report = solver.step(budgetMs);
   } catch (err) {
     running = false;
     self.postMessage({ type: 'solverError', worker: 'xy', message: String(err?.message ?? err) });
@@ -53,13 +59,11 @@ function tick() {
   dirty = false;
   if (zPort) {
     const copy = xy.slice();
-    zPort.postMessage({ type: 'xy', generation, xy: copy, time: performance.timeOrigin + now }, [copy.buffer]);
+    zPort.postMessage({ type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs }, [copy.buffer]);
   }
-  if (atRest || now - lastPost >= 8) {
-    lastPost = now;
-    self.postMessage({ type: 'xy', generation, xy, time: now, report, stats: stats(now), atRest }, [xy.buffer]);
-  }
-  if (atRest) { running = false; return; }
+  self.postMessage({ type: 'xy', generation, xy, time: now, report, stats: stats(now), atRest }, [xy.buffer]);
+  credits--;
+  if (atRest || credits <= 0) { running = false; return; }
   loop.port2.postMessage(0);
 }
 
@@ -85,10 +89,17 @@ self.onmessage = async (e) => {
       const s = new XyWorker(m.sketch, m.density ?? NaN);
       const mesh = s.mesh();
       solver = s;
+      credits = MAX_CREDITS;
       self.postMessage({ type: 'built', generation, mesh },
         [mesh.positions.buffer, mesh.indices.buffer, mesh.facePart.buffer, mesh.faceSide.buffer]);
       if (settledLater?.generation === generation) settle(settledLater);
       dirty = true;
+      kick();
+    } else if (m.type === 'frame') {
+      // The page drew a frame with our last result: one more may be solved, with most of a
+      // frame's time (the page draws at `intervalMs`).
+      credits = Math.min(MAX_CREDITS, credits + 1);
+      if (Number.isFinite(m.intervalMs)) budgetMs = Math.min(30, Math.max(6, 0.6 * m.intervalMs));
       kick();
     } else if (m.type === 'pins' && solver && m.generation === generation) {
       lost(solver.setPins(m.pins));

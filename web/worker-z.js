@@ -32,7 +32,8 @@ function tick() {
   pending = null;
   try {
     solver.setXy(m.xy);
-    const report = solver.step(12);
+    // One depth solve per frame shown (xy is paced to the display): most of a frame's time.
+    const report = solver.step(Math.max(12, m.budgetMs ?? 12));
     stepTimes.push(performance.now());
     post(report, m.time);
   } catch (err) {

@@ -81,6 +81,9 @@ fn mesh_object(m: &Model, warnings: &[String], build_ms: f64) -> JsValue {
     o.into()
 }
 
+/// The most xy iterations one paced step runs.
+pub const XY_ITERATIONS_PER_STEP: usize = 24;
+
 /// Worker xy: ARAP with pins.
 #[wasm_bindgen]
 pub struct XyWorker {
@@ -164,12 +167,15 @@ impl XyWorker {
         self.solver.reset();
     }
 
-    /// Runs iterations within `budget_ms` (on `performance.now()`).
+    /// Runs as many iterations as fit in `budget_ms` (on `performance.now()`), up to
+    /// [`XY_ITERATIONS_PER_STEP`]: the worker steps once per frame shown, so the frame's time
+    /// goes into convergence.
     pub fn step(&mut self, budget_ms: f64) -> Result<JsValue, JsValue> {
-        let r = self
-            .solver
-            .step(Budget::ms(budget_ms), &clock())
-            .map_err(err)?;
+        let budget = Budget {
+            ms: budget_ms,
+            iterations: Some(XY_ITERATIONS_PER_STEP),
+        };
+        let r = self.solver.step(budget, &clock()).map_err(err)?;
         Ok(report(&r))
     }
 

@@ -268,3 +268,38 @@ test('webgpu: a lost GPU device falls back to WebGL2 on a fresh canvas and keeps
     await browser.close();
   }
 });
+
+test('keys before the app has loaded, or without graphics, throw nothing; the sheet shows one key cap per key', { timeout: 120_000 }, async () => {
+  const { chromium } = await import('playwright-core');
+  const { FLAGS } = await import('./browser.mjs');
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const page = await browser.newPage();
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    // Before the module has loaded: the keys go to a page with no editor yet.
+    await page.goto(`${base}/?test`, { waitUntil: 'commit' });
+    for (const k of [' ', 'h', 't', '2', '3']) await page.keyboard.press(k);
+    await page.waitForFunction(() => window.__mm && window.__mm.backend, null, { timeout: 60_000 });
+    for (const k of [' ', 'h', 't', '2', '3']) await page.keyboard.press(k);
+    assert.equal(await page.evaluate(() => window.__mm.mode), 'draw', 'nothing to inflate: still drawing');
+    // The shortcut sheet: B is one key cap, the rest in words.
+    await page.keyboard.press('?');
+    const row = await page.evaluate(() => [...document.querySelectorAll('#sheet tr')].find((r) => /Draw behind/.test(r.textContent)));
+    assert.ok(row !== undefined);
+    const caps = await page.evaluate(() => [...[...document.querySelectorAll('#sheet tr')].find((r) => /Draw behind/.test(r.textContent)).querySelectorAll('kbd')].map((k) => k.textContent));
+    assert.deepEqual(caps, ['B']);
+    assert.match(await page.textContent('#sheet'), /or hold Alt, or draw with the right button/);
+    assert.match(await page.textContent('#sheet'), /or to pan it \(Draw\)/);
+
+    // Graphics set-up failed: the message says so and the keys still throw nothing.
+    const broken = await browser.newPage();
+    broken.on('pageerror', (e) => errors.push(e.message));
+    await broken.goto(`${base}/?test&graphics=fail`);
+    await broken.waitForFunction(() => /cannot draw the model/.test(document.getElementById('message').textContent), null, { timeout: 60_000 });
+    for (const k of [' ', 'h', 't', '2', '3', '1', 'Delete']) await broken.keyboard.press(k);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

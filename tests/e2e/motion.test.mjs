@@ -77,7 +77,7 @@ for (const backend of ['webgpu', 'webgl2']) {
       // Playing: the pin goes round the recorded circle, the model follows, depth stays live.
       const a = (await mm(() => window.__mm.pins))[head].to;
       const sa = await mm(() => window.__mm.surfacePointNow('head', 'front', 300, 250));
-      await page.waitForTimeout(400);
+      await page.waitForTimeout(Math.max(400, m.cycleMs / 4));
       const b = (await mm(() => window.__mm.pins))[head].to;
       const sb = await mm(() => window.__mm.surfacePointNow('head', 'front', 300, 250));
       assert.ok(Math.hypot(b[0] - a[0], b[1] - a[1]) > 5, `the pin plays: ${a} → ${b}`);
@@ -157,7 +157,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       await waitSettled(page, 5000);
       await page.waitForFunction(() => window.__mm.pins.length === 5);
       const r0 = (await mm(() => window.__mm.pins))[head].to;
-      await page.waitForTimeout(400);
+      // A quarter of the loop (its length is the time the recording took, which depends on how
+      // fast this machine draws).
+      await page.waitForTimeout(Math.max(400, (await mm(() => window.__mm.motion)).cycleMs / 4));
       const r1 = (await mm(() => window.__mm.pins))[head].to;
       assert.ok(Math.hypot(r1[0] - r0[0], r1[1] - r0[1]) > 5, 'plays after a reload');
       assert.deepEqual(errors, []);
@@ -348,7 +350,7 @@ test('metronome, speed, turning and scaling trajectories, recording modes, rewin
     await page.waitForFunction(() => window.__mm.pins.length === 4, null, { timeout: 60_000 });
     assert.equal((await mm(() => window.__mm.motion)).master, 3);
     const h0 = (await mm(() => window.__mm.pins))[3].to;
-    await page.waitForTimeout(400);
+    await page.waitForTimeout(Math.max(400, (await mm(() => window.__mm.motion)).cycleMs / 4));
     const h1 = (await mm(() => window.__mm.pins))[3].to;
     assert.ok(Math.hypot(h1[0] - h0[0], h1[1] - h0[1]) > 3, `the head pin still plays: ${h0} → ${h1}`);
 
