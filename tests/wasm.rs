@@ -39,7 +39,9 @@ fn core_gives_the_native_mesh() {
 #[wasm_bindgen_test]
 fn worker_objects_bind_pins_on_the_settled_model_and_round_trip_xy_and_z() {
     let mut xy = XyWorker::new(QUADRUPED, f64::NAN).unwrap();
-    let mut z = ZWorker::new(QUADRUPED, f64::NAN).unwrap();
+    // Worker z settles the model worker xy built, handed over as bytes.
+    let mut z = ZWorker::from_packet(&xy.packet().to_vec()).unwrap();
+    assert!(ZWorker::from_packet(&[1, 2, 3]).is_err());
     let mesh = xy.mesh();
     let positions = js_sys::Float32Array::from(get(&mesh, "positions")).to_vec();
     let n = positions.len() / 3;

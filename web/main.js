@@ -128,10 +128,8 @@ const workers = {
       w.onmessageerror = () => crashed(name, 'a message could not be read');
     }
   },
-  build(generation, sketch) {
-    this.xy?.postMessage({ type: 'build', generation, sketch });
-    this.z?.postMessage({ type: 'build', generation, sketch });
-  },
+  // Worker xy builds and hands the model to worker z.
+  build(generation, sketch) { this.xy?.postMessage({ type: 'build', generation, sketch }); },
 };
 function crashed(name, message) {
   lastError = `${name} worker: ${message}`;

@@ -1,4 +1,4 @@
-// Worker xy: owns the xy half of ARAP-L. Builds the model, binds the pins (on the settled
+// Worker xy: owns the xy half of ARAP-L. Builds the model (and hands it to worker z), binds the pins (on the settled
 // depths worker z sends it) and holds their targets, iterates while anything moves and
 // publishes xy to the page and (over a MessageChannel) to worker z. Paced to the display: it
 // solves again only when the page has drawn what it sent (a credit per frame shown), spending
@@ -90,6 +90,9 @@ self.onmessage = async (e) => {
       const mesh = s.mesh();
       solver = s;
       credits = MAX_CREDITS;
+      // Worker z settles this model rather than building it again.
+      const packet = s.packet();
+      zPort?.postMessage({ type: 'model', generation, packet }, [packet.buffer]);
       self.postMessage({ type: 'built', generation, mesh },
         [mesh.positions.buffer, mesh.indices.buffer, mesh.facePart.buffer, mesh.faceSide.buffer]);
       if (settledLater?.generation === generation) settle(settledLater);

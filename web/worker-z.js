@@ -1,6 +1,6 @@
-// Worker z: owns the depth half of ARAP-L (layering constraints, depth QP). Settles the model on
-// build — and hands the settled depths to worker xy, which binds the pins on them — then
-// re-solves depth whenever worker xy sends new xy; only the newest xy is used.
+// Worker z: owns the depth half of ARAP-L (layering constraints, depth QP). Settles the model
+// worker xy built and handed over — and hands the settled depths back, on which xy binds the
+// pins — then re-solves depth whenever worker xy sends new xy; only the newest xy is used.
 import init, { ZWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
 
 let solver = null;
@@ -42,8 +42,24 @@ function tick() {
   if (pending) loop.port2.postMessage(0); else running = false;
 }
 
+function fromModel(m) {
+  try {
+    if (solver) solver.free();
+    solver = null;
+    generation = m.generation;
+    pending = null;
+    solver = ZWorker.fromPacket(m.packet);
+    const settled = solver.z();
+    xyPort.postMessage({ type: 'settled', generation, z: settled }, [settled.buffer]);
+    post({ maxViolation: 0, active: 0, ms: 0 }, performance.timeOrigin + performance.now());
+  } catch (err) {
+    self.postMessage({ type: 'buildError', worker: 'z', generation: m.generation, message: String(err?.message ?? err) });
+  }
+}
+
 function fromXy(e) {
   const m = e.data;
+  if (m.type === 'model') { ready.then(() => fromModel(m)); return; }
   if (m.type !== 'xy' || m.generation !== generation) return;
   pending = m;
   if (!running && solver) { running = true; loop.port2.postMessage(0); }
@@ -56,22 +72,12 @@ self.onmessage = async (e) => {
     if (m.type === 'port') {
       xyPort = m.port;
       xyPort.onmessage = fromXy;
-    } else if (m.type === 'build') {
-      if (solver) solver.free();
-      solver = null;
-      generation = m.generation;
-      pending = null;
-      solver = new ZWorker(m.sketch, m.density ?? NaN);
-      const settled = solver.z();
-      xyPort?.postMessage({ type: 'settled', generation, z: settled }, [settled.buffer]);
-      post({ maxViolation: 0, active: 0, ms: 0 }, performance.timeOrigin + performance.now());
     } else if (m.type === 'reset' && solver) {
       solver.reset();
     } else if (m.type === 'panic') {
       injectPanic('z');
     }
   } catch (err) {
-    const type = m.type === 'build' ? 'buildError' : 'solverError';
-    self.postMessage({ type, worker: 'z', generation: m.generation, message: String(err?.message ?? err) });
+    self.postMessage({ type: 'solverError', worker: 'z', message: String(err?.message ?? err) });
   }
 };

@@ -1,7 +1,7 @@
-//! The two solver workers' wasm objects. Each worker reconstructs the model from the same
-//! sketch (deterministic, so both hold identical meshes) and owns one half of ARAP-L; they
-//! exchange plain position arrays (xy → z over a `MessageChannel`, see `web/worker-*.js`), and
-//! z hands xy the settled depths once, on which xy binds the pins.
+//! The two solver workers' wasm objects. Worker xy reconstructs the model and hands it to worker
+//! z as a byte packet (one build per edit); each owns one half of ARAP-L. They exchange plain
+//! position arrays (xy → z over a `MessageChannel`, see `web/worker-*.js`), and z hands xy the
+//! settled depths once, on which xy binds the pins.
 
 use super::{clock, panic};
 use crate::mesh::Model;
@@ -120,6 +120,11 @@ impl XyWorker {
         mesh_object(&self.model, &self.warnings, self.build_ms)
     }
 
+    /// The model as bytes for worker z (`ZWorker::fromPacket`), to be transferred.
+    pub fn packet(&self) -> js_sys::Uint8Array {
+        js_sys::Uint8Array::from(&crate::mesh::packet::encode(&self.model)[..])
+    }
+
     /// The settled depths from worker z (px): pins bind on the model with them, from now on.
     /// Returns the ids of pins with nothing under them.
     pub fn settled(&mut self, z: &[f32]) -> Result<Vec<f64>, JsValue> {
@@ -191,6 +196,9 @@ impl XyWorker {
     }
 }
 
+/// Depth frames settling may take after a build.
+const SETTLE_FRAMES: usize = 60;
+
 /// Worker z: depth with the layering constraints.
 #[wasm_bindgen]
 pub struct ZWorker {
@@ -199,14 +207,16 @@ pub struct ZWorker {
 
 #[wasm_bindgen]
 impl ZWorker {
-    /// Builds the model and settles its depth order (xy at rest).
-    #[wasm_bindgen(constructor)]
-    pub fn new(sketch_json: &str, density: f64) -> Result<ZWorker, JsValue> {
-        let (model, _, _) = build(sketch_json, density)?;
+    /// Takes the model worker xy built (see `XyWorker::packet`) and settles its depth order (xy
+    /// at rest): one build per edit, not one per worker.
+    #[wasm_bindgen(js_name = fromPacket)]
+    pub fn from_packet(packet: &[u8]) -> Result<ZWorker, JsValue> {
+        panic::install();
+        let model = crate::mesh::packet::decode(packet).map_err(err)?;
         let rest = Arc::new(RestModel::new(model, SolverParams::default()));
         let symbolic = rest.analyse().map_err(err)?;
         let mut solver = ZSolver::new(rest, &symbolic).map_err(err)?;
-        for _ in 0..60 {
+        for _ in 0..SETTLE_FRAMES {
             let r = solver
                 .step(Budget::ms(f64::INFINITY), &clock())
                 .map_err(err)?;
