@@ -13,6 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod animation;
+pub mod bake;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod clock;
