@@ -1,7 +1,9 @@
-//! Files: OBJ and binary glTF for other tools (canvas or export space), and the project the app
-//! edits.
+//! Files: OBJ and binary glTF for other tools (canvas or export space; the baked loop as an
+//! animated GLB or an OBJ sequence), and the project the app edits.
 
+pub mod animated_glb;
 pub mod glb;
+pub mod morph_basis;
 pub mod obj;
 pub mod project;
 pub mod space;

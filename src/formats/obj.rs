@@ -6,7 +6,12 @@ use std::fmt::Write;
 
 /// Writes the model in `space`.
 pub fn write_obj(model: &Model, space: Space) -> String {
-    let m = space_from_model(model, space);
+    write_obj_in(model, space_from_model(model, space), space)
+}
+
+/// Writes the model through `m` (output from model), labelled as `space`: for frames of one
+/// clip, which must share one transform (centred on the rest pose) rather than each its own.
+pub fn write_obj_in(model: &Model, m: glam::DMat4, space: Space) -> String {
     let positions: Vec<_> = model
         .positions
         .iter()
