@@ -2,6 +2,7 @@
 //! library so tests can drive it without spawning a process.
 
 pub mod bench;
+pub mod export;
 pub mod inflate;
 pub mod pose;
 
@@ -11,6 +12,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         Some("inflate") => inflate::run(&args[1..]),
         Some("bench") => bench::run(&args[1..]),
         Some("pose") => pose::run(&args[1..]),
+        Some("export") => export::run(&args[1..]),
         Some("-h") | Some("--help") | Some("help") | None => {
             println!("{USAGE}");
             Ok(())
@@ -24,6 +26,9 @@ pub const USAGE: &str = "usage:
              [--settle none|depth]
   mm pose SKETCH.json --out POSED.obj|POSED.glb [--space export|canvas]
           [--rotations planar|full] [--frames N] [--density PX] [--budget-ms MS]
+  mm export PROJECT --out ANIM.glb|FRAMES/|POSE.obj|POSE.glb [--fps N] [--cycles K]
+            [--space export|canvas] [--time S] [--density PX] [--rotations planar|full]
+            [--tolerance PX] [--float]
   mm bench [--json] [--runs N] [SKETCH.json]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.

@@ -1,0 +1,270 @@
+//! `mm export`: the recorded loop baked deterministically (`crate::bake`) and written as an
+//! animated GLB, an OBJ sequence (one file per frame), or one pose at a given time. Progress on
+//! stderr, one JSON line of statistics on stdout.
+
+use super::Args;
+use crate::bake::{BakeParams, BakedClip, Baker, Progress};
+use crate::clock::{Clock, SystemClock};
+use crate::formats::animated_glb::{write_animated_glb, write_pose_glb, AnimatedGlbOptions};
+use crate::formats::obj::write_obj_in;
+use crate::formats::project::{Project, Rotations};
+use crate::formats::space::{space_from_model, Space};
+use serde_json::json;
+use std::path::Path;
+
+/// The one place where `mm export` opens what the app saves. Today that is the sketch
+/// interchange format (with the pins' recorded motions); project files (`.mmproj`,
+/// `formats::project`) are to be opened here too once they have a reader, by extension or by
+/// their format field.
+pub fn open_project(path: &str) -> Result<Project, String> {
+    let sketch = super::load_sketch(path)?;
+    Ok(Project::from_sketch(sketch))
+}
+
+/// What `--out` names.
+#[derive(Debug, Clone, PartialEq)]
+enum Output {
+    AnimatedGlb(String),
+    ObjSequence(String),
+    PoseObj(String),
+    PoseGlb(String),
+}
+
+fn output(out: &str, has_time: bool) -> Result<Output, String> {
+    let is_dir = out.ends_with('/') || Path::new(out).is_dir();
+    if is_dir {
+        if has_time {
+            return Err("--time writes one pose: give --out POSE.obj or POSE.glb".into());
+        }
+        return Ok(Output::ObjSequence(out.to_string()));
+    }
+    if out.ends_with(".glb") {
+        return Ok(if has_time {
+            Output::PoseGlb(out.to_string())
+        } else {
+            Output::AnimatedGlb(out.to_string())
+        });
+    }
+    if out.ends_with(".obj") {
+        return Ok(Output::PoseObj(out.to_string()));
+    }
+    Err(format!(
+        "--out must be ANIM.glb, a folder (ending in /) for an OBJ per frame, or POSE.obj, not \
+         \"{out}\""
+    ))
+}
+
+/// Prints progress on stderr every tenth of the way.
+struct Reporter {
+    last_tenth: usize,
+}
+
+impl Reporter {
+    fn report(&mut self, p: Progress) -> bool {
+        let tenth = (p.fraction() * 10.0).floor() as usize;
+        if tenth > self.last_tenth || p.done == 0 {
+            eprintln!(
+                "export: baking {:>3}% ({}/{} solver frames)",
+                tenth * 10,
+                p.done,
+                p.total
+            );
+            self.last_tenth = tenth;
+        }
+        true
+    }
+}
+
+pub fn run(args: &[String]) -> Result<(), String> {
+    let a = Args::parse(
+        args,
+        &[
+            "out",
+            "fps",
+            "cycles",
+            "space",
+            "time",
+            "density",
+            "rotations",
+            "tolerance",
+        ],
+        &["float"],
+    )?;
+    let [input] = a.positional.as_slice() else {
+        return Err(format!("export needs one project file\n{}", super::USAGE));
+    };
+    let out = a
+        .value("out")
+        .ok_or("export needs --out ANIM.glb, --out FRAMES/ or --out POSE.obj")?;
+    let space = a.space()?;
+    let time_s = match a.value("time") {
+        None => None,
+        Some(v) => match v.parse::<f64>() {
+            Ok(t) if t.is_finite() && t >= 0.0 => Some(t),
+            _ => {
+                return Err(format!(
+                    "--time must be a number of seconds ≥ 0, not \"{v}\""
+                ))
+            }
+        },
+    };
+    let target = output(out, time_s.is_some())?;
+    let clock = SystemClock::default();
+    let t0 = clock.now_ms();
+    let project = open_project(input)?;
+    let mut params = BakeParams {
+        reconstruct: a.reconstruct_params()?,
+        ..Default::default()
+    };
+    params.solver.full_rotations = project.settings.rotations == Rotations::Full;
+    match a.value("rotations") {
+        None => {}
+        Some("planar") => params.solver.full_rotations = false,
+        Some("full") => params.solver.full_rotations = true,
+        Some(other) => {
+            return Err(format!(
+                "--rotations must be planar or full, not \"{other}\""
+            ))
+        }
+    }
+    if let Some(fps) = a.number("fps")? {
+        params.fps = fps;
+    }
+    if let Some(c) = a.number("cycles")? {
+        if c.fract() != 0.0 {
+            return Err(format!("--cycles must be a whole number, not {c}"));
+        }
+        params.cycles = Some(c.min(u32::MAX as f64) as u32);
+    }
+    let mut glb_options = AnimatedGlbOptions {
+        space,
+        quantize: !a.has("float"),
+        ..Default::default()
+    };
+    if let Some(t) = a.number("tolerance")? {
+        glb_options.tolerance_px = t;
+    }
+    let sketch = &project.sketch;
+    let mut reporter = Reporter { last_tenth: 0 };
+    let mut on_progress = |p: Progress| reporter.report(p);
+    let mut stats = json!({});
+    let mut warnings: Vec<String> = Vec::new();
+    let bake_ms;
+    let mut files = 1usize;
+    let bytes: usize;
+    match &target {
+        Output::PoseObj(path) | Output::PoseGlb(path) => {
+            let t = time_s.unwrap_or(0.0);
+            let b = Baker::new_pose(sketch, &params, t).map_err(|e| format!("{input}: {e}"))?;
+            let pose = drive(b, &mut on_progress)?
+                .finish_pose()
+                .map_err(|e| e.to_string())?;
+            bake_ms = clock.now_ms() - t0;
+            let mut rest = pose.model.clone();
+            rest.positions = pose.rest_positions.clone();
+            let m = space_from_model(&rest, space);
+            let data = if matches!(target, Output::PoseGlb(_)) {
+                write_pose_glb(&pose.model, m)?
+            } else {
+                write_obj_in(&pose.model, m, space).into_bytes()
+            };
+            bytes = data.len();
+            std::fs::write(path, &data).map_err(|e| format!("cannot write {path}: {e}"))?;
+            warnings.extend(pose.warnings);
+            stats["frames"] = json!(1);
+            stats["time_s"] = json!(pose.time_s);
+            stats["solver"] = json!(pose.stats);
+        }
+        Output::AnimatedGlb(path) | Output::ObjSequence(path) => {
+            let b = Baker::new_loop(sketch, &params).map_err(|e| format!("{input}: {e}"))?;
+            let clip = drive(b, &mut on_progress)?
+                .finish_loop()
+                .map_err(|e| e.to_string())?;
+            bake_ms = clock.now_ms() - t0;
+            warnings.extend(clip.warnings.iter().cloned());
+            clip_stats(&clip, &mut stats);
+            if matches!(target, Output::AnimatedGlb(_)) {
+                eprintln!("export: encoding the GLB");
+                let glb = write_animated_glb(&clip, &glb_options)?;
+                bytes = glb.bytes.len();
+                std::fs::write(path, &glb.bytes)
+                    .map_err(|e| format!("cannot write {path}: {e}"))?;
+                warnings.extend(glb.warnings);
+                stats["targets"] = json!(glb.targets);
+                stats["keyframes"] = json!(glb.keyframes);
+                stats["quantized"] = json!(glb_options.quantize);
+                stats["max_error_px"] = json!(glb.max_error_px);
+                stats["max_normal_error_deg"] = json!(glb.max_normal_error_deg);
+            } else {
+                let (n, total) = write_sequence(&clip, path, space, &mut warnings)?;
+                files = n;
+                bytes = total;
+            }
+        }
+    }
+    stats["out"] = json!(out);
+    stats["files"] = json!(files);
+    stats["bytes"] = json!(bytes);
+    stats["ms"] = json!({
+        "bake": bake_ms,
+        "encode": clock.now_ms() - t0 - bake_ms,
+        "total": clock.now_ms() - t0,
+    });
+    stats["warnings"] = json!(warnings);
+    for w in &warnings {
+        eprintln!("export: warning: {w}");
+    }
+    println!("{stats}");
+    Ok(())
+}
+
+fn drive(mut b: Baker, on_progress: &mut dyn FnMut(Progress) -> bool) -> Result<Baker, String> {
+    on_progress(b.progress());
+    while !b.advance().map_err(|e| e.to_string())? {
+        on_progress(b.progress());
+    }
+    on_progress(b.progress());
+    Ok(b)
+}
+
+fn clip_stats(clip: &BakedClip, stats: &mut serde_json::Value) {
+    stats["frames"] = json!(clip.frame_count());
+    stats["fps"] = json!(clip.fps);
+    stats["duration_s"] = json!(clip.duration_s);
+    stats["cycle_s"] = json!(clip.cycle_s);
+    stats["cycles"] = json!(clip.cycles);
+    stats["closing_gap_px"] = json!(clip.closing_gap_px);
+    stats["vertices"] = json!(clip.model.vertex_count());
+    stats["solver"] = json!(clip.stats);
+}
+
+/// One OBJ per frame in `dir`: `frame-0000.obj`…, the clip's frames without the closing copy
+/// (the sequence loops: the frame after the last is the first). All share the rest pose's
+/// transform, so the same vertices come in the same order at consistent places.
+fn write_sequence(
+    clip: &BakedClip,
+    dir: &str,
+    space: Space,
+    warnings: &mut Vec<String>,
+) -> Result<(usize, usize), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {dir}: {e}"))?;
+    let n = clip.frame_count();
+    let digits = n.saturating_sub(1).to_string().len().max(4);
+    let m = space_from_model(&clip.model, space);
+    let mut total = 0;
+    for k in 0..n {
+        let name = Path::new(dir).join(format!("frame-{k:0digits$}.obj"));
+        let text = write_obj_in(&clip.frame_model(k), m, space);
+        total += text.len();
+        std::fs::write(&name, text).map_err(|e| format!("cannot write {}: {e}", name.display()))?;
+    }
+    let stale = Path::new(dir).join(format!("frame-{n:0digits$}.obj"));
+    if stale.exists() {
+        warnings.push(format!(
+            "{dir} holds frames from a longer export after frame {}: remove them before playing \
+             the sequence",
+            n.saturating_sub(1)
+        ));
+    }
+    Ok((n, total))
+}
