@@ -1,0 +1,126 @@
+// The exported GLB loads and plays in three.js (GLTFLoader + AnimationMixer) in headless
+// Chromium: the frame at a quarter of the cycle differs from the first, and its silhouette is
+// where the baked positions at that time project (rasterised here from the OBJ of that frame),
+// within 2 px.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+import { FLAGS, startServer } from './browser.mjs';
+import { WALK, mm, readObj, tempDir } from '../formats/mm.mjs';
+
+const W = 400;
+const H = 300;
+const TOLERANCE_PX = 2;
+
+/** Rasterises triangles of `obj` (export space) at pixel centres through the view. */
+function rasterise(obj, view) {
+  const mask = new Uint8Array(W * H);
+  const sx = (x) => ((x - view.left) / (view.right - view.left)) * W;
+  const sy = (y) => ((view.top - y) / (view.top - view.bottom)) * H;
+  const p = obj.v.map(([x, y]) => [sx(x), sy(y)]);
+  for (const [a, b, c] of obj.f) {
+    const [A, B, C] = [p[a], p[b], p[c]];
+    const d = (B[0] - A[0]) * (C[1] - A[1]) - (B[1] - A[1]) * (C[0] - A[0]);
+    if (Math.abs(d) < 1e-12) continue;
+    const x0 = Math.max(0, Math.floor(Math.min(A[0], B[0], C[0])));
+    const x1 = Math.min(W - 1, Math.ceil(Math.max(A[0], B[0], C[0])));
+    const y0 = Math.max(0, Math.floor(Math.min(A[1], B[1], C[1])));
+    const y1 = Math.min(H - 1, Math.ceil(Math.max(A[1], B[1], C[1])));
+    for (let y = y0; y <= y1; y++) {
+      for (let x = x0; x <= x1; x++) {
+        const px = x + 0.5;
+        const py = y + 0.5;
+        const u = ((B[0] - px) * (C[1] - py) - (B[1] - py) * (C[0] - px)) / d;
+        const v = ((C[0] - px) * (A[1] - py) - (C[1] - py) * (A[0] - px)) / d;
+        if (u >= 0 && v >= 0 && u + v <= 1) mask[y * W + x] = 1;
+      }
+    }
+  }
+  return mask;
+}
+
+/** Pixels of `a` with no pixel of `b` within `r` (a square window), and the other way round. */
+function mismatches(a, b, r) {
+  let n = 0;
+  const near = (m, x, y) => {
+    for (let dy = -r; dy <= r; dy++) {
+      for (let dx = -r; dx <= r; dx++) {
+        const xx = x + dx;
+        const yy = y + dy;
+        if (xx >= 0 && yy >= 0 && xx < W && yy < H && m[yy * W + xx]) return true;
+      }
+    }
+    return false;
+  };
+  for (let y = 0; y < H; y++) {
+    for (let x = 0; x < W; x++) {
+      const i = y * W + x;
+      if (a[i] && !b[i] && !near(b, x, y)) n++;
+      if (b[i] && !a[i] && !near(a, x, y)) n++;
+    }
+  }
+  return n;
+}
+
+const fromString = (s) => Uint8Array.from(s, (c) => (c === '1' ? 1 : 0));
+const count = (m) => m.reduce((s, x) => s + x, 0);
+
+test('three.js plays the exported loop where the bake has it', { timeout: 240_000 }, async () => {
+  const dir = tempDir();
+  const glb = join(dir, 'anim.glb');
+  const stats = mm(['export', WALK, '--out', glb]);
+  mm(['export', WALK, '--out', `${join(dir, 'frames')}/`]);
+  const quarter = stats.frames / 4;
+  assert.equal(quarter, 15, '60 frames: a quarter of the cycle is a frame');
+  const first = readObj(readFileSync(join(dir, 'frames', 'frame-0000.obj'), 'utf8'));
+  const atQuarter = readObj(readFileSync(join(dir, 'frames', `frame-${String(quarter).padStart(4, '0')}.obj`), 'utf8'));
+  // The window: the first frame's box with a margin, at the canvas's aspect.
+  const xs = first.v.map((p) => p[0]);
+  const ys = first.v.map((p) => p[1]);
+  const cx = (Math.min(...xs) + Math.max(...xs)) / 2;
+  const cy = (Math.min(...ys) + Math.max(...ys)) / 2;
+  const half = Math.max(Math.max(...xs) - Math.min(...xs), ((Math.max(...ys) - Math.min(...ys)) * W) / H) * 0.6;
+  const view = { left: cx - half, right: cx + half, top: cy + (half * H) / W, bottom: cy - (half * H) / W };
+
+  const { server, base } = await startServer();
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const page = await browser.newPage({ viewport: { width: 500, height: 400 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    await page.route('**/__export/anim.glb', (route) => route.fulfill({ body: readFileSync(glb), contentType: 'model/gltf-binary' }));
+    await page.goto(`${base}/tests/e2e/gltf-player.html`);
+    await page.waitForFunction(() => window.playerReady, null, { timeout: 60_000 });
+    const info = await page.evaluate((v) => window.player.load('/__export/anim.glb', v), view);
+    assert.deepEqual(errors, []);
+    assert.ok(Math.abs(info.duration - stats.cycle_s) < 1 / 30, `clip lasts ${info.duration} s`);
+    assert.ok(info.meshes.length >= 12, `${info.meshes.length} meshes`);
+    assert.ok(info.meshes.some((m) => m.targets === stats.targets), 'morph targets loaded');
+    assert.ok(info.tracks > 0);
+
+    const t = (quarter * stats.duration_s) / stats.frames;
+    const render0 = fromString(await page.evaluate(() => window.player.maskAt(0)));
+    const renderQ = fromString(await page.evaluate((time) => window.player.maskAt(time), t));
+    const renderEnd = fromString(await page.evaluate((time) => window.player.maskAt(time), stats.duration_s - 1e-4));
+    const baked0 = rasterise(first, view);
+    const bakedQ = rasterise(atQuarter, view);
+    assert.ok(count(render0) > 5000, `the model covers ${count(render0)} px`);
+    // The frames differ…
+    const changed = render0.reduce((s, x, i) => s + (x !== renderQ[i] ? 1 : 0), 0);
+    assert.ok(changed > 200, `only ${changed} px changed between 0 and ¼ cycle`);
+    // …and each is where the bake has it, within 2 px; the ¼-cycle render is not where the
+    // first frame is (the check can tell them apart).
+    assert.equal(mismatches(render0, baked0, TOLERANCE_PX), 0, 'frame 0 against the bake');
+    assert.equal(mismatches(renderQ, bakedQ, TOLERANCE_PX), 0, '¼ cycle against the bake');
+    assert.ok(mismatches(render0, bakedQ, TOLERANCE_PX) > 50, 'frame 0 is not the ¼-cycle pose');
+    // Just before the loop wraps it is back at the first frame (no jump when it loops).
+    assert.equal(mismatches(renderEnd, baked0, TOLERANCE_PX), 0, 'the end meets the start');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
