@@ -150,12 +150,14 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let mut stats = json!({});
     let mut warnings: Vec<String> = Vec::new();
     let bake_ms;
+    let setup_ms;
     let mut files = 1usize;
     let bytes: usize;
     match &target {
         Output::PoseObj(path) | Output::PoseGlb(path) => {
             let t = time_s.unwrap_or(0.0);
             let b = Baker::new_pose(sketch, &params, t).map_err(|e| format!("{input}: {e}"))?;
+            setup_ms = clock.now_ms() - t0;
             let pose = drive(b, &mut on_progress)?
                 .finish_pose()
                 .map_err(|e| e.to_string())?;
@@ -177,6 +179,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
         Output::AnimatedGlb(path) | Output::ObjSequence(path) => {
             let b = Baker::new_loop(sketch, &params).map_err(|e| format!("{input}: {e}"))?;
+            setup_ms = clock.now_ms() - t0;
             let clip = drive(b, &mut on_progress)?
                 .finish_loop()
                 .map_err(|e| e.to_string())?;
@@ -205,7 +208,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
     stats["out"] = json!(out);
     stats["files"] = json!(files);
     stats["bytes"] = json!(bytes);
+    // setup: reading, modeling, settling and binding; bake: that and the solver frames.
     stats["ms"] = json!({
+        "setup": setup_ms,
         "bake": bake_ms,
         "encode": clock.now_ms() - t0 - bake_ms,
         "total": clock.now_ms() - t0,
