@@ -301,7 +301,8 @@ impl Baker {
         }
         let step = duration_s / frames as f64;
         let preroll_s = params.preroll_loops as f64 * loop_cycles as f64 * cycle_s;
-        let preroll = (preroll_s / step).round() as usize;
+        // Bounded like the capture (a slowed motion's loop can be 8 clips long).
+        let preroll = ((preroll_s / step).round() as usize).min(params.max_frames.max(1));
         // Pre-roll frames, the captured frames, and one more at the clip's end.
         b.schedule = (0..preroll + frames + 1)
             .map(|k| (k as f64 - preroll as f64) * step)
@@ -326,7 +327,8 @@ impl Baker {
         let mut b = Baker::prepare(sketch, params)?;
         let step = 1.0 / params.fps;
         let preroll = if b.cycle_s > 0.0 {
-            (params.preroll_loops as f64 * b.cycle_s / step).round() as usize
+            ((params.preroll_loops as f64 * b.cycle_s / step).round() as usize)
+                .min(params.max_frames.max(1))
         } else {
             0
         };

@@ -91,6 +91,9 @@ pub fn write_animated_glb(
     clip: &BakedClip,
     options: &AnimatedGlbOptions,
 ) -> Result<AnimatedGlb, String> {
+    if clip.frames.is_empty() || clip.times_s.len() != clip.frames.len() {
+        return Err("the clip has no frames, or not one time per frame".into());
+    }
     let out_from_model = space_from_model(&clip.model, options.space);
     let per_px = units_per_px(options.space);
     let frames: Vec<Vec<DVec3>> = clip.frames[..clip.frame_count().max(1)]
