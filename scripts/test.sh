@@ -7,7 +7,6 @@ bash scripts/setup.sh --browser
 echo "== native tests (cargo test)"
 cargo test --all-targets
 echo "== exported glTF in the Khronos validator (node)"
-[ -d node_modules/gltf-validator ] && [ -d node_modules/three ] || npm install --no-audit --no-fund
 node --test tests/formats/
 echo "== wasm build"
 bash scripts/build-web.sh

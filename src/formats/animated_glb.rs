@@ -27,19 +27,6 @@ use gltf_json as json;
 use json::validation::{Checked, USize64};
 use std::borrow::Cow;
 
-/// Part colours (linear RGB), cycled by part index: the app's palette, so an export looks like
-/// the model on the page.
-pub const PART_PALETTE: [[f32; 3]; 8] = [
-    [0.93, 0.55, 0.36],
-    [0.45, 0.72, 0.42],
-    [0.40, 0.58, 0.88],
-    [0.90, 0.78, 0.35],
-    [0.78, 0.47, 0.80],
-    [0.38, 0.78, 0.78],
-    [0.85, 0.45, 0.52],
-    [0.62, 0.62, 0.66],
-];
-
 /// The most morph targets written (players blend every target each frame; 32 is far more than
 /// a loop of one or two motions needs at 0.1 px).
 pub const MAX_TARGETS: usize = 32;
@@ -409,7 +396,7 @@ fn encode(
     let mut material_of = vec![None; model.parts.len()];
     for s in &model.surfaces {
         if material_of[s.part].is_none() {
-            let [r, g, b] = PART_PALETTE[s.part % PART_PALETTE.len()];
+            let [r, g, b] = super::palette::part_color(s.part);
             material_of[s.part] = Some(root.push(json::Material {
                 name: Some(model.parts[s.part].name.clone()),
                 pbr_metallic_roughness: json::material::PbrMetallicRoughness {

@@ -5,5 +5,6 @@ pub mod animated_glb;
 pub mod glb;
 pub mod morph_basis;
 pub mod obj;
+pub mod palette;
 pub mod project;
 pub mod space;

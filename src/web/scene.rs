@@ -7,18 +7,6 @@ use crate::render::{overlay, Renderer, MESH_FLOATS};
 use glam::{DVec3, Mat4};
 use wasm_bindgen::prelude::*;
 
-/// Part colours (linear-ish RGB), cycled.
-const PALETTE: [[f32; 3]; 8] = [
-    [0.93, 0.55, 0.36],
-    [0.45, 0.72, 0.42],
-    [0.40, 0.58, 0.88],
-    [0.90, 0.78, 0.35],
-    [0.78, 0.47, 0.80],
-    [0.38, 0.78, 0.78],
-    [0.85, 0.45, 0.52],
-    [0.62, 0.62, 0.66],
-];
-
 const BACKGROUND: [f64; 3] = [0.94, 0.94, 0.95];
 
 #[wasm_bindgen]
@@ -199,11 +187,11 @@ impl Scene {
 
 /// Per-vertex colour from the part of (one of) its faces.
 fn colors(n: usize, faces: &[[u32; 3]], face_part: &[u32]) -> Vec<[f32; 3]> {
-    let mut c = vec![PALETTE[0]; n];
+    let mut c = vec![crate::formats::palette::part_color(0); n];
     for (f, &p) in faces.iter().zip(face_part) {
         for &v in f {
             if let Some(slot) = c.get_mut(v as usize) {
-                *slot = PALETTE[p as usize % PALETTE.len()];
+                *slot = crate::formats::palette::part_color(p as usize);
             }
         }
     }
