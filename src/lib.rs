@@ -24,9 +24,5 @@ pub mod inflate;
 pub mod linalg;
 pub mod mesh;
 pub mod reconstruct;
-#[cfg(target_arch = "wasm32")]
-pub mod render;
 pub mod sketch;
 pub mod solver;
-#[cfg(target_arch = "wasm32")]
-pub mod web;

@@ -2,7 +2,7 @@
 // (Rust, `src/editor`), which decides everything; carries out what it asks (post to the
 // workers, show a message, store the document, draw); runs the workers, the DOM, audio and the
 // renderer. No document, geometry or input rule lives here.
-import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/monster_mash.js';
+import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
 

@@ -3,7 +3,7 @@
 // publishes xy to the page and (over a MessageChannel) to worker z. Paced to the display: it
 // solves again only when the page has drawn what it sent (a credit per frame shown), spending
 // the frame's time on more iterations instead of solutions nobody sees. Sleeps at rest.
-import init, { XyWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
+import init, { XyWorker, installPanicHook, injectPanic } from '../dist/pkg/worker/mm_worker.js';
 
 let solver = null;
 let zPort = null;

@@ -1,7 +1,7 @@
 // Worker z: owns the depth half of ARAP-L (layering constraints, depth QP). Settles the model
 // worker xy built and handed over — and hands the settled depths back, on which xy binds the
 // pins — then re-solves depth whenever worker xy sends new xy; only the newest xy is used.
-import init, { ZWorker, installPanicHook, injectPanic } from '../dist/pkg/monster_mash.js';
+import init, { ZWorker, installPanicHook, injectPanic } from '../dist/pkg/worker/mm_worker.js';
 
 let solver = null;
 let xyPort = null;

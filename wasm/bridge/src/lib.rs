@@ -1,3 +1,5 @@
+//! What the page's and the workers' wasm modules share: the panic hook and the host clock.
+//!
 //! Panics in wasm abort the instance; before that, the hook hands the message to JS
 //! (`globalThis.__mmPanic(message)` when defined, else `console.error`) so the page can show a
 //! recovery message instead of going blank.
@@ -5,6 +7,25 @@
 use std::sync::Once;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
+
+/// Milliseconds from `performance.now()` (window or worker).
+pub fn now_ms() -> f64 {
+    js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("performance"))
+        .ok()
+        .and_then(|p| p.dyn_into::<web_sys::Performance>().ok())
+        .map(|p| p.now())
+        .unwrap_or(0.0)
+}
+
+/// The host's clock for budgets, as the core wants it.
+pub fn clock() -> impl Fn() -> f64 {
+    now_ms
+}
+
+/// A core error as a JS value (its message).
+pub fn err(e: impl std::fmt::Display) -> JsValue {
+    JsValue::from_str(&e.to_string())
+}
 
 static HOOK: Once = Once::new();
 

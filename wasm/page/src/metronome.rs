@@ -8,7 +8,7 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen(js_name = metronomeNextBeat)]
 pub fn metronome_next_beat(clock_ms: f64, cycle_ms: f64, bpm: f64) -> Vec<f64> {
     let cycle = (cycle_ms.is_finite() && cycle_ms > 0.0).then_some(cycle_ms / 1000.0);
-    let b = crate::animation::metronome::next_beat(clock_ms / 1000.0, cycle, bpm);
+    let b = monster_mash::animation::metronome::next_beat(clock_ms / 1000.0, cycle, bpm);
     vec![
         b.in_s * 1000.0,
         b.index as f64,

@@ -1,10 +1,10 @@
 //! The page's renderer object: draws what the editor shows — its model at the newest solved
 //! positions, the tracing image and the overlay — with its view's transforms.
 
-use super::editor::WebEditor;
-use crate::editor::ModelView;
+use crate::editor::WebEditor;
 use crate::render::{overlay, Renderer, MESH_FLOATS};
 use glam::{DVec3, Mat4};
+use monster_mash::editor::ModelView;
 use wasm_bindgen::prelude::*;
 
 const BACKGROUND: [f64; 3] = [0.94, 0.94, 0.95];
@@ -28,7 +28,7 @@ impl Scene {
         canvas: web_sys::HtmlCanvasElement,
         force_webgl: bool,
     ) -> Result<Scene, JsValue> {
-        super::panic::install();
+        mm_bridge::install();
         let renderer = Renderer::new(canvas, force_webgl)
             .await
             .map_err(|e| JsValue::from_str(&e))?;
@@ -172,7 +172,7 @@ impl Scene {
     }
 
     fn fill_vertices(&mut self) {
-        let normals = crate::formats::space::vertex_normals(&self.positions, &self.faces);
+        let normals = monster_mash::formats::space::vertex_normals(&self.positions, &self.faces);
         self.vertex_buffer.clear();
         self.vertex_buffer
             .reserve(self.positions.len() * MESH_FLOATS);
@@ -187,11 +187,11 @@ impl Scene {
 
 /// Per-vertex colour from the part of (one of) its faces.
 fn colors(n: usize, faces: &[[u32; 3]], face_part: &[u32]) -> Vec<[f32; 3]> {
-    let mut c = vec![crate::formats::palette::part_color(0); n];
+    let mut c = vec![monster_mash::formats::palette::part_color(0); n];
     for (f, &p) in faces.iter().zip(face_part) {
         for &v in f {
             if let Some(slot) = c.get_mut(v as usize) {
-                *slot = crate::formats::palette::part_color(p as usize);
+                *slot = monster_mash::formats::palette::part_color(p as usize);
             }
         }
     }

@@ -5,12 +5,12 @@
 //! Positions are screen px (CSS px of the canvas, origin top-left), times `performance.now()`
 //! milliseconds.
 
-use crate::editor::input::PointerSample;
-use crate::editor::{
+use glam::DVec2;
+use monster_mash::editor::input::PointerSample;
+use monster_mash::editor::{
     BuiltModel, Button, Command, Editor, Effect, Input, Modifiers, PointerDown, PointerKind, Start,
 };
-use crate::sketch::Side;
-use glam::DVec2;
+use monster_mash::sketch::Side;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -40,7 +40,7 @@ impl WebEditor {
     /// `example`: start with the example character (a first visit), else empty.
     #[wasm_bindgen(constructor)]
     pub fn new(example: bool) -> WebEditor {
-        super::panic::install();
+        mm_bridge::install();
         WebEditor {
             core: Editor::new(if example {
                 Start::Example
@@ -340,7 +340,7 @@ impl WebEditor {
     /// The key table for the shortcut sheet: `[{keys, also?, what}]`.
     #[wasm_bindgen(js_name = shortcutsJson)]
     pub fn shortcuts_json() -> String {
-        to_json(&crate::editor::keys::shortcuts())
+        to_json(&monster_mash::editor::keys::shortcuts())
     }
 
     /// What the end-to-end tests read (`window.__mm`).

@@ -1,9 +1,9 @@
 //! Tessellates the editor's overlay (shapes in canvas px, widths in screen px) into triangles in
 //! clip space for the overlay pipeline: (x, y, r, g, b, a) per vertex.
 
-use crate::editor::overlay::{Overlay, Shape};
-use crate::editor::View;
 use glam::DVec2;
+use monster_mash::editor::overlay::{Overlay, Shape};
+use monster_mash::editor::View;
 
 /// Segments a disc is drawn with.
 const DISC_SEGMENTS: usize = 16;

@@ -3,29 +3,25 @@
 //! position arrays (xy → z over a `MessageChannel`, see `web/worker-*.js`), and z hands xy the
 //! settled depths once, on which xy binds the pins.
 
-use super::{clock, panic};
-use crate::mesh::Model;
-use crate::reconstruct::{reconstruct, ReconstructParams};
-use crate::sketch::format;
-use crate::solver::pin_set::{PinSet, PinsMessage};
-use crate::solver::xy::XySolver;
-use crate::solver::z::ZSolver;
-use crate::solver::{Budget, RestModel, SolverParams, StepReport};
 use glam::DVec2;
+use mm_bridge::{clock, err};
+use monster_mash::mesh::Model;
+use monster_mash::reconstruct::{reconstruct, ReconstructParams};
+use monster_mash::sketch::format;
+use monster_mash::solver::pin_set::{PinSet, PinsMessage};
+use monster_mash::solver::xy::XySolver;
+use monster_mash::solver::z::ZSolver;
+use monster_mash::solver::{Budget, RestModel, SolverParams, StepReport};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
-
-fn err(e: impl std::fmt::Display) -> JsValue {
-    JsValue::from_str(&e.to_string())
-}
 
 fn set(o: &js_sys::Object, k: &str, v: impl Into<JsValue>) {
     let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), &v.into());
 }
 
 fn build(sketch_json: &str, density: f64) -> Result<(Model, Vec<String>, f64), JsValue> {
-    panic::install();
-    let t0 = super::now_ms();
+    mm_bridge::install();
+    let t0 = mm_bridge::now_ms();
     let sketch = format::parse(sketch_json).map_err(err)?;
     let params = if density.is_finite() && density > 0.0 {
         ReconstructParams::with_density(density)
@@ -38,7 +34,7 @@ fn build(sketch_json: &str, density: f64) -> Result<(Model, Vec<String>, f64), J
         .iter()
         .map(|w| format!("{} ({}): {}", w.part, w.index, w.message))
         .collect();
-    Ok((rec.model, warnings, super::now_ms() - t0))
+    Ok((rec.model, warnings, mm_bridge::now_ms() - t0))
 }
 
 fn report(r: &StepReport) -> JsValue {
@@ -57,7 +53,7 @@ fn report(r: &StepReport) -> JsValue {
 /// The mesh as the page needs it: rest positions (xyz, px, model space), triangle indices, per
 /// face the part and side (0 front, 1 back), part names, warnings.
 fn mesh_object(m: &Model, warnings: &[String], build_ms: f64) -> JsValue {
-    let b = crate::editor::BuiltModel::from_model(0, m, warnings.to_vec());
+    let b = monster_mash::editor::BuiltModel::from_model(0, m, warnings.to_vec());
     let o = js_sys::Object::new();
     set(
         &o,
@@ -122,7 +118,7 @@ impl XyWorker {
 
     /// The model as bytes for worker z (`ZWorker::fromPacket`), to be transferred.
     pub fn packet(&self) -> js_sys::Uint8Array {
-        js_sys::Uint8Array::from(&crate::mesh::packet::encode(&self.model)[..])
+        js_sys::Uint8Array::from(&monster_mash::mesh::packet::encode(&self.model)[..])
     }
 
     /// The settled depths from worker z (px): pins bind on the model with them, from now on.
@@ -211,8 +207,8 @@ impl ZWorker {
     /// at rest): one build per edit, not one per worker.
     #[wasm_bindgen(js_name = fromPacket)]
     pub fn from_packet(packet: &[u8]) -> Result<ZWorker, JsValue> {
-        panic::install();
-        let model = crate::mesh::packet::decode(packet).map_err(err)?;
+        mm_bridge::install();
+        let model = monster_mash::mesh::packet::decode(packet).map_err(err)?;
         let rest = Arc::new(RestModel::new(model, SolverParams::default()));
         let symbolic = rest.analyse().map_err(err)?;
         let mut solver = ZSolver::new(rest, &symbolic).map_err(err)?;

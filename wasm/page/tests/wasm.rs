@@ -4,14 +4,14 @@
 //! pointer events across the boundary, and an offscreen render returns the expected pixels.
 #![cfg(target_arch = "wasm32")]
 
-use monster_mash::web::workers::{XyWorker, ZWorker};
+use mm_worker::workers::{XyWorker, ZWorker};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-const QUADRUPED: &str = include_str!("fixtures/quadruped.json");
-const EXPECTED: &str = include_str!("fixtures/quadruped-mesh.json");
+const QUADRUPED: &str = include_str!("../../../tests/fixtures/quadruped.json");
+const EXPECTED: &str = include_str!("../../../tests/fixtures/quadruped-mesh.json");
 
 fn get(o: &JsValue, k: &str) -> JsValue {
     js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap()
@@ -20,7 +20,7 @@ fn get(o: &JsValue, k: &str) -> JsValue {
 #[wasm_bindgen_test]
 fn core_gives_the_native_mesh() {
     let expected: serde_json::Value = serde_json::from_str(EXPECTED).unwrap();
-    let stats = monster_mash::web::reconstruct_stats(QUADRUPED).unwrap();
+    let stats = mm_worker::reconstruct_stats(QUADRUPED).unwrap();
     assert_eq!(
         get(&stats, "vertices").as_f64().unwrap() as u64,
         expected["vertices"].as_u64().unwrap()
@@ -78,7 +78,7 @@ fn worker_objects_bind_pins_on_the_settled_model_and_round_trip_xy_and_z() {
 
 #[wasm_bindgen_test]
 fn the_editor_takes_pointer_events_and_hands_back_effects() {
-    use monster_mash::web::editor::WebEditor;
+    use mm_page::editor::WebEditor;
     let mut e = WebEditor::new(false);
     e.resize(1200.0, 900.0, 0.0);
     // A circle drawn with the mouse, in screen px.
@@ -134,9 +134,7 @@ async fn offscreen_render_returns_the_expected_pixels() {
     canvas.set_width(64);
     canvas.set_height(64);
     document.body().unwrap().append_child(&canvas).unwrap();
-    let mut scene = monster_mash::web::scene::Scene::create(canvas, true)
-        .await
-        .unwrap();
+    let mut scene = mm_page::scene::Scene::create(canvas, true).await.unwrap();
     // A 60 × 60 px square facing the viewer (front: normals toward −z), part 0, in a 100 px view.
     let positions = [
         20.0, 20.0, 0.0, 80.0, 20.0, 0.0, 80.0, 80.0, 0.0, 20.0, 80.0, 0.0,
