@@ -1,7 +1,11 @@
 //! Files: OBJ and binary glTF for other tools (canvas or export space), and the project the app
-//! edits.
+//! edits — its file, its share links, and the reference app's projects it imports.
 
+pub mod bounded_inflate;
 pub mod glb;
 pub mod obj;
 pub mod project;
+pub mod reference_project;
+pub mod region_trace;
 pub mod space;
+pub mod zip_archive;
