@@ -7,9 +7,11 @@ use common::{assert_clean, iou, Raster, Rng};
 use glam::DVec2;
 use monster_mash::animation::Track;
 use monster_mash::clock::NoClock;
+use monster_mash::formats::bounded_inflate::InflateError;
 use monster_mash::formats::project::{self, Project, ProjectError};
 use monster_mash::formats::reference_project::{self, ReferenceError};
 use monster_mash::formats::region_trace::Gray;
+use monster_mash::formats::share_link::{self, ShareLinkError, ShareOptions};
 use monster_mash::formats::zip_archive::ZipArchive;
 use monster_mash::mesh::topology::{analyze, face_components};
 use monster_mash::reconstruct::{reconstruct, ReconstructParams};
@@ -698,13 +700,18 @@ fn reference_motions_settings_and_template_import_with_the_master_first() {
         p.tracing_image.as_ref().map(|i| i.mime.as_str()),
         Some("image/png")
     );
-    // What was imported saves, opens and saves again to the same bytes.
+    // What was imported saves, opens and saves again to the same bytes, and fits in a link.
     let saved = project::save(&p).unwrap();
     assert_eq!(
         project::save(&project::open(&saved).unwrap().0).unwrap(),
         saved
     );
-
+    let link = share_link::encode(&p, ShareOptions::default()).unwrap();
+    eprintln!(
+        "link size: quadruped-half.zip imported, 2 motions: {} chars",
+        link.fragment.len()
+    );
+    assert!(link.fragment.len() <= 4096);
     common::model(&p.sketch);
 }
 
@@ -824,4 +831,741 @@ fn mutated_reference_zips_never_panic() {
         }
     }
     eprintln!("mutated reference zips: {tried} tried, {opened} opened, 0 panics");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Share links
+
+#[test]
+fn quadruped_link_sizes_stay_within_4_kb_with_two_motions() {
+    for (label, hand) in [("fixture", false), ("hand-drawn", true)] {
+        for motions in 0..=2 {
+            let mut p = quadruped_with_motions(motions);
+            if hand {
+                p = hand_drawn(p);
+            }
+            let payload = share_link::payload(&p, Default::default()).unwrap();
+            let link = share_link::encode(&p, ShareOptions::default()).unwrap();
+            eprintln!(
+                "link size: quadruped ({label}), {motions} motions: payload {} B, fragment {} chars",
+                payload.len(),
+                link.fragment.len()
+            );
+            assert!(
+                link.fragment.len() <= 4096,
+                "{label} {motions}: {}",
+                link.fragment.len()
+            );
+        }
+    }
+}
+
+fn max_error_px(a: &Project, b: &Project) -> f64 {
+    let mut err: f64 = 0.0;
+    assert_eq!(a.sketch.parts.len(), b.sketch.parts.len());
+    for (p, q) in a.sketch.parts.iter().zip(&b.sketch.parts) {
+        assert_eq!(p.points.len(), q.points.len());
+        for (u, v) in p.points.iter().zip(&q.points) {
+            err = err.max((*u - *v).abs().max_element());
+        }
+    }
+    assert_eq!(a.sketch.pins.len(), b.sketch.pins.len());
+    for (p, q) in a.sketch.pins.iter().zip(&b.sketch.pins) {
+        err = err.max((p.at - q.at).abs().max_element());
+        if let (Some(u), Some(v)) = (p.to, q.to) {
+            err = err.max((u - v).abs().max_element());
+        }
+        assert_eq!(p.motion.is_some(), q.motion.is_some());
+        if let (Some(m), Some(n)) = (&p.motion, &q.motion) {
+            assert_eq!(m.samples.len(), n.samples.len());
+            for (u, v) in m.samples.iter().zip(&n.samples) {
+                err = err.max((u[0] - v[0]).abs()).max((u[1] - v[1]).abs());
+            }
+        }
+    }
+    err
+}
+
+#[test]
+fn a_link_brings_back_strokes_pins_motions_and_settings_within_a_sixteenth_of_a_pixel() {
+    let mut original = hand_drawn(quadruped_with_motions(2));
+    original.sketch.parts[1].pressures = Some(vec![0.4; original.sketch.parts[1].points.len()]);
+    original.settings = small_project().settings;
+    let link = share_link::encode(&original, ShareOptions::default()).unwrap();
+    let (back, notes) = share_link::decode(&format!("#{}", link.fragment)).unwrap();
+    assert!(notes.is_empty(), "{notes:?}");
+    let err = max_error_px(&original, &back);
+    assert!(err <= 1.0 / 16.0 + 1e-9, "max error {err} px");
+    assert!(
+        err > 0.0,
+        "hand-drawn points are not all on the 1/8 px grid"
+    );
+    assert_eq!(back.title, original.title);
+    assert_eq!(back.sketch.canvas, original.sketch.canvas);
+    let s = &back.settings;
+    assert_eq!(
+        (
+            s.tempo_bpm,
+            s.metronome,
+            s.record_mode,
+            s.show_pins,
+            s.rotations
+        ),
+        (
+            123.45,
+            true,
+            original.settings.record_mode,
+            true,
+            original.settings.rotations
+        )
+    );
+    let v = s.view.unwrap();
+    assert_eq!(
+        (v.scale, v.ox, v.oy, v.yaw, v.pitch),
+        (0.75, 12.0, 56.5, 0.5, -0.25)
+    );
+    for (a, b) in original.sketch.parts.iter().zip(&back.sketch.parts) {
+        assert_eq!((&a.name, a.inflation), (&b.name, b.inflation));
+        assert_eq!(a.pressures.is_some(), b.pressures.is_some());
+    }
+    let pressures = back.sketch.parts[1].pressures.as_ref().unwrap();
+    assert!(pressures.iter().all(|x| (x - 0.4).abs() <= 0.5 / 255.0));
+    for (a, b) in original.sketch.pins.iter().zip(&back.sketch.pins) {
+        assert_eq!((&a.name, a.side, &a.part), (&b.name, b.side, &b.part));
+        if let (Some(m), Some(n)) = (&a.motion, &b.motion) {
+            assert_eq!(
+                (m.offset, m.speed_log2, m.order),
+                (n.offset, n.speed_log2, n.order)
+            );
+        }
+    }
+    assert!(back.tracing_image.is_none() && back.background_image.is_none());
+    // Decoded values are on the grid: encoding them again gives the same link.
+    let again = share_link::encode(&back, ShareOptions::default()).unwrap();
+    assert_eq!(again.fragment, link.fragment);
+}
+
+#[test]
+fn a_small_project_round_trips_exactly_with_its_image_and_markup_names_stay_text() {
+    let mut p = small_project();
+    p.sketch.parts[0].name = "<img src=x onerror=alert(1)>".into();
+    p.background_image = Some(project::Image::from_bytes(&tiny_jpeg()).unwrap());
+    let options = ShareOptions {
+        include_images: true,
+        ..Default::default()
+    };
+    let link = share_link::encode(&p, options).unwrap();
+    assert!(link.left_out.is_empty());
+    let (back, _) = share_link::decode(&link.fragment).unwrap();
+    assert_eq!(back.sketch.parts[0].name, "<img src=x onerror=alert(1)>");
+    assert_eq!(back.title, "Tiny <b>test</b>");
+    assert_eq!(back.tracing_image, p.tracing_image);
+    assert_eq!(back.background_image, p.background_image);
+    assert_eq!(back.sketch.pins[1].part.as_deref(), Some("leg"));
+    assert_eq!(back.sketch.pins[2].part.as_deref(), Some("gone"));
+    assert!(max_error_px(&p, &back) <= 1.0 / 16.0);
+    // Without asking, no images.
+    let (plain, _) = share_link::decode(
+        &share_link::encode(&p, ShareOptions::default())
+            .unwrap()
+            .fragment,
+    )
+    .unwrap();
+    assert!(plain.tracing_image.is_none() && plain.background_image.is_none());
+}
+
+#[test]
+fn images_that_do_not_fit_are_left_out_and_said_so() {
+    let mut p = small_project();
+    let mut big = tiny_png();
+    let mut rng = Rng(5);
+    big.extend((0..30_000).map(|_| rng.next_u64() as u8));
+    p.background_image = Some(project::Image::from_bytes(&big).unwrap());
+    let bare = share_link::encode(&p, ShareOptions::default())
+        .unwrap()
+        .fragment
+        .len();
+    let options = ShareOptions {
+        include_images: true,
+        max_chars: bare + 400,
+    };
+    let link = share_link::encode(&p, options).unwrap();
+    assert_eq!(link.left_out, vec!["background image"]);
+    let (back, _) = share_link::decode(&link.fragment).unwrap();
+    assert!(back.background_image.is_none());
+    assert_eq!(
+        back.tracing_image, p.tracing_image,
+        "the small one still fits"
+    );
+    let tight = ShareOptions {
+        include_images: true,
+        max_chars: bare,
+    };
+    let link = share_link::encode(&p, tight).unwrap();
+    assert_eq!(link.left_out, vec!["background image", "tracing image"]);
+    let too_tight = ShareOptions {
+        include_images: false,
+        max_chars: 100,
+    };
+    let e = share_link::encode(&p, too_tight).unwrap_err();
+    assert!(e.to_string().contains("more than the 100"), "{e}");
+}
+
+#[test]
+fn links_from_projects_with_control_characters_or_nan_are_mended_or_refused_on_making() {
+    let mut p = small_project();
+    p.sketch.parts[1].name = "bo\u{7}dy\u{202E}".into();
+    p.title = "x".repeat(5000);
+    let (back, _) = share_link::decode(
+        &share_link::encode(&p, ShareOptions::default())
+            .unwrap()
+            .fragment,
+    )
+    .unwrap();
+    assert_eq!(back.sketch.parts[1].name, "bo\u{FFFD}dy\u{FFFD}");
+    assert_eq!(back.title.len(), share_link::MAX_TITLE_BYTES);
+    p.sketch.pins[0].at.x = f64::NAN;
+    let e = share_link::encode(&p, ShareOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, share_link::ShareLinkError::NonFinite(_)),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("not a finite number"), "{e}");
+}
+
+/// Which refusal a hostile case expects.
+type Expect = fn(&ShareLinkError) -> bool;
+
+/// A payload written field by field, as `docs/ARCHITECTURE.md` lays it out.
+struct Raw(Vec<u8>);
+
+impl Raw {
+    fn v(mut self, mut x: u64) -> Self {
+        while x >= 0x80 {
+            self.0.push(x as u8 | 0x80);
+            x >>= 7;
+        }
+        self.0.push(x as u8);
+        self
+    }
+    fn s(self, x: i64) -> Self {
+        self.v(((x << 1) ^ (x >> 63)) as u64)
+    }
+    fn b(mut self, x: u8) -> Self {
+        self.0.push(x);
+        self
+    }
+    fn t(self, s: &str) -> Self {
+        let mut r = self.v(s.len() as u64);
+        r.0.extend_from_slice(s.as_bytes());
+        r
+    }
+    fn f(mut self, x: f32) -> Self {
+        self.0.extend_from_slice(&x.to_le_bytes());
+        self
+    }
+    /// Header flags, a 1000 × 800 canvas, 100 bpm, pins shown.
+    fn header(flags: u8) -> Raw {
+        Raw(vec![flags]).v(8000).v(6400).v(10_000).b(2)
+    }
+    /// One part "a" of three points (a triangle) at inflation 1, no pressures.
+    fn triangle(self) -> Raw {
+        self.t("a")
+            .s(1000)
+            .v(3)
+            .b(0)
+            .s(800)
+            .s(800)
+            .s(80)
+            .s(0)
+            .s(-160)
+            .s(80)
+    }
+    fn decode(&self) -> Result<(Project, Vec<String>), ShareLinkError> {
+        share_link::decode(&share_link::fragment_from_payload(&self.0))
+    }
+}
+
+#[test]
+fn a_hand_written_payload_decodes_as_the_layout_says() {
+    let (p, notes) = Raw::header(0)
+        .v(1)
+        .triangle()
+        .v(1)
+        .b(2)
+        .s(808)
+        .s(816)
+        .s(-8)
+        .s(8)
+        .decode()
+        .unwrap();
+    assert!(notes.is_empty());
+    assert_eq!(p.sketch.canvas, DVec2::new(1000.0, 800.0));
+    assert_eq!(p.settings.tempo_bpm, 100.0);
+    let pts = &p.sketch.parts[0].points;
+    // Second-order residuals: (100,100), then (110,100), then 2·(110,100) − (100,100) + (−20,10).
+    assert_eq!(
+        pts,
+        &[
+            DVec2::new(100.0, 100.0),
+            DVec2::new(110.0, 100.0),
+            DVec2::new(100.0, 110.0)
+        ]
+    );
+    let pin = &p.sketch.pins[0];
+    assert_eq!(
+        (pin.at, pin.to),
+        (DVec2::new(101.0, 102.0), Some(DVec2::new(100.0, 103.0)))
+    );
+}
+
+#[test]
+fn hostile_payloads_are_refused_with_a_message() {
+    let cases: Vec<(&str, Raw, Expect)> = vec![
+        (
+            "NaN in the view",
+            Raw::header(2)
+                .f(1.0)
+                .f(f32::NAN)
+                .f(0.0)
+                .f(0.0)
+                .f(0.0)
+                .v(0)
+                .v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "infinite view scale",
+            Raw::header(2)
+                .f(f32::INFINITY)
+                .f(0.0)
+                .f(0.0)
+                .f(0.0)
+                .f(0.0)
+                .v(0)
+                .v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a huge coordinate",
+            Raw::header(0)
+                .v(1)
+                .t("a")
+                .s(1000)
+                .v(1)
+                .b(0)
+                .s(1 << 40)
+                .s(0)
+                .v(0),
+            |e| matches!(e, ShareLinkError::Invalid(m) if m.contains("px from the origin")),
+        ),
+        (
+            "an overflowing residual",
+            Raw::header(0)
+                .v(1)
+                .t("a")
+                .s(1000)
+                .v(2)
+                .b(0)
+                .s(0)
+                .s(0)
+                .s(i64::MAX)
+                .s(0)
+                .v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        ("a million parts", Raw::header(0).v(1_000_000), |e| {
+            matches!(e, ShareLinkError::TooMany { what: "parts", .. })
+        }),
+        (
+            "more points than bytes",
+            Raw::header(0).v(1).t("a").s(1000).v(150_000).b(0).s(0),
+            |e| matches!(e, ShareLinkError::Truncated("points")),
+        ),
+        (
+            "too many points",
+            Raw::header(0).v(1).t("a").s(1000).v(300_000),
+            |e| matches!(e, ShareLinkError::TooMany { what: "points", .. }),
+        ),
+        ("too many pins", Raw::header(0).v(0).v(300), |e| {
+            matches!(e, ShareLinkError::TooMany { what: "pins", .. })
+        }),
+        (
+            "too many samples",
+            Raw::header(0).v(0).v(1).b(8).s(0).s(0).v(40_000),
+            |e| {
+                matches!(
+                    e,
+                    ShareLinkError::TooMany {
+                        what: "motion samples",
+                        ..
+                    }
+                )
+            },
+        ),
+        (
+            "an empty motion",
+            Raw::header(0).v(0).v(1).b(8).s(0).s(0).v(0).v(0).s(0).v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a motion offset past its end",
+            Raw::header(0)
+                .v(0)
+                .v(1)
+                .b(8)
+                .s(0)
+                .s(0)
+                .v(1)
+                .v(1)
+                .s(0)
+                .v(0)
+                .s(0)
+                .s(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a speed of 2^9",
+            Raw::header(0)
+                .v(0)
+                .v(1)
+                .b(8)
+                .s(0)
+                .s(0)
+                .v(1)
+                .v(0)
+                .s(9)
+                .v(0)
+                .s(0)
+                .s(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a pin on a missing part",
+            Raw::header(0).v(1).triangle().v(1).b(16).s(0).s(0).v(3),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a control character in a name",
+            Raw::header(0).v(1).t("a\u{7}").s(1000).v(0).b(0).v(0),
+            |e| matches!(e, ShareLinkError::Name { .. }),
+        ),
+        (
+            "a right-to-left override in a title",
+            Raw::header(1).t("evil\u{202E}gpj.exe").v(0).v(0),
+            |e| matches!(e, ShareLinkError::Name { .. }),
+        ),
+        (
+            "a name that is not UTF-8",
+            Raw(Raw::header(0).v(1).v(2).0)
+                .b(0xC3)
+                .b(0x28)
+                .s(1000)
+                .v(0)
+                .b(0)
+                .v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a 10 KB name",
+            Raw::header(0).v(1).t(&"n".repeat(10_000)),
+            |e| matches!(e, ShareLinkError::Name { .. }),
+        ),
+        (
+            "a tempo of 1000 bpm",
+            Raw(vec![0]).v(8000).v(6400).v(100_000).b(2).v(0).v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "a zero canvas",
+            Raw(vec![0]).v(0).v(6400).v(10_000).b(2).v(0).v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        ("an unknown header flag", Raw::header(0x40).v(0).v(0), |e| {
+            matches!(e, ShareLinkError::Invalid(_))
+        }),
+        (
+            "an unknown recording mode",
+            Raw(vec![0]).v(8000).v(6400).v(10_000).b(7 << 3).v(0).v(0),
+            |e| matches!(e, ShareLinkError::Invalid(_)),
+        ),
+        (
+            "an eleven-byte varint",
+            Raw::header(0).v(0).v(0).b(0xFF),
+            |e| {
+                matches!(
+                    e,
+                    ShareLinkError::Truncated(_) | ShareLinkError::TrailingBytes(_)
+                )
+            },
+        ),
+        (
+            "a varint past 64 bits",
+            Raw(Raw::header(0).0)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0xFF)
+                .b(0x7F),
+            |e| matches!(e, ShareLinkError::Invalid(m) if m.contains("too large a number")),
+        ),
+        ("a trailing byte", Raw::header(0).v(0).v(0).b(0), |e| {
+            matches!(e, ShareLinkError::TrailingBytes(1))
+        }),
+        (
+            "a cut-short payload",
+            Raw::header(0).v(1).t("a").s(1000).v(3).b(0).s(800),
+            |e| matches!(e, ShareLinkError::Truncated(_)),
+        ),
+        (
+            "an image that is not one",
+            Raw::header(4)
+                .v(0)
+                .v(0)
+                .b(1)
+                .v(4)
+                .b(b'<')
+                .b(b's')
+                .b(b'v')
+                .b(b'g'),
+            |e| matches!(e, ShareLinkError::Invalid(m) if m.contains("tracing image")),
+        ),
+    ];
+    for (what, raw, expected) in cases {
+        match raw.decode() {
+            Ok(_) => panic!("{what}: accepted"),
+            Err(e) => {
+                assert!(expected(&e), "{what}: {e:?}");
+                let message = e.to_string();
+                assert!(message.starts_with("the link "), "{what}: {message}");
+            }
+        }
+    }
+}
+
+#[test]
+fn hostile_fragments_are_refused_with_a_message() {
+    let good = share_link::encode(&small_project(), ShareOptions::default())
+        .unwrap()
+        .fragment;
+    let raw = |bytes: &[u8]| {
+        use base64::Engine;
+        base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(bytes)
+    };
+    let bytes = {
+        use base64::Engine;
+        base64::engine::general_purpose::URL_SAFE_NO_PAD
+            .decode(&good)
+            .unwrap()
+    };
+    let zeros = miniz_oxide::deflate::compress_to_vec_zlib(&vec![0u8; 16 << 20], 6);
+    let bomb = raw(&[&[1u8][..], &zeros].concat());
+    let mut corrupt = bytes.clone();
+    let mid = corrupt.len() / 2;
+    corrupt[mid] ^= 0x55;
+    let mut trailing = bytes.clone();
+    trailing.extend_from_slice(b"junk");
+    let cases: Vec<(&str, String, Expect)> = vec![
+        ("empty", String::new(), |e| {
+            matches!(e, ShareLinkError::Empty)
+        }),
+        ("a bare #", "#".into(), |e| {
+            matches!(e, ShareLinkError::Empty)
+        }),
+        ("bad base64", format!("{}$%", &good[..20]), |e| {
+            matches!(e, ShareLinkError::Base64(_))
+        }),
+        ("a space", format!("{} {}", &good[..20], &good[20..]), |e| {
+            matches!(e, ShareLinkError::Base64(_))
+        }),
+        (
+            "a base64 length no link has",
+            good[..4 * 10 + 1].to_string(),
+            |e| matches!(e, ShareLinkError::Base64(_)),
+        ),
+        ("version 0", raw(&[0, 1, 2, 3]), |e| {
+            matches!(e, ShareLinkError::NotALink)
+        }),
+        (
+            "a future version",
+            raw(&[&[2u8][..], &bytes[1..]].concat()),
+            |e| matches!(e, ShareLinkError::NewerVersion(2)),
+        ),
+        ("truncated deflate", raw(&bytes[..bytes.len() - 12]), |e| {
+            matches!(
+                e,
+                ShareLinkError::Inflate(InflateError::Truncated | InflateError::Corrupt)
+            )
+        }),
+        ("corrupt deflate", raw(&corrupt), |e| {
+            matches!(e, ShareLinkError::Inflate(_))
+        }),
+        ("bytes after the stream", raw(&trailing), |e| {
+            matches!(e, ShareLinkError::Inflate(InflateError::TrailingBytes(4)))
+        }),
+        ("a decompression bomb", bomb, |e| {
+            matches!(e, ShareLinkError::Inflate(InflateError::TooLarge(_)))
+        }),
+        (
+            "6 MB of text",
+            "A".repeat(share_link::MAX_FRAGMENT_CHARS + 1),
+            |e| matches!(e, ShareLinkError::TooLong { .. }),
+        ),
+    ];
+    for (what, fragment, expected) in cases {
+        match share_link::decode(&fragment) {
+            Ok(_) => panic!("{what}: accepted"),
+            Err(e) => {
+                assert!(expected(&e), "{what}: {e:?}");
+                let message = e.to_string();
+                assert!(message.contains("link"), "{what}: {message}");
+                eprintln!("{what}: {message}");
+            }
+        }
+    }
+}
+
+#[test]
+fn duplicate_part_names_in_a_link_are_made_unique_with_a_note() {
+    let (p, notes) = Raw::header(0)
+        .v(2)
+        .triangle()
+        .triangle()
+        .v(1)
+        .b(16)
+        .s(0)
+        .s(0)
+        .v(1)
+        .decode()
+        .unwrap();
+    let names: Vec<_> = p.sketch.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["a", "a-2"]);
+    assert_eq!(
+        p.sketch.pins[0].part.as_deref(),
+        Some("a-2"),
+        "the pin follows its part"
+    );
+    assert_eq!(notes.len(), 1, "{notes:?}");
+}
+
+#[test]
+fn fuzzed_links_never_panic_and_every_accepted_link_re_encodes() {
+    use base64::Engine;
+    let b64 = base64::engine::general_purpose::URL_SAFE_NO_PAD;
+    let alphabet: Vec<u8> = (b'A'..=b'Z')
+        .chain(b'a'..=b'z')
+        .chain(b'0'..=b'9')
+        .chain(*b"-_")
+        .collect();
+    let small = small_project();
+    let bases: Vec<(Vec<u8>, usize)> = vec![
+        (
+            share_link::payload(
+                &small,
+                share_link::Images {
+                    tracing: true,
+                    background: false,
+                },
+            )
+            .unwrap(),
+            100_000,
+        ),
+        (
+            share_link::payload(&quadruped_with_motions(2), Default::default()).unwrap(),
+            14_000,
+        ),
+    ];
+    let mut rng = Rng(0x5EED);
+    let (mut tried, mut accepted) = (0usize, 0usize);
+    let mut per_layer = [0usize; 3];
+    for (payload, rounds) in &bases {
+        let fragment = share_link::fragment_from_payload(payload);
+        let compressed = b64.decode(&fragment).unwrap();
+        for round in 0..*rounds {
+            let layer = round % 3;
+            let fragment_or_payload = match layer {
+                // After base64: the text of the link.
+                0 => {
+                    let mut t = fragment.clone().into_bytes();
+                    mutate(&mut rng, &mut t, Some(&alphabet));
+                    Ok(String::from_utf8_lossy(&t).into_owned())
+                }
+                // After deflate: the version byte and the zlib stream.
+                1 => {
+                    let mut c = compressed.clone();
+                    mutate(&mut rng, &mut c, None);
+                    Ok(b64.encode(&c))
+                }
+                // Before deflate: the payload itself. Compressing costs 0.1–0.3 ms (most of it
+                // setting up the compressor), so one in 16 goes through the whole link and the
+                // rest straight to the payload reader behind the inflater.
+                _ => {
+                    let mut p = payload.clone();
+                    mutate(&mut rng, &mut p, None);
+                    if round % 16 == 2 {
+                        Ok(share_link::fragment_from_payload(&p))
+                    } else {
+                        Err(p)
+                    }
+                }
+            };
+            tried += 1;
+            per_layer[layer] += 1;
+            let result = std::panic::catch_unwind(|| match &fragment_or_payload {
+                Ok(text) => share_link::decode(text),
+                Err(payload) => share_link::project_from_payload(payload),
+            });
+            let Ok(result) = result else {
+                panic!("decoding panicked on layer {layer} mutation: {fragment_or_payload:?}");
+            };
+            if let Ok((p, _)) = result {
+                accepted += 1;
+                // Every accepted link makes a payload again, which reads back as the same
+                // project (unless names had to be mended); one in 16 goes through whole links.
+                let q = if accepted % 16 == 0 {
+                    let options = ShareOptions {
+                        include_images: true,
+                        ..Default::default()
+                    };
+                    let again = share_link::encode(&p, options).unwrap_or_else(|e| {
+                        panic!("an accepted link does not re-encode: {e}: {fragment_or_payload:?}")
+                    });
+                    share_link::decode(&again.fragment).unwrap().0
+                } else {
+                    let all = share_link::Images {
+                        tracing: true,
+                        background: true,
+                    };
+                    let again = share_link::payload(&p, all).unwrap_or_else(|e| {
+                        panic!("an accepted link does not re-encode: {e}: {fragment_or_payload:?}")
+                    });
+                    share_link::project_from_payload(&again).unwrap().0
+                };
+                let unique = p
+                    .sketch
+                    .parts
+                    .iter()
+                    .map(|p| &p.name)
+                    .collect::<std::collections::HashSet<_>>()
+                    .len();
+                if unique == p.sketch.parts.len() {
+                    assert_eq!(
+                        q, p,
+                        "re-encoding changed the project: {fragment_or_payload:?}"
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("fuzz: {tried} mutated links (base64 text / compressed / payload: {per_layer:?}), {accepted} accepted and re-encoded, 0 panics");
+    assert!(tried >= 100_000);
+    assert!(
+        accepted > 1000,
+        "payload mutations should often still decode: {accepted}"
+    );
 }

@@ -4,8 +4,10 @@
 pub mod bounded_inflate;
 pub mod glb;
 pub mod obj;
+pub mod plain_text;
 pub mod project;
 pub mod reference_project;
 pub mod region_trace;
+pub mod share_link;
 pub mod space;
 pub mod zip_archive;
