@@ -584,6 +584,13 @@ fn read_image(v: Option<&Value>, what: &str, notes: &mut Vec<String>) -> Option<
     }
     let mime = v.get("mime").and_then(Value::as_str).unwrap_or("");
     let data = v.get("data").and_then(Value::as_str).unwrap_or("");
+    if data.len() / 4 * 3 > MAX_IMAGE_BYTES + 3 {
+        notes.push(format!(
+            "the {what} was left out: it is more than the {} MB allowed",
+            MAX_IMAGE_BYTES >> 20
+        ));
+        return None;
+    }
     let result = base64::engine::general_purpose::STANDARD
         .decode(data)
         .map_err(|e| format!("its data is not base64 ({e})"))
