@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{ellipse, limb, Rng, QUADRUPED};
+use common::{ellipse, limb, Rng, QUADRUPED, QUADRUPED_WALK};
 use glam::DVec2;
 use monster_mash::clock::NoClock;
 use monster_mash::editor::input::PointerSample;
@@ -33,6 +33,10 @@ struct Harness {
     last_pins: Option<PinsMessage>,
     lost: Vec<u64>,
     downloads: Vec<String>,
+    /// Share links made (fragments) and how often the host was told to draw the image.
+    shares: Vec<String>,
+    images_shown: usize,
+    fresh_projects: usize,
     /// Inputs to feed back (worker results), in order.
     queue: Vec<Input>,
 }
@@ -53,6 +57,9 @@ impl Harness {
             last_pins: None,
             lost: Vec::new(),
             downloads: Vec::new(),
+            shares: Vec::new(),
+            images_shown: 0,
+            fresh_projects: 0,
             queue: Vec::new(),
         };
         h.input(Input::Resize { size: SCREEN });
@@ -88,7 +95,12 @@ impl Harness {
                 Effect::ResetPose => {}
                 Effect::Message { text, tone, .. } => self.messages.push((text, tone)),
                 Effect::Status { text } => self.status = text,
-                Effect::Autosave => self.autosaves += 1,
+                Effect::Autosave { fresh } => {
+                    self.autosaves += 1;
+                    self.fresh_projects += usize::from(fresh);
+                }
+                Effect::Share { fragment, .. } => self.shares.push(fragment),
+                Effect::TracingImage => self.images_shown += 1,
                 Effect::Download { text, .. } => self.downloads.push(text),
                 _ => {}
             }
@@ -314,7 +326,7 @@ impl Harness {
     fn open(&mut self, name: &str, text: &str) {
         self.input(Input::Open {
             name: name.into(),
-            text: text.into(),
+            bytes: text.as_bytes().to_vec(),
         });
     }
 
@@ -1079,7 +1091,7 @@ fn a_recorded_motion_plays_by_wall_time_and_survives_undo_redo_and_reload() {
     // Reload: a new editor restores the autosaved document with its motion.
     let saved = h.json();
     let mut r = Harness::empty();
-    let effects = r.editor.restore(&saved);
+    let effects = r.editor.restore(saved.as_bytes());
     r.run(effects);
     assert_eq!(r.json(), saved);
 }
@@ -1262,20 +1274,26 @@ fn files_open_with_the_core_reader_and_bad_ones_change_nothing() {
     s.pins[0].part = Some("body".into());
     h.open("q.json", &format::to_json(&s));
     h.command(Command::Save);
-    let saved = format::parse(h.downloads.last().unwrap()).unwrap();
-    assert_eq!(saved.pins[0].part.as_deref(), Some("body"));
-    assert_eq!(saved.parts.len(), 6);
+    let (saved, _) =
+        monster_mash::formats::project::open(h.downloads.last().unwrap().as_bytes()).unwrap();
+    assert_eq!(saved.sketch.pins[0].part.as_deref(), Some("body"));
+    assert_eq!(saved.sketch.parts.len(), 6);
+    // The interchange sketch format still saves, and opens again as the same drawing.
+    h.command(Command::SaveSketch);
+    let sketch = format::parse(h.downloads.last().unwrap()).unwrap();
+    assert_eq!(sketch.pins[0].part.as_deref(), Some("body"));
+    assert_eq!(sketch, saved.sketch);
 }
 
 #[test]
 fn an_unreadable_autosave_starts_empty_and_says_so() {
     let mut h = Harness::new(Start::Example);
-    let effects = h.editor.restore("{not json");
+    let effects = h.editor.restore(b"{not json");
     h.run(effects);
     assert!(h.editor.document().parts().is_empty());
     assert!(h
         .last_message()
-        .contains("autosaved sketch could not be read"));
+        .contains("autosaved work could not be read"));
 }
 
 #[test]
@@ -1476,4 +1494,139 @@ fn the_example_scene_is_the_example_character() {
         return;
     }
     assert_eq!(scene, example, "regenerate with MM_WRITE_SCENES=1");
+}
+
+/// Bytes with a PNG signature (the core keeps images as bytes and never decodes them).
+fn png_like() -> Vec<u8> {
+    let mut b = b"\x89PNG\r\n\x1a\n".to_vec();
+    b.extend((0..64u8).map(|i| i.wrapping_mul(29)));
+    b
+}
+
+#[test]
+fn a_project_keeps_its_image_title_and_view_and_saves_back_to_the_same_bytes() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    h.input(Input::TracingImage {
+        name: "cat.png".into(),
+        bytes: png_like(),
+    });
+    assert_eq!(h.images_shown, 1);
+    assert!(h.editor.tracing_image().is_some());
+    h.input(Input::Title("My <b>cat</b>\u{7}".into()));
+    assert_eq!(h.editor.document().project.title, "My <b>cat</b>");
+    assert_eq!(h.editor.file_stem(), "My--b-cat--b");
+    // The image is an undoable edit like any other.
+    h.undo();
+    assert!(h.editor.tracing_image().is_none());
+    assert_eq!(h.images_shown, 2);
+    h.redo();
+    assert!(h.editor.tracing_image().is_some());
+    h.command(Command::Save);
+    let saved = h.downloads.last().unwrap().clone();
+    // Open it in a fresh editor: the same project, saved again byte for byte.
+    let mut r = Harness::empty();
+    r.input(Input::Open {
+        name: "cat.mmproj".into(),
+        bytes: saved.clone().into_bytes(),
+    });
+    assert!(r.last_message().starts_with("Opened cat.mmproj"));
+    assert_eq!(r.editor.document().project.title, "My <b>cat</b>");
+    assert_eq!(
+        r.editor.tracing_image().map(|i| i.bytes.to_vec()),
+        Some(png_like())
+    );
+    assert_eq!(r.editor.view().scale, h.editor.view().scale);
+    r.command(Command::Save);
+    assert_eq!(r.downloads.last().unwrap(), &saved);
+    // Not an image: refused, nothing changes.
+    let before = r.editor.project_bytes();
+    r.input(Input::TracingImage {
+        name: "notes.txt".into(),
+        bytes: b"hello".to_vec(),
+    });
+    assert!(
+        r.last_message().contains("notes.txt"),
+        "{}",
+        r.last_message()
+    );
+    assert_eq!(r.editor.project_bytes(), before);
+    // Autosaved bytes restore the same project.
+    let mut a = Harness::empty();
+    let effects = a.editor.restore(&before);
+    a.run(effects);
+    assert_eq!(a.editor.project_bytes(), before);
+}
+
+#[test]
+fn a_share_link_opens_playing_in_a_viewer_that_stores_nothing_until_edit_a_copy() {
+    let mut h = Harness::empty();
+    h.open("walk.json", QUADRUPED_WALK);
+    h.input(Input::Title("Walker".into()));
+    h.command(Command::Share);
+    let fragment = h.shares.last().expect("a link").clone();
+    assert_eq!(Some(fragment.clone()), h.editor.share_fragment());
+    assert!(fragment.len() < 4096, "{} chars", fragment.len());
+
+    let mut v = Harness::empty();
+    v.draw(&circle((300.0, 300.0), 80.0));
+    let autosaves = v.autosaves;
+    let fresh = v.fresh_projects;
+    v.input(Input::OpenLink(fragment));
+    assert!(v.editor.is_viewer());
+    assert_eq!(v.editor.mode(), Mode::Animate);
+    assert!(v.editor.motion_state().playing);
+    assert_eq!(v.editor.document().project.title, "Walker");
+    assert_eq!(v.part_names(), h.part_names());
+    for (a, b) in v
+        .editor
+        .document()
+        .pins()
+        .iter()
+        .zip(h.editor.document().pins())
+    {
+        assert!(a.at.distance(b.at) <= 0.5, "{:?} vs {:?}", a.at, b.at);
+        assert_eq!(a.motion.is_some(), b.motion.is_some());
+    }
+    v.frames(500.0);
+    // Viewing stores nothing and edits are refused with a hint.
+    let doc = v.json();
+    v.key("Delete");
+    v.command(Command::NewProject);
+    v.draw(&circle((900.0, 300.0), 80.0));
+    assert_eq!(v.json(), doc);
+    assert!(
+        v.last_message().contains("Edit a copy"),
+        "{}",
+        v.last_message()
+    );
+    assert_eq!(v.autosaves, autosaves);
+    // Edit a copy: a new project of the user's own, editable.
+    v.command(Command::EditCopy);
+    assert!(!v.editor.is_viewer());
+    assert_eq!(v.fresh_projects, fresh + 1);
+    v.key("1");
+    v.draw(&circle((900.0, 300.0), 80.0));
+    assert_eq!(
+        v.editor.document().parts().len(),
+        h.editor.document().parts().len() + 1
+    );
+}
+
+#[test]
+fn a_broken_share_link_changes_nothing_and_says_so() {
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 100.0));
+    let before = h.json();
+    for bad in ["", "%%%", "mm1.AAAA", "x".repeat(5000).as_str()] {
+        h.input(Input::OpenLink(bad.into()));
+        assert!(
+            h.last_message()
+                .starts_with("This link could not be opened"),
+            "{bad:?}: {}",
+            h.last_message()
+        );
+        assert!(!h.editor.is_viewer());
+        assert_eq!(h.json(), before);
+    }
 }

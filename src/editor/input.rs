@@ -106,13 +106,24 @@ pub enum Input {
     Wake,
     /// A display frame is about to be drawn.
     Frame,
-    /// A file the user chose to open: its name and text.
+    /// A file the user chose to open (a project, a sketch, or the reference app's `.zip`).
     Open {
         name: String,
-        text: String,
+        bytes: Vec<u8>,
     },
-    /// The tracing image was loaded (`true`) or could not be (`false`).
-    ImageLoaded(bool),
+    /// An image file to trace over (PNG or JPEG bytes): kept in the project.
+    TracingImage {
+        name: String,
+        bytes: Vec<u8>,
+    },
+    /// The host could not decode the project's image for drawing.
+    ImageUnreadable {
+        name: String,
+    },
+    /// The project's title as the user typed it.
+    Title(String),
+    /// A share link's fragment (what follows `#`): the shared animation opens in the viewer.
+    OpenLink(String),
     /// The metronome's tempo field changed (bpm).
     Tempo(f64),
     /// The loop bar was pressed or dragged to this phase (0–1); `end` when released.
@@ -189,8 +200,21 @@ pub enum Effect {
     Status {
         text: String,
     },
-    /// The document changed: store it (`Editor::document_json`).
-    Autosave,
+    /// The document changed: store it (`Editor::project_bytes`). `fresh`: it is another piece
+    /// of work from now on (opened, started over, a copy of a shared one), so it goes into an
+    /// entry of its own and the one before is kept.
+    Autosave {
+        fresh: bool,
+    },
+    /// The tracing image changed: draw `Editor::tracing_image` (or none).
+    TracingImage,
+    /// A share link was made: `fragment` goes after `#` in the page's address.
+    Share {
+        fragment: String,
+        notes: Vec<String>,
+    },
+    /// Show the list of stored projects.
+    ShowProjects,
     /// The toolbar's state changed (`Editor::toolbar`).
     Toolbar,
     OpenFileDialog,

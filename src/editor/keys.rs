@@ -76,8 +76,11 @@ pub fn shortcuts() -> Vec<Shortcut> {
         key!(["Ctrl+C"], None, "Copy the selected pin's motion", CopyMotion, |k, m| m.ctrl && k.eq_ignore_ascii_case("c")),
         key!(["Ctrl+V"], None, "Give the selected pins the copied motion", PasteMotion, |k, m| m.ctrl && k.eq_ignore_ascii_case("v")),
         key!(["N"], None, "Start over (undoable)", NewProject, |k, m| plain(k, m, "n")),
-        key!(["Ctrl+O"], None, "Open a sketch", Open, |k, m| m.ctrl && k.eq_ignore_ascii_case("o")),
-        key!(["Ctrl+S"], None, "Save the sketch", Save, |k, m| m.ctrl && k.eq_ignore_ascii_case("s")),
+        key!(["Ctrl+O"], None, "Open a project, a sketch or a Monster Mash .zip", Open, |k, m| m.ctrl && !m.shift && k.eq_ignore_ascii_case("o")),
+        key!(["Ctrl+Shift+O"], None, "Your projects (kept in this browser)", Projects, |k, m| m.ctrl && m.shift && k.eq_ignore_ascii_case("o")),
+        key!(["Ctrl+S"], None, "Save the project (.mmproj, with its image and settings)", Save, |k, m| m.ctrl && !m.shift && k.eq_ignore_ascii_case("s")),
+        key!(["Ctrl+Shift+S"], None, "Save the sketch alone (.json interchange format)", SaveSketch, |k, m| m.ctrl && m.shift && k.eq_ignore_ascii_case("s")),
+        key!(["Ctrl+Shift+L"], None, "Copy a link that plays the animation", Share, |k, m| m.ctrl && m.shift && k.eq_ignore_ascii_case("l")),
         key!(["?"], None, "Show or hide this sheet", Help, |k, _| k == "?"),
     ]
 }

@@ -13,6 +13,7 @@ pub mod command;
 pub mod document;
 mod draw;
 pub mod example;
+mod files;
 pub mod history;
 mod inflate;
 pub mod input;
@@ -36,7 +37,6 @@ use crate::animation::metronome::next_beat;
 use crate::animation::RecordMode;
 use crate::formats::project::Project;
 use crate::sketch::format;
-use crate::sketch::Sketch;
 use glam::DVec2;
 use history::History;
 use motion::Motion;
@@ -153,7 +153,11 @@ pub struct Editor {
     space_used: bool,
     /// Playing before a scrub paused it.
     scrub_was_playing: Option<bool>,
-    image_loaded: bool,
+    /// The tracing image the host was last told to draw (compared by identity).
+    image_shown: Option<std::sync::Arc<[u8]>>,
+    /// A shared animation is being viewed: it plays, and nothing is changed until the user
+    /// edits a copy.
+    viewer: bool,
     now_ms: f64,
     prebuild_at: Option<f64>,
     /// The pins message last sent, so an unchanged one is not sent again.
@@ -207,7 +211,8 @@ impl Editor {
             space_down: false,
             space_used: false,
             scrub_was_playing: None,
-            image_loaded: false,
+            image_shown: None,
+            viewer: false,
             now_ms: 0.0,
             // The first wake-up builds what the editor starts with.
             prebuild_at: Some(0.0),
@@ -221,30 +226,6 @@ impl Editor {
         };
         e.load_motions();
         e
-    }
-
-    /// Restores autosaved work (a sketch file's text). Unreadable text starts empty, with a
-    /// message; nothing is thrown away silently.
-    pub fn restore(&mut self, text: &str) -> Vec<Effect> {
-        match format::parse_with_notes(text) {
-            Ok((sketch, notes)) => {
-                self.replace_sketch(sketch);
-                self.history.clear();
-                for n in notes {
-                    self.message(format!("The autosaved sketch was mended: {n}."), HINT_MS);
-                }
-            }
-            Err(e) => {
-                self.message(
-                    format!("The autosaved sketch could not be read ({e}); starting empty."),
-                    MESSAGE_MS,
-                );
-                let empty = Project::default().sketch;
-                self.replace_sketch(empty);
-            }
-        }
-        self.after_load();
-        std::mem::take(&mut self.effects)
     }
 
     /// Handles one input at host time `now_ms` and says what the host should do.
@@ -296,18 +277,17 @@ impl Editor {
                     }
                 }
             }
-            Input::Open { name, text } => self.open(&name, &text),
-            Input::ImageLoaded(ok) => {
-                self.image_loaded = ok;
-                if !ok {
-                    self.fail("That file could not be read as an image.".into());
-                }
-                self.effects.push(Effect::Redraw);
-            }
+            Input::Open { name, bytes } => self.open(&name, &bytes),
+            Input::TracingImage { name, bytes } => self.set_tracing_image(&name, &bytes),
+            Input::ImageUnreadable { name } => self.fail(format!(
+                "{name} could not be read as an image (PNG or JPEG). Nothing was changed."
+            )),
+            Input::Title(title) => self.set_title(title),
+            Input::OpenLink(fragment) => self.open_link(&fragment),
             Input::Tempo(bpm) => {
                 self.doc.project.settings.tempo_bpm = self.doc.project.settings.clamp_tempo(bpm);
                 self.effects.push(Effect::Toolbar);
-                self.effects.push(Effect::Autosave);
+                self.autosave();
             }
             Input::Scrub { phase, end } => self.scrub(phase, end),
             Input::MetronomeStarted => {
@@ -371,7 +351,8 @@ impl Editor {
         if self.redraw_target.is_some_and(|id| !parts.contains(&id)) {
             self.set_redraw(None);
         }
-        self.effects.push(Effect::Autosave);
+        self.autosave();
+        self.sync_image();
         self.effects.push(Effect::Toolbar);
         self.effects.push(Effect::Redraw);
         if self.mode == Mode::Draw {
@@ -390,22 +371,10 @@ impl Editor {
         }
     }
 
-    /// The sketch replaced whole (open, restore): new ids, nothing selected.
-    fn replace_sketch(&mut self, mut sketch: Sketch) {
-        for p in &mut sketch.pins {
-            p.to.get_or_insert(p.at);
-        }
-        let mut project = self.doc.project.clone();
-        project.sketch = sketch;
-        self.doc = Document::new(project, &mut self.next_id);
-        self.selected_parts.clear();
-        self.selected_pins.clear();
-        self.set_redraw(None);
-    }
-
     fn after_load(&mut self) {
         self.revision += 1;
         self.load_motions();
+        self.sync_image();
         self.effects.push(Effect::Toolbar);
         self.effects.push(Effect::Redraw);
         if self.mode == Mode::Draw {
@@ -453,25 +422,6 @@ impl Editor {
     fn new_id(&mut self) -> Id {
         self.next_id += 1;
         self.next_id
-    }
-
-    fn open(&mut self, name: &str, text: &str) {
-        match format::parse_with_notes(text) {
-            Ok((sketch, notes)) => {
-                self.begin_edit(false);
-                self.replace_sketch(sketch);
-                self.after_edit();
-                let parts = self.doc.parts().len();
-                let mut text = format!("Opened {name}: {parts} part{}.", plural(parts));
-                for n in notes {
-                    text.push_str(&format!(" Note: {n}."));
-                }
-                self.message(text, HINT_MS.max(4000));
-            }
-            Err(e) => self.fail(format!(
-                "Could not open {name}: {e}. Your current sketch is unchanged."
-            )),
-        }
     }
 
     // ------------------------------------------------------------------ messages
@@ -611,7 +561,7 @@ impl Editor {
         self.revision += 1;
         self.load_motions();
         self.selected_pins.retain(|id| !ids.contains(id));
-        self.effects.push(Effect::Autosave);
+        self.autosave();
         self.message(
             format!(
                 "{lost} pin{} removed: nothing of {} is under {} any more.",
@@ -637,7 +587,7 @@ impl Editor {
         }
         if !self.drags.is_empty() {
             self.finish_drags(true, false);
-            self.effects.push(Effect::Autosave);
+            self.autosave();
         }
         self.mode = mode;
         self.selected_parts.clear();
@@ -765,6 +715,29 @@ impl Editor {
 
     fn command(&mut self, c: Command) {
         use Command::*;
+        // A shared animation plays and can be looked at from any side; changing it starts with
+        // a copy of one's own.
+        let looks = matches!(
+            c,
+            Play | Fit
+                | ResetView
+                | Help
+                | EditCopy
+                | Share
+                | Metronome
+                | PinsVisible
+                | Save
+                | SaveSketch
+                | Projects
+                | Open
+                | Deselect
+                | Rotate
+                | LayerFront
+        );
+        if self.viewer && !looks {
+            self.refuse_in_viewer();
+            return;
+        }
         match c {
             Draw => self.set_mode(Mode::Draw),
             Inflate => self.set_mode(Mode::Inflate),
@@ -839,6 +812,10 @@ impl Editor {
                 self.doc.part_ids.clear();
                 self.doc.pin_ids.clear();
                 self.after_edit();
+                self.doc.project.title.clear();
+                self.doc.project.tracing_image = None;
+                self.sync_image();
+                self.effects.push(Effect::Autosave { fresh: true });
                 self.message(
                     "Started over. Ctrl+Z brings the previous work back.".into(),
                     5000,
@@ -856,11 +833,11 @@ impl Editor {
                 self.effects.push(Effect::Redraw);
             }
             Open => self.effects.push(Effect::OpenFileDialog),
-            Save => self.effects.push(Effect::Download {
-                name: "sketch.json".into(),
-                mime: "application/json".into(),
-                text: self.doc.sketch_json(),
-            }),
+            Save => self.save_project(),
+            SaveSketch => self.save_sketch(),
+            Share => self.share(),
+            EditCopy => self.edit_copy(),
+            Projects => self.effects.push(Effect::ShowProjects),
             Image => self.effects.push(Effect::OpenImageDialog),
             Help => self.effects.push(Effect::ToggleHelp),
             Record => {
@@ -882,14 +859,14 @@ impl Editor {
                 s.show_pins = !s.show_pins;
                 self.effects.push(Effect::Toolbar);
                 self.effects.push(Effect::Redraw);
-                self.effects.push(Effect::Autosave);
+                self.autosave();
             }
             RecordMode => {
                 let s = &mut self.doc.project.settings;
                 s.record_mode = next_record_mode(s.record_mode);
                 let text = record_mode_hint(s.record_mode).to_string();
                 self.effects.push(Effect::Toolbar);
-                self.effects.push(Effect::Autosave);
+                self.autosave();
                 self.message(text, HINT_MS);
             }
             OffsetLater => self.motion_edit(|m, ids, _| m.timeline.offset(ids, 1)),
@@ -913,7 +890,7 @@ impl Editor {
                 self.metronome_origin_ms = self.now_ms + 30.0;
                 self.effects.push(Effect::Metronome { on });
                 self.effects.push(Effect::Toolbar);
-                self.effects.push(Effect::Autosave);
+                self.autosave();
             }
             CopyMotion => self.copy_motion(),
             PasteMotion => self.paste_motion(),
@@ -1037,9 +1014,7 @@ impl Editor {
     /// Where the tracing image goes (clip-space rectangle x0, y0, x1, y1 of the drawing area)
     /// and how opaque it is (shown to trace over in draw mode only), if one is loaded.
     pub fn image_placement(&self) -> Option<([f32; 4], f32)> {
-        if !self.image_loaded {
-            return None;
-        }
+        self.doc.project.tracing_image.as_ref()?;
         let a = self.view.clip_from_canvas(DVec2::ZERO);
         let b = self.view.clip_from_canvas(self.doc.project.sketch.canvas);
         let opacity = if self.mode == Mode::Draw { 0.45 } else { 0.0 };
@@ -1066,6 +1041,8 @@ impl Editor {
             show_pins: s.show_pins,
             can_undo: self.history.can_undo(),
             can_redo: self.history.can_redo(),
+            viewer: self.viewer,
+            title: self.doc.project.title.clone(),
         }
     }
 
@@ -1172,6 +1149,9 @@ pub struct Toolbar {
     pub show_pins: bool,
     pub can_undo: bool,
     pub can_redo: bool,
+    /// A shared animation is being viewed (the page shows "Edit a copy").
+    pub viewer: bool,
+    pub title: String,
 }
 
 /// The loop's state.

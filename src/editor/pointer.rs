@@ -47,6 +47,19 @@ impl Editor {
             return;
         }
         let at = self.view.canvas_from_screen(d.at);
+        if self.viewer {
+            // A shared animation: drags turn it; nothing is placed or drawn.
+            self.view.stop_turning();
+            self.pan = Some(Pan {
+                pointer: d.id,
+                from: d.at,
+                rotate: !d.modifiers.shift,
+                offset: self.view.offset,
+                yaw: self.view.yaw,
+                pitch: self.view.pitch,
+            });
+            return;
+        }
         match self.mode {
             Mode::Draw => self.stroke_down(&d, at),
             Mode::Animate => self.pin_down(&d, at),

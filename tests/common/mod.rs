@@ -11,6 +11,7 @@ use monster_mash::sketch::{format, PartStroke, Sketch};
 use std::f64::consts::TAU;
 
 pub const QUADRUPED: &str = include_str!("../fixtures/quadruped.json");
+pub const QUADRUPED_WALK: &str = include_str!("../fixtures/quadruped-walk.json");
 
 pub fn quadruped() -> Sketch {
     format::parse(QUADRUPED).expect("fixture parses")

@@ -54,9 +54,9 @@ impl WebEditor {
         json(&self.core.handle(input, now))
     }
 
-    /// Restores autosaved work (a sketch file's text).
-    pub fn restore(&mut self, text: &str) -> String {
-        json(&self.core.restore(text))
+    /// Restores autosaved work (a project file's bytes, or a sketch file's from before projects).
+    pub fn restore(&mut self, bytes: &[u8]) -> String {
+        json(&self.core.restore(bytes))
     }
 
     /// `button`: 0 primary, 1 middle, 2 secondary; `kind`: "mouse", "pen" or "touch".
@@ -187,20 +187,74 @@ impl WebEditor {
         self.handle(Input::Frame, now)
     }
 
-    /// A file the user chose: its name and text.
-    pub fn open(&mut self, name: &str, text: &str, now: f64) -> String {
+    /// A file the user chose (project, sketch or the reference app's `.zip`): its name and bytes.
+    pub fn open(&mut self, name: &str, bytes: Vec<u8>, now: f64) -> String {
         self.handle(
             Input::Open {
                 name: name.into(),
-                text: text.into(),
+                bytes,
             },
             now,
         )
     }
 
-    #[wasm_bindgen(js_name = imageLoaded)]
-    pub fn image_loaded(&mut self, ok: bool, now: f64) -> String {
-        self.handle(Input::ImageLoaded(ok), now)
+    /// An image file to trace over: its name and bytes (PNG or JPEG).
+    #[wasm_bindgen(js_name = tracingImage)]
+    pub fn set_tracing_image(&mut self, name: &str, bytes: Vec<u8>, now: f64) -> String {
+        self.handle(
+            Input::TracingImage {
+                name: name.into(),
+                bytes,
+            },
+            now,
+        )
+    }
+
+    /// The browser could not decode the project's image.
+    #[wasm_bindgen(js_name = imageUnreadable)]
+    pub fn image_unreadable(&mut self, name: &str, now: f64) -> String {
+        self.handle(Input::ImageUnreadable { name: name.into() }, now)
+    }
+
+    /// The title field changed.
+    pub fn title(&mut self, title: &str, now: f64) -> String {
+        self.handle(Input::Title(title.into()), now)
+    }
+
+    /// A share link's fragment (without `#`): opens in the viewer.
+    #[wasm_bindgen(js_name = openLink)]
+    pub fn open_link(&mut self, fragment: &str, now: f64) -> String {
+        self.handle(Input::OpenLink(fragment.into()), now)
+    }
+
+    /// The link fragment of the current document (without `#`), if it can be made.
+    #[wasm_bindgen(js_name = shareFragment)]
+    pub fn share_fragment(&self) -> Option<String> {
+        self.core.share_fragment()
+    }
+
+    /// The project as a project file (autosave, save): its bytes.
+    #[wasm_bindgen(js_name = projectBytes)]
+    pub fn project_bytes(&self) -> Vec<u8> {
+        self.core.project_bytes()
+    }
+
+    /// The project's title ("" when untitled) and the file stem it saves under.
+    #[wasm_bindgen(js_name = projectTitle)]
+    pub fn project_title(&self) -> String {
+        self.core.document().project.title.clone()
+    }
+
+    /// The tracing image's bytes, to decode and draw (`undefined` when there is none).
+    #[wasm_bindgen(js_name = tracingImageBytes)]
+    pub fn tracing_image_bytes(&self) -> Option<Vec<u8>> {
+        self.core.tracing_image().map(|i| i.bytes.to_vec())
+    }
+
+    /// The tracing image's MIME type ("image/png" or "image/jpeg").
+    #[wasm_bindgen(js_name = tracingImageType)]
+    pub fn tracing_image_type(&self) -> Option<String> {
+        self.core.tracing_image().map(|i| i.mime.clone())
     }
 
     pub fn tempo(&mut self, bpm: f64, now: f64) -> String {
