@@ -9,9 +9,11 @@ use crate::geometry::triangle_grid::TriangleGrid;
 use crate::inflate::{inflate_depth, InflateTimes, INFLATION_AMOUNT};
 use crate::linalg::sparse_spd::SolveError;
 use crate::mesh::stitch::{assemble, Assembly, StitchError};
+use crate::mesh::topology::face_components;
 use crate::mesh::triangulate::Density;
 use crate::mesh::{Attachment, Model, ModelPart, Seam, VertexRole};
 use crate::sketch::cleanup::{clean_stroke, CleanupParams, Outline};
+use crate::sketch::limits::{self, LimitError};
 use crate::sketch::merge::{classify, MergeParams, MergePlan};
 use crate::sketch::{Side, Sketch};
 use glam::{DVec2, DVec3};
@@ -91,8 +93,12 @@ pub struct Reconstruction {
 pub enum ReconstructError {
     /// Every part was rejected; the warnings say why.
     NothingToModel(Vec<PartWarning>),
-    /// The height field could not be solved.
+    /// The height field could not be solved. (A part whose surface cannot be solved is
+    /// modelled another way or skipped with a warning, so this is only left for failures
+    /// that no fallback can get round.)
     Solve(SolveError),
+    /// The sketch is beyond the limits in [`crate::sketch::limits`].
+    Limits(LimitError),
 }
 
 impl fmt::Display for ReconstructError {
@@ -109,6 +115,7 @@ impl fmt::Display for ReconstructError {
                 Ok(())
             }
             ReconstructError::Solve(e) => write!(f, "inflation failed: {e}"),
+            ReconstructError::Limits(e) => write!(f, "the sketch cannot be modelled: {e}"),
         }
     }
 }
@@ -130,11 +137,33 @@ impl Timer<'_> {
 }
 
 /// Models a sketch. Timings are read from `clock`.
+///
+/// Whatever the sketch, this ends with a model of every part that can be modelled, or with a
+/// message: the sketch is checked against [`limits`] first, a very large drawing is modelled
+/// at a coarser density (said in a warning), and a part whose surface the height-field solve
+/// cannot hold is modelled unmerged, or skipped, with a warning naming it.
 pub fn reconstruct(
     sketch: &Sketch,
     params: &ReconstructParams,
     clock: &dyn Clock,
 ) -> Result<Reconstruction, ReconstructError> {
+    reconstruct_with(sketch, params, clock, &|a, faces, k| {
+        solve_faces(a, faces, k, clock)
+    })
+}
+
+/// Solves the depth over some faces of an assembly, with per-part inflation factors.
+type DepthSolver<'a> =
+    &'a dyn Fn(&Assembly, &[usize], &[f64]) -> Result<(Vec<f64>, InflateTimes), DepthFailure>;
+
+/// [`reconstruct`] with the depth solve passed in, so tests can make it fail.
+fn reconstruct_with(
+    sketch: &Sketch,
+    params: &ReconstructParams,
+    clock: &dyn Clock,
+    solve: DepthSolver,
+) -> Result<Reconstruction, ReconstructError> {
+    limits::check(sketch).map_err(ReconstructError::Limits)?;
     let mut timer = Timer {
         clock,
         last: clock.now_ms(),
@@ -149,10 +178,10 @@ pub fn reconstruct(
         })
     };
 
+    let params = &budgeted(sketch, params, &mut warnings);
     let mut outlines: Vec<Option<Outline>> = Vec::with_capacity(sketch.parts.len());
     for (i, part) in sketch.parts.iter().enumerate() {
-        let ok_inflation = part.inflation.is_finite() && part.inflation > 0.0;
-        if !ok_inflation {
+        if !(part.inflation.is_finite() && part.inflation > 0.0) {
             warn(
                 &mut warnings,
                 i,
@@ -174,18 +203,40 @@ pub fn reconstruct(
             }
         }
     }
+    let inflation: Vec<f64> = sketch
+        .parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let (lo, hi) = limits::INFLATION_RANGE;
+            let k = p.inflation.clamp(lo, hi);
+            if outlines[i].is_some() && k != p.inflation {
+                warn(
+                    &mut warnings,
+                    i,
+                    format!(
+                        "its inflation {} was brought to {k} (allowed: {lo}–{hi})",
+                        p.inflation
+                    ),
+                );
+            }
+            k
+        })
+        .collect();
     let mut plan = classify(&mut outlines, &params.merge);
     for (i, n) in plan.notes.drain(..) {
         warn(&mut warnings, i, n);
     }
     times.cleanup = timer.lap();
 
-    let assembly = loop {
+    let mut assemble_ms = 0.0;
+    let mut triangulation_ms = 0.0;
+    let (assembly, z, it) = loop {
         if outlines.iter().all(|o| o.is_none()) {
             return Err(ReconstructError::NothingToModel(warnings));
         }
-        match assemble(&outlines, &plan.runs, &params.density, clock) {
-            Ok(a) => break a,
+        let assembly = match assemble(&outlines, &plan.runs, &params.density, clock) {
+            Ok(a) => a,
             Err(StitchError::Seam(r)) => {
                 let run = plan.runs.remove(r);
                 warn(
@@ -196,6 +247,7 @@ pub fn reconstruct(
                         sketch.parts[run.host].name
                     ),
                 );
+                continue;
             }
             Err(StitchError::Part(p)) => {
                 outlines[p] = None;
@@ -206,14 +258,37 @@ pub fn reconstruct(
                 );
                 plan = classify(&mut outlines, &params.merge);
                 plan.notes.clear();
+                continue;
+            }
+        };
+        triangulation_ms += assembly.triangulation_ms;
+        assemble_ms += timer.lap();
+        let all: Vec<usize> = (0..assembly.faces.len()).collect();
+        match solve(&assembly, &all, &inflation) {
+            Ok((z, it)) => break (assembly, z, it),
+            Err(e) => {
+                let names: Vec<&str> = sketch.parts.iter().map(|p| p.name.as_str()).collect();
+                let mut tell = |i, m| warn(&mut warnings, i, m);
+                let failed = Failed {
+                    assembly: &assembly,
+                    error: &e,
+                    inflation: &inflation,
+                    names: &names,
+                };
+                give_up_failing(&failed, solve, &mut outlines, &mut plan, &mut tell);
+                timer.lap();
             }
         }
     };
-    let assemble_ms = timer.lap();
-    times.triangulation = assembly.triangulation_ms.min(assemble_ms);
+    times.triangulation = triangulation_ms.min(assemble_ms);
     times.stitching = assemble_ms - times.triangulation;
+    times.laplacian = it.laplacian;
+    times.factorisation = it.factorisation;
+    times.solve = it.solve;
+    timer.lap();
 
-    let model = inflate(sketch, &outlines, &plan, assembly, &mut timer, &mut times)?;
+    let model = build_model(sketch, &inflation, &outlines, &plan, assembly, z);
+    times.seam_closing = it.seam_closing + timer.lap();
     Ok(Reconstruction {
         model,
         warnings,
@@ -221,46 +296,225 @@ pub fn reconstruct(
     })
 }
 
-fn inflate(
+/// The parameters scaled so the model stays under [`limits::VERTEX_BUDGET`]; a warning on the
+/// largest part says so when they had to be.
+fn budgeted(
     sketch: &Sketch,
-    outlines: &[Option<Outline>],
-    plan: &MergePlan,
-    a: Assembly,
-    timer: &mut Timer,
-    times: &mut PhaseTimes,
-) -> Result<Model, ReconstructError> {
-    let n = a.positions.len();
-    let flat: Vec<DVec3> = a.positions.iter().map(|p| p.extend(0.0)).collect();
-    let face_c: Vec<f64> = a
-        .face_surface
+    params: &ReconstructParams,
+    warnings: &mut Vec<PartWarning>,
+) -> ReconstructParams {
+    let extents: Vec<(f64, f64)> = sketch
+        .parts
         .iter()
-        .map(|&s| {
-            let surface = &a.surfaces[s as usize];
-            let k = sketch.parts[surface.part].inflation;
-            let sign = if surface.side == Side::Front {
-                1.0
-            } else {
-                -1.0
-            };
-            INFLATION_AMOUNT * k * k * sign
+        .map(|p| limits::stroke_extent(&p.points))
+        .collect();
+    let (length, area) = extents
+        .iter()
+        .fold((0.0, 0.0), |(l, a), e| (l + e.0, a + e.1));
+    let s = limits::density_scale(
+        length,
+        area,
+        params.cleanup.spacing,
+        params.density.interior_edge,
+    );
+    if s <= 1.0 {
+        return *params;
+    }
+    let largest = (0..extents.len())
+        .max_by(|&a, &b| extents[a].1.total_cmp(&extents[b].1))
+        .unwrap_or(0);
+    let scaled = params.scaled(s);
+    if let Some(p) = sketch.parts.get(largest) {
+        warnings.push(PartWarning {
+            part: p.name.clone(),
+            index: largest,
+            message: format!(
+                "the drawing is very large ({:.0} px² in all), so it was modelled at a coarser \
+                 density: boundary samples every {:.3} px, interior edges of {:.3} px",
+                area, scaled.cleanup.spacing, scaled.density.interior_edge
+            ),
+        });
+    }
+    scaled
+}
+
+/// Why the depth of a stitched mesh could not be solved.
+#[derive(Debug, Clone, PartialEq)]
+enum DepthFailure {
+    Solve(SolveError),
+    /// The solve returned depths far beyond what any part of this size can have (the system
+    /// was nearly singular).
+    Implausible(f64),
+}
+
+impl fmt::Display for DepthFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DepthFailure::Solve(e) => write!(f, "{e}"),
+            DepthFailure::Implausible(z) => {
+                write!(
+                    f,
+                    "the height-field solve gave an implausible depth ({z:.3e} px)"
+                )
+            }
+        }
+    }
+}
+
+/// The inflated depth of every vertex of the assembly (before the closed pairs are merged)
+/// over a subset of its faces (all of them, or one connected component when a failure is
+/// being traced). Depths of vertices outside the subset are 0.
+fn solve_faces(
+    a: &Assembly,
+    faces: &[usize],
+    inflation: &[f64],
+    clock: &dyn Clock,
+) -> Result<(Vec<f64>, InflateTimes), DepthFailure> {
+    let n = a.positions.len();
+    let mut local = vec![u32::MAX; n];
+    let mut global = Vec::new();
+    let mut tris = Vec::with_capacity(faces.len());
+    let mut face_c = Vec::with_capacity(faces.len());
+    for &f in faces {
+        let t = a.faces[f].map(|v| {
+            if local[v as usize] == u32::MAX {
+                local[v as usize] = global.len() as u32;
+                global.push(v);
+            }
+            local[v as usize]
+        });
+        tris.push(t);
+        let surface = &a.surfaces[a.face_surface[f] as usize];
+        let k = inflation[surface.part];
+        let sign = if surface.side == Side::Front {
+            1.0
+        } else {
+            -1.0
+        };
+        face_c.push(INFLATION_AMOUNT * k * k * sign);
+    }
+    let flat: Vec<DVec3> = global
+        .iter()
+        .map(|&v| a.positions[v as usize].extend(0.0))
+        .collect();
+    let fixed: Vec<bool> = global.iter().map(|&v| a.dirichlet[v as usize]).collect();
+    let pairs: Vec<(u32, u32)> = a
+        .closure_pairs
+        .iter()
+        .filter_map(|&(x, y)| {
+            let (lx, ly) = (local[x as usize], local[y as usize]);
+            (lx != u32::MAX && ly != u32::MAX).then_some((lx, ly))
         })
         .collect();
     let mut it = InflateTimes::default();
-    let z = inflate_depth(
-        &flat,
-        &a.faces,
-        &face_c,
-        &a.dirichlet,
-        &a.closure_pairs,
-        timer.clock,
-        &mut it,
-    )
-    .map_err(ReconstructError::Solve)?;
-    times.laplacian = it.laplacian;
-    times.factorisation = it.factorisation;
-    times.solve = it.solve;
-    timer.lap();
+    let z_local = inflate_depth(&flat, &tris, &face_c, &fixed, &pairs, clock, &mut it)
+        .map_err(DepthFailure::Solve)?;
+    // A part of diameter D and inflation k is at most about k·D/√2 deep; allow ten times that.
+    let (lo, hi) = crate::geometry::polygon::bounds(flat.iter().map(|p| p.truncate()));
+    let k_max = inflation.iter().fold(0.0f64, |m, &k| m.max(k));
+    let bound = 10.0 * k_max * (hi - lo).length().max(1.0);
+    if let Some(&z) = z_local.iter().find(|z| !(z.abs() <= bound)) {
+        return Err(DepthFailure::Implausible(z));
+    }
+    let mut z = vec![0.0; n];
+    for (l, &g) in global.iter().enumerate() {
+        z[g as usize] = z_local[l];
+    }
+    Ok((z, it))
+}
 
+/// The solve failed: finds the connected pieces that fail on their own and gives up, for
+/// each, the one seam most likely to blame (the smallest child's) — the child is then
+/// modelled unmerged, its closing segment as drawn contour — or, for a piece with no seam
+/// left, the part itself. Each is told through `warn`. Always removes something, so the
+/// caller's retry loop ends.
+/// A failed solve, as [`give_up_failing`] needs it.
+struct Failed<'a> {
+    assembly: &'a Assembly,
+    error: &'a DepthFailure,
+    inflation: &'a [f64],
+    names: &'a [&'a str],
+}
+
+fn give_up_failing(
+    failed: &Failed,
+    solve: DepthSolver,
+    outlines: &mut [Option<Outline>],
+    plan: &mut MergePlan,
+    warn: &mut dyn FnMut(usize, String),
+) {
+    let (a, e, inflation) = (failed.assembly, failed.error, failed.inflation);
+    let (count, label) = face_components(a.positions.len(), &a.faces);
+    let mut pieces: Vec<Vec<usize>> = vec![Vec::new(); count];
+    for (f, &c) in label.iter().enumerate() {
+        pieces[c as usize].push(f);
+    }
+    let mut failing: Vec<(Vec<usize>, DepthFailure)> = Vec::new();
+    for faces in &pieces {
+        if let Err(e) = solve(a, faces, inflation) {
+            let mut parts: Vec<usize> = faces
+                .iter()
+                .map(|&f| a.surfaces[a.face_surface[f] as usize].part)
+                .collect();
+            parts.sort_unstable();
+            parts.dedup();
+            failing.push((parts, e));
+        }
+    }
+    if failing.is_empty() {
+        // Only the whole fails (it should not): treat every piece as failing.
+        let parts: Vec<usize> = (0..outlines.len())
+            .filter(|&p| outlines[p].is_some())
+            .collect();
+        failing.push((parts, e.clone()));
+    }
+    for (parts, e) in failing {
+        let area = |p: usize| outlines[p].as_ref().map_or(0.0, |o| o.area());
+        let culprit = plan
+            .runs
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| parts.contains(&r.child))
+            .min_by(|(_, x), (_, y)| area(x.child).total_cmp(&area(y.child)))
+            .map(|(i, _)| i);
+        match culprit {
+            Some(r) => {
+                let run = plan.runs.remove(r);
+                warn(
+                    run.child,
+                    format!(
+                        "its join to \"{}\" could not be inflated ({e}); it is modelled \
+                         unmerged, its closing segment kept as drawn contour",
+                        failed.names.get(run.host).unwrap_or(&"?")
+                    ),
+                );
+            }
+            None => {
+                for p in parts {
+                    if outlines[p].take().is_some() {
+                        warn(
+                            p,
+                            format!("skipped: its surface could not be inflated ({e})"),
+                        );
+                    }
+                }
+                plan.lying_on
+                    .retain(|l| outlines[l.part].is_some() && outlines[l.host].is_some());
+            }
+        }
+    }
+}
+
+/// Merges each closed pair into its host lip vertex and assembles the model.
+fn build_model(
+    sketch: &Sketch,
+    inflation: &[f64],
+    outlines: &[Option<Outline>],
+    plan: &MergePlan,
+    a: Assembly,
+    z: Vec<f64>,
+) -> Model {
+    let n = a.positions.len();
     // Merge each closed pair into its host lip vertex.
     let mut merged_away = vec![false; n];
     let mut target: Vec<u32> = (0..n as u32).collect();
@@ -307,7 +561,7 @@ fn inflate(
         .map(|(i, p)| ModelPart {
             name: p.name.clone(),
             sketch_index: i,
-            inflation: p.inflation,
+            inflation: inflation[i],
         })
         .collect();
     let mut model = Model {
@@ -322,8 +576,7 @@ fn inflate(
         attachments: Vec::new(),
     };
     model.attachments = attachments(&model, outlines, plan);
-    times.seam_closing = it.seam_closing + timer.lap();
-    Ok(model)
+    model
 }
 
 /// Anchors for closed parts lying on another part: each contour vertex of the part, located in
@@ -365,4 +618,127 @@ fn attachments(model: &Model, outlines: &[Option<Outline>], plan: &MergePlan) ->
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::NoClock;
+    use crate::sketch::PartStroke;
+
+    fn ellipse(c: DVec2, r: DVec2, n: usize) -> Vec<DVec2> {
+        (0..n)
+            .map(|i| {
+                let a = i as f64 / n as f64 * std::f64::consts::TAU;
+                c + DVec2::new(r.x * a.cos(), r.y * a.sin())
+            })
+            .collect()
+    }
+
+    /// A body with a leg drawn over it (the leg's closing segment is a seam into the body)
+    /// and a ball on its own.
+    fn body_leg_ball() -> Sketch {
+        let mut leg = Vec::new();
+        for i in 0..=40 {
+            leg.push(DVec2::new(480.0, 380.0 + 5.0 * i as f64));
+        }
+        for i in 0..=40 {
+            leg.push(DVec2::new(530.0, 580.0 - 5.0 * i as f64));
+        }
+        Sketch {
+            canvas: DVec2::new(1000.0, 800.0),
+            parts: vec![
+                PartStroke::new(
+                    "body",
+                    ellipse(DVec2::new(500.0, 350.0), DVec2::new(150.0, 80.0), 200),
+                ),
+                PartStroke::new("leg", leg),
+                PartStroke::new(
+                    "ball",
+                    ellipse(DVec2::new(850.0, 650.0), DVec2::new(40.0, 40.0), 60),
+                ),
+            ],
+            pins: Vec::new(),
+        }
+    }
+
+    fn has_part(a: &Assembly, faces: &[usize], part: usize) -> bool {
+        faces
+            .iter()
+            .any(|&f| a.surfaces[a.face_surface[f] as usize].part == part)
+    }
+
+    #[test]
+    fn a_join_the_solve_cannot_hold_is_modelled_unmerged_and_named() {
+        let s = body_leg_ball();
+        let clean = reconstruct(&s, &ReconstructParams::default(), &NoClock).unwrap();
+        assert_eq!(clean.model.seams.len(), 1);
+        // The leg's join fails (as a singular system would); the leg alone is fine.
+        let solve = |a: &Assembly, faces: &[usize], k: &[f64]| {
+            if has_part(a, faces, 1) && a.seams.iter().any(|s| s.child == 1) {
+                return Err(DepthFailure::Solve(SolveError::NotPositiveDefinite));
+            }
+            solve_faces(a, faces, k, &NoClock)
+        };
+        let rec = reconstruct_with(&s, &ReconstructParams::default(), &NoClock, &solve).unwrap();
+        assert!(rec.model.seams.is_empty());
+        let topo = crate::mesh::topology::analyze(rec.model.vertex_count(), &rec.model.faces);
+        assert!(topo.is_clean(), "{topo:?}");
+        assert_eq!(topo.components, 3, "body, leg and ball each closed");
+        assert_eq!(rec.warnings.len(), 1, "{:?}", rec.warnings);
+        assert_eq!(
+            (rec.warnings[0].index, rec.warnings[0].part.as_str()),
+            (1, "leg")
+        );
+        assert!(
+            rec.warnings[0].message.contains("unmerged"),
+            "{:?}",
+            rec.warnings
+        );
+        assert!(
+            rec.warnings[0].message.contains("singular"),
+            "{:?}",
+            rec.warnings
+        );
+    }
+
+    #[test]
+    fn a_part_the_solve_cannot_hold_at_all_is_skipped_and_the_rest_modelled() {
+        let s = body_leg_ball();
+        let solve = |a: &Assembly, faces: &[usize], k: &[f64]| {
+            if has_part(a, faces, 1) {
+                return Err(DepthFailure::Solve(SolveError::NonFinite));
+            }
+            solve_faces(a, faces, k, &NoClock)
+        };
+        let rec = reconstruct_with(&s, &ReconstructParams::default(), &NoClock, &solve).unwrap();
+        let parts: std::collections::BTreeSet<u32> =
+            rec.model.vertex_part.iter().copied().collect();
+        assert_eq!(parts.into_iter().collect::<Vec<_>>(), vec![0, 2]);
+        let topo = crate::mesh::topology::analyze(rec.model.vertex_count(), &rec.model.faces);
+        assert!(topo.is_clean() && topo.components == 2, "{topo:?}");
+        let named: Vec<_> = rec
+            .warnings
+            .iter()
+            .map(|w| (w.index, w.message.as_str()))
+            .collect();
+        assert_eq!(named.len(), 2, "{named:?}");
+        assert!(named.iter().all(|(i, _)| *i == 1), "{named:?}");
+        assert!(named[1].1.starts_with("skipped"), "{named:?}");
+    }
+
+    #[test]
+    fn a_solve_that_never_succeeds_ends_with_a_message_not_a_loop() {
+        let s = body_leg_ball();
+        let solve = |_: &Assembly, _: &[usize], _: &[f64]| Err(DepthFailure::Implausible(1e30));
+        match reconstruct_with(&s, &ReconstructParams::default(), &NoClock, &solve) {
+            Err(ReconstructError::NothingToModel(w)) => {
+                assert!(w.iter().any(|w| w.message.contains("implausible")), "{w:?}")
+            }
+            other => panic!(
+                "expected NothingToModel, got {:?}",
+                other.map(|r| r.warnings)
+            ),
+        }
+    }
 }

@@ -507,7 +507,11 @@ fn pressures_motions_and_pin_parts_round_trip() {
     let text = format::to_json(&s);
     let back = format::parse(&text).unwrap();
     assert_eq!(s, back);
-    assert_eq!(format::to_json(&back), text, "written byte for byte the same");
+    assert_eq!(
+        format::to_json(&back),
+        text,
+        "written byte for byte the same"
+    );
     // Pressures that do not match the points are dropped with a note, not a refusal.
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["parts"][5]["pressures"] = serde_json::json!([0.5]);
@@ -524,4 +528,95 @@ fn sketch_format_round_trips() {
     assert_eq!(s.parts.len(), 6);
     assert_eq!(s.parts[2].name, "body");
     assert_eq!(s.pins.len(), 6);
+}
+
+/// A bird's head with a small beak whose stroke starts inside the head and runs back along its
+/// own closing segment (a reduced case from a user's drawing, with a ball elsewhere). It used
+/// to fail as a whole: "the linear system is singular".
+#[test]
+fn a_small_part_retracing_its_closing_segment_does_not_fail_the_model() {
+    let s = format::parse(include_str!(
+        "fixtures/regressions/small-part-singular.json"
+    ))
+    .unwrap();
+    for parts in [vec![0, 1, 2], vec![1, 2]] {
+        let mut t = s.clone();
+        t.parts = parts.iter().map(|&i| s.parts[i].clone()).collect();
+        let rec = model(&t);
+        assert_clean(&rec.model, "head and beak");
+        let modelled: std::collections::BTreeSet<u32> =
+            rec.model.vertex_part.iter().copied().collect();
+        assert_eq!(modelled.len(), parts.len(), "every part modelled");
+        // The beak is stitched into the head (one component with it), not given up.
+        let topo = analyze(rec.model.vertex_count(), &rec.model.faces);
+        assert_eq!(topo.components, parts.len() - 1, "{topo:?}");
+        assert_eq!(rec.model.seams.len(), 1);
+        assert!(rec.warnings.is_empty(), "{:?}", rec.warnings);
+        // No sliver left where the stroke ran back along itself: every triangle has a
+        // sensible shape in the drawing plane.
+        for f in &rec.model.faces {
+            let [a, b, c] = f.map(|i| rec.model.positions[i as usize].truncate());
+            let area = 0.5 * monster_mash::geometry::polygon::orient(a, b, c).abs();
+            let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
+            assert!(area > 1e-3 * longest * longest, "sliver {a} {b} {c}");
+        }
+    }
+}
+
+#[test]
+fn strokes_that_retrace_or_pinch_themselves_are_separated() {
+    use monster_mash::sketch::cleanup::{clean_stroke, CleanupParams};
+    let params = CleanupParams::default();
+    // A square drawn with a zero-width spike poking out of its top edge.
+    let mut spike = vec![DVec2::new(100.0, 100.0), DVec2::new(150.0, 100.0)];
+    spike.push(DVec2::new(150.0, 60.0));
+    spike.push(DVec2::new(150.0001, 100.0));
+    spike.extend([
+        DVec2::new(200.0, 100.0),
+        DVec2::new(200.0, 200.0),
+        DVec2::new(100.0, 200.0),
+    ]);
+    let c = clean_stroke(&spike, &params).unwrap();
+    assert_eq!(c.outline.loops.len(), 1);
+    let (lo, _) = c.outline.bounds();
+    // What is left of it after smoothing is a short wedge of real width.
+    assert!(lo.y > 90.0, "the zero-width spike is cut off: {lo}");
+    assert!(monster_mash::sketch::crossing::loops_are_simple(
+        &c.outline.loops,
+        0.4
+    ));
+    assert!(
+        (c.outline.area() - 10_000.0).abs() < 300.0,
+        "{}",
+        c.outline.area()
+    );
+    // Two squares joined by a channel 0.1 px wide: two lobes, neither touching the other.
+    let pinch: Vec<DVec2> = [
+        (0.0, 0.0),
+        (40.0, 0.0),
+        (40.0, 19.95),
+        (80.0, 19.95),
+        (80.0, 0.0),
+        (120.0, 0.0),
+        (120.0, 40.0),
+        (80.0, 40.0),
+        (80.0, 20.05),
+        (40.0, 20.05),
+        (40.0, 40.0),
+        (0.0, 40.0),
+    ]
+    .iter()
+    .map(|&(x, y)| DVec2::new(x, y))
+    .collect();
+    let c = clean_stroke(&pinch, &params).unwrap();
+    assert_eq!(c.outline.loops.len(), 2);
+    assert!(
+        (c.outline.area() - 3200.0).abs() < 100.0,
+        "{}",
+        c.outline.area()
+    );
+    assert!(monster_mash::sketch::crossing::loops_are_simple(
+        &c.outline.loops,
+        0.4
+    ));
 }

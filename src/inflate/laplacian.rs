@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-/// Cotangents are clamped to this magnitude so a sliver cannot blow up the system.
+/// Largest cotangent magnitude a face may contribute, so a sliver cannot blow up the system.
 const COT_LIMIT: f64 = 1.0e4;
 
 fn cot(a: DVec3, b: DVec3) -> f64 {
@@ -13,11 +13,18 @@ fn cot(a: DVec3, b: DVec3) -> f64 {
     if c <= 0.0 {
         return 0.0;
     }
-    (a.dot(b) / c).clamp(-COT_LIMIT, COT_LIMIT)
+    a.dot(b) / c
 }
 
 /// Per face, the half cotangent weight of each edge: entry k belongs to the edge opposite
 /// corner k, i.e. (f[k+1], f[k+2]).
+///
+/// A face whose cotangents exceed [`COT_LIMIT`] has all three scaled down by the same factor.
+/// Each face's 3×3 stiffness block is positive semi-definite (its only null vector is the
+/// constant) however obtuse the face; scaling the block keeps that, whereas clamping one
+/// cotangent alone makes a sliver's block indefinite — and with it the whole system, which
+/// then fails to factorise although every surface is held. Zero-area or non-finite faces
+/// contribute nothing.
 pub fn half_cot_weights(positions: &[DVec3], faces: &[[u32; 3]]) -> Vec<[f64; 3]> {
     faces
         .iter()
@@ -27,6 +34,14 @@ pub fn half_cot_weights(positions: &[DVec3], faces: &[[u32; 3]]) -> Vec<[f64; 3]
             for k in 0..3 {
                 let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
                 w[k] = 0.5 * cot(b - a, c - a);
+            }
+            let big = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            if !big.is_finite() {
+                return [0.0; 3];
+            }
+            if big > 0.5 * COT_LIMIT {
+                let s = 0.5 * COT_LIMIT / big;
+                w.iter_mut().for_each(|x| *x *= s);
             }
             w
         })

@@ -3,6 +3,7 @@
 //! A [`Model`] lives in **model space**: canvas pixels, x right, y down, z into the screen (the
 //! front surface has the smaller z), faces wound so normals point out of the solid.
 
+pub mod crease;
 pub mod stitch;
 pub mod topology;
 pub mod triangulate;

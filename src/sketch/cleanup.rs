@@ -153,6 +153,10 @@ pub struct Cleaned {
     pub notes: Vec<String>,
 }
 
+/// Stretches of an outline closer than this share of the sample spacing are treated as
+/// touching (see [`crossing::separate_near_touches`]).
+const NEAR_TOUCH: f64 = 0.25;
+
 /// Cleans one stroke (canvas px) into an outline.
 pub fn clean_stroke(raw: &[DVec2], params: &CleanupParams) -> Result<Cleaned, PartProblem> {
     let spacing = params.spacing.max(1e-6);
@@ -196,6 +200,13 @@ pub fn clean_stroke(raw: &[DVec2], params: &CleanupParams) -> Result<Cleaned, Pa
         // Smoothing pulled a tight spot across itself; keep the unsmoothed loops instead.
         loops = crossing::resolve(resample(&pts, spacing), &mut Vec::new())
             .map_err(PartProblem::Tangled)?;
+    }
+    loops = crossing::separate_near_touches(loops, NEAR_TOUCH * spacing)
+        .map_err(PartProblem::Tangled)?;
+    if !crossing::loops_are_simple(&loops, 1e-7 * spacing) {
+        return Err(PartProblem::Tangled(
+            "it runs back along itself and could not be separated".into(),
+        ));
     }
     let before = loops.len();
     let total: f64 = loops.iter().map(|l| signed_area(&l.points).abs()).sum();

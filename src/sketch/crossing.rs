@@ -8,6 +8,12 @@
 //!    boundary when the winding number just inside it is nonzero and just outside it is zero, or
 //!    the other way round (a hole). Loops inside a region of the same winding sign vanish.
 //!
+//! 3. **Near touches.** A stroke that retraces a stretch of itself (a beak whose stroke starts
+//!    along its own closing segment, a scribbled spike) encloses a zero-width sliver there; two
+//!    stretches that come within a fraction of a pixel pinch the region. Neither is a crossing,
+//!    and both give triangles of no area whose cotangent weights make the height-field system
+//!    numerically singular. [`separate_near_touches`] cuts slivers off and splits pinches.
+//!
 //! spade accepts only constraint edges that meet at end points, so whatever comes out of here is
 //! checked with [`loops_are_simple`].
 
@@ -113,6 +119,76 @@ pub fn resolve(ring: Loop, notes: &mut Vec<String>) -> Result<Vec<Loop>, String>
         ));
     }
     Ok(kept)
+}
+
+/// Most slivers and pinches one stroke may have removed before it is called tangled.
+const MAX_NEAR_TOUCHES: usize = 64;
+
+/// The first pair of non-adjacent segments closer than `tol` (px), as (i, j) with i < j.
+fn first_near_touch(points: &[DVec2], tol: f64) -> Option<(usize, usize)> {
+    let n = points.len();
+    let segs = segments(points);
+    let mut found = None;
+    for_each_overlapping_pair(&segs, tol, |i, j| {
+        if !adjacent(i, j, n) && segments_touch(segs[i].0, segs[i].1, segs[j].0, segs[j].1, tol) {
+            found = Some((i, j));
+            return false;
+        }
+        true
+    });
+    found
+}
+
+/// Removes zero-width slivers from each loop and splits loops where two stretches pinch
+/// together (non-adjacent edges closer than `tol` px).
+///
+/// For a near touch between edges i and j, the shorter of the two arcs between them is a
+/// sliver when its mean width (area over half its length) is under `2·tol`: those points are
+/// dropped. Otherwise the loop is split there into two loops (a pinched waist becomes two
+/// lobes; a nearly closed bay becomes a hole, as even–odd containment reads it).
+pub fn separate_near_touches(loops: Vec<Loop>, tol: f64) -> Result<Vec<Loop>, String> {
+    let mut todo = loops;
+    let mut done = Vec::new();
+    let mut budget = MAX_NEAR_TOUCHES;
+    while let Some(l) = todo.pop() {
+        if l.len() < 3 {
+            continue;
+        }
+        let Some((i, j)) = first_near_touch(&l.points, tol) else {
+            done.push(l);
+            continue;
+        };
+        if budget == 0 {
+            return Err(format!(
+                "it touches itself in more than {MAX_NEAR_TOUCHES} places"
+            ));
+        }
+        budget -= 1;
+        let n = l.len();
+        // Inner arc: points i+1..=j; outer arc: j+1..n, 0..=i.
+        let take = |range: &mut dyn Iterator<Item = usize>| -> Loop {
+            let idx: Vec<usize> = range.collect();
+            Loop {
+                points: idx.iter().map(|&k| l.points[k]).collect(),
+                closing: idx.iter().map(|&k| l.closing[k]).collect(),
+            }
+        };
+        let inner = take(&mut (i + 1..=j));
+        let outer = take(&mut (j + 1..n).chain(0..=i));
+        let (small, large) = if inner.len() <= outer.len() {
+            (inner, outer)
+        } else {
+            (outer, inner)
+        };
+        let length: f64 = small.points.windows(2).map(|w| w[0].distance(w[1])).sum();
+        if signed_area(&small.points).abs() < tol * length {
+            todo.push(large);
+        } else {
+            todo.push(small);
+            todo.push(large);
+        }
+    }
+    Ok(done)
 }
 
 /// Cuts both tails at the crossing nearest the ends of the drawn stroke, if that crossing is

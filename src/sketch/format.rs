@@ -226,14 +226,13 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
             })
         })
         .collect::<Result<Vec<_>, FormatError>>()?;
-    Ok((
-        Sketch {
-            canvas,
-            parts,
-            pins,
-        },
-        notes,
-    ))
+    let sketch = Sketch {
+        canvas,
+        parts,
+        pins,
+    };
+    super::limits::check(&sketch).map_err(|e| FormatError::Parse(e.to_string()))?;
+    Ok((sketch, notes))
 }
 
 fn file_of(sketch: &Sketch) -> FileSketch {

@@ -6,6 +6,7 @@
 pub mod cleanup;
 pub mod crossing;
 pub mod format;
+pub mod limits;
 pub mod merge;
 
 use crate::animation::Track;
