@@ -17,6 +17,8 @@ pub mod animation;
 pub mod cli;
 pub mod clock;
 pub mod formats;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod fuzz;
 pub mod geometry;
 pub mod inflate;
 pub mod linalg;

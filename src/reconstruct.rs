@@ -413,7 +413,7 @@ fn solve_faces(
     let (lo, hi) = crate::geometry::polygon::bounds(flat.iter().map(|p| p.truncate()));
     let k_max = inflation.iter().fold(0.0f64, |m, &k| m.max(k));
     let bound = 10.0 * k_max * (hi - lo).length().max(1.0);
-    if let Some(&z) = z_local.iter().find(|z| !(z.abs() <= bound)) {
+    if let Some(&z) = z_local.iter().find(|z| z.is_nan() || z.abs() > bound) {
         return Err(DepthFailure::Implausible(z));
     }
     let mut z = vec![0.0; n];

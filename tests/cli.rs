@@ -294,3 +294,85 @@ fn bench_prints_json_rows_for_three_sizes() {
     assert!(v("inflate/total@x0.5") < v("inflate/total@default"));
     assert!(v("inflate/total@default") < v("inflate/total@x1.4"));
 }
+
+/// `mm pose … | head -3`: the reader goes away after three lines; mm ends quietly.
+#[test]
+fn a_closed_output_pipe_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let out = tmp("pipe.obj");
+    for args in [
+        vec![
+            "pose",
+            FIXTURE,
+            "--out",
+            out.to_str().unwrap(),
+            "--frames",
+            "200",
+        ],
+        vec!["fuzz", "--count", "60", "--hostile", "0", "--density", "48"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_mm"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("mm runs");
+        let stdout = child.stdout.take().unwrap();
+        let mut lines = BufReader::new(stdout).lines();
+        if args[0] == "pose" {
+            for _ in 0..3 {
+                lines.next().expect("a line").expect("readable");
+            }
+        }
+        drop(lines);
+        let result = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert!(
+            result.status.success(),
+            "{args:?}: {:?} {stderr}",
+            result.status
+        );
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn fuzz_prints_one_line_of_counts() {
+    let (code, stdout, stderr) = mm(&[
+        "fuzz",
+        "--count",
+        "12",
+        "--seed",
+        "40",
+        "--hostile",
+        "18",
+        "--density",
+        "30",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 1, "{stdout}");
+    let v: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
+    assert_eq!(v["characters"], 12);
+    assert_eq!(v["hostile"], 18);
+    assert_eq!(v["seed"], 40);
+    assert_eq!(v["failures"], 0, "{v}");
+    let counted = ["models", "warnings", "messages"]
+        .iter()
+        .map(|k| v[k].as_u64().unwrap())
+        .sum::<u64>();
+    assert_eq!(counted, 30, "{v}");
+    assert!(
+        v["messages"].as_u64().unwrap() > 0,
+        "hostile files include refusals: {v}"
+    );
+    assert_eq!(v["hostile_kinds"].as_object().unwrap().len(), 18);
+    let (code, _, stderr) = mm(&["fuzz", "--count", "x"]);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("--count must be a whole number"),
+        "{stderr}"
+    );
+}

@@ -115,6 +115,5 @@ pub fn run(args: &[String]) -> Result<(), String> {
     });
     let mut stats = statistics(&model, ms, &rec.warnings);
     stats["settle"] = settle_info;
-    println!("{stats}");
-    Ok(())
+    super::emit(&stats.to_string())
 }

@@ -2,8 +2,26 @@
 //! library so tests can drive it without spawning a process.
 
 pub mod bench;
+pub mod fuzz;
 pub mod inflate;
 pub mod pose;
+
+use std::io::Write;
+
+/// What [`run`] returns when stdout's reader went away (`mm pose … | head -3`): not a failure
+/// to report, the command just ends (quietly, exit status 0).
+pub const OUTPUT_CLOSED: &str = "the output was closed";
+
+/// Writes one line to stdout. A closed pipe ends the command through [`OUTPUT_CLOSED`]
+/// instead of the panic `println!` gives.
+pub fn emit(line: &str) -> Result<(), String> {
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{line}").and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(OUTPUT_CLOSED.into()),
+        Err(e) => Err(format!("cannot write the output: {e}")),
+    }
+}
 
 /// Runs `mm` with `args` (without the program name). Errors are user-facing messages.
 pub fn run(args: &[String]) -> Result<(), String> {
@@ -11,10 +29,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         Some("inflate") => inflate::run(&args[1..]),
         Some("bench") => bench::run(&args[1..]),
         Some("pose") => pose::run(&args[1..]),
-        Some("-h") | Some("--help") | Some("help") | None => {
-            println!("{USAGE}");
-            Ok(())
-        }
+        Some("fuzz") => fuzz::run(&args[1..]),
+        Some("-h") | Some("--help") | Some("help") | None => emit(USAGE),
         Some(other) => Err(format!("unknown command \"{other}\"\n{USAGE}")),
     }
 }
@@ -24,7 +40,8 @@ pub const USAGE: &str = "usage:
              [--settle none|depth]
   mm pose SKETCH.json --out POSED.obj|POSED.glb [--space export|canvas]
           [--rotations planar|full] [--frames N] [--density PX] [--budget-ms MS]
-  mm bench [--json] [--runs N] [SKETCH.json]";
+  mm bench [--json] [--runs N] [SKETCH.json]
+  mm fuzz [--count N] [--seed S] [--density PX] [--hostile N] [--jobs J] [--dump DIR]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.
 pub struct Args {
@@ -113,8 +130,18 @@ pub fn write_model(
     std::fs::write(out, bytes).map_err(|e| format!("cannot write {out}: {e}"))
 }
 
-/// Reads and parses a sketch file, with the file name in any message.
+/// Reads and parses a sketch file, with the file name in any message. Files larger than
+/// [`crate::sketch::limits::MAX_FILE_BYTES`] are refused before they are read.
 pub fn load_sketch(path: &str) -> Result<crate::sketch::Sketch, String> {
+    use crate::sketch::limits::MAX_FILE_BYTES;
+    let size = std::fs::metadata(path)
+        .map_err(|e| format!("cannot read {path}: {e}"))?
+        .len();
+    if size > MAX_FILE_BYTES as u64 {
+        return Err(format!(
+            "{path}: the file is {size} bytes; sketch files of more than {MAX_FILE_BYTES} bytes are not read"
+        ));
+    }
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
     crate::sketch::format::parse(&text).map_err(|e| format!("{path}: {e}"))
 }

@@ -93,9 +93,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
     solver.set_pins(&t).map_err(|e| e.to_string())?;
     let frame_log = |frame: usize, r: &crate::solver::StepReport| {
-        println!(
-            "{}",
-            json!({
+        super::emit(
+            &json!({
                 "frame": frame,
                 "ms": r.ms,
                 "max_violation_px": r.max_violation,
@@ -103,20 +102,21 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 "numeric_factorizations": r.numeric_factorizations,
                 "energy": r.energy,
             })
-        );
+            .to_string(),
+        )
     };
     // Frame 0 binds the pins (the one numeric factorisation); frames 1..=N drag.
     let r0 = solver
         .step(Budget::ms(budget), &clock)
         .map_err(|e| e.to_string())?;
-    frame_log(0, &r0);
+    frame_log(0, &r0)?;
     for f in 1..=frames {
         let (t, _) = targets(&solver.rest.model, &at_frame(f));
         solver.set_pins(&t).map_err(|e| e.to_string())?;
         let r = solver
             .step(Budget::ms(budget), &clock)
             .map_err(|e| e.to_string())?;
-        frame_log(f, &r);
+        frame_log(f, &r)?;
     }
     let t1 = clock.now_ms();
     let (settle_frames, last) = solver
@@ -134,6 +134,5 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "active_constraints": last.active_constraints,
         "converged": last.converged,
     });
-    println!("{stats}");
-    Ok(())
+    super::emit(&stats.to_string())
 }

@@ -125,8 +125,16 @@ impl CleanupParams {
 pub enum PartProblem {
     TooFewPoints(usize),
     ZeroArea,
-    TooSmall { area: f64, min: f64 },
+    TooSmall {
+        area: f64,
+        min: f64,
+    },
     Tangled(String),
+    /// The outline would need more than [`MAX_SAMPLES`] boundary samples at this spacing.
+    TooLong {
+        length: f64,
+        spacing: f64,
+    },
 }
 
 impl fmt::Display for PartProblem {
@@ -142,6 +150,10 @@ impl fmt::Display for PartProblem {
                 "the part is too small to inflate ({area:.1} px², the minimum is {min:.1} px²)"
             ),
             PartProblem::Tangled(m) => write!(f, "the stroke crosses itself too much: {m}"),
+            PartProblem::TooLong { length, spacing } => write!(
+                f,
+                "the stroke is {length:.3e} px long, too long to sample every {spacing} px"
+            ),
         }
     }
 }
@@ -156,6 +168,11 @@ pub struct Cleaned {
 /// Stretches of an outline closer than this share of the sample spacing are treated as
 /// touching (see [`crossing::separate_near_touches`]).
 const NEAR_TOUCH: f64 = 0.25;
+
+/// Most boundary samples one stroke may get. [`crate::reconstruct::reconstruct`] chooses the
+/// spacing so a sketch stays far below it; this is the guard against an allocation that
+/// grows with the stroke's length for any other caller.
+pub const MAX_SAMPLES: f64 = 1.0e6;
 
 /// Cleans one stroke (canvas px) into an outline.
 pub fn clean_stroke(raw: &[DVec2], params: &CleanupParams) -> Result<Cleaned, PartProblem> {
@@ -183,6 +200,11 @@ pub fn clean_stroke(raw: &[DVec2], params: &CleanupParams) -> Result<Cleaned, Pa
         .sum();
     if fan < 1e-9 * spacing * spacing {
         return Err(PartProblem::ZeroArea);
+    }
+    let length = crate::sketch::limits::stroke_extent(&pts).0;
+    let samples = length / spacing;
+    if samples.is_nan() || samples > MAX_SAMPLES {
+        return Err(PartProblem::TooLong { length, spacing });
     }
     let ring = resample(&pts, spacing);
     if ring.points.len() < 3 {

@@ -37,8 +37,9 @@ fn adjacent(i: usize, j: usize, n: usize) -> bool {
     i == j || (i + 1) % n == j || (j + 1) % n == i
 }
 
-/// All proper crossings of a closed polyline: (segment i, segment j, point), i < j.
-fn crossings(points: &[DVec2], first_only: bool) -> Vec<(usize, usize, DVec2)> {
+/// Proper crossings of a closed polyline, (segment i, segment j, point) with i < j, at most
+/// `limit` of them (a scribble can have millions; more than [`MAX_CROSSINGS`] is tangled).
+fn crossings(points: &[DVec2], limit: usize) -> Vec<(usize, usize, DVec2)> {
     let n = points.len();
     let segs = segments(points);
     let mut out = Vec::new();
@@ -46,13 +47,16 @@ fn crossings(points: &[DVec2], first_only: bool) -> Vec<(usize, usize, DVec2)> {
         if !adjacent(i, j, n) {
             if let Some((_, x)) = proper_crossing(segs[i].0, segs[i].1, segs[j].0, segs[j].1) {
                 out.push((i, j, x));
-                return !first_only;
+                return out.len() < limit;
             }
         }
         true
     });
     out
 }
+
+/// Most crossings looked at before a stroke is called tangled.
+const MAX_CROSSINGS: usize = 4 * MAX_SPLITS;
 
 /// Whether the loops are simple and pairwise disjoint, with no two non-adjacent edges closer
 /// than `tol` px.
@@ -84,14 +88,17 @@ pub fn loops_are_simple(loops: &[Loop], tol: f64) -> bool {
 
 /// Resolves self-crossings of a closed, resampled stroke into boundary loops.
 pub fn resolve(ring: Loop, notes: &mut Vec<String>) -> Result<Vec<Loop>, String> {
-    let found = crossings(&ring.points, false);
+    let found = crossings(&ring.points, MAX_CROSSINGS + 1);
     if found.is_empty() {
         return Ok(vec![ring]);
+    }
+    if found.len() > MAX_CROSSINGS {
+        return Err(format!("more than {MAX_CROSSINGS} self-crossings"));
     }
     let ring = match trim_overshoot(&ring, &found) {
         Some(trimmed) => {
             notes.push("the stroke overshot its start; the overshoot was trimmed".into());
-            if crossings(&trimmed.points, true).is_empty() {
+            if crossings(&trimmed.points, 1).is_empty() {
                 return Ok(vec![trimmed]);
             }
             trimmed
@@ -223,7 +230,7 @@ fn split(l: Loop, out: &mut Vec<Loop>, budget: &mut usize) {
         out.push(l);
         return;
     }
-    let Some(&(i, j, _)) = crossings(&l.points, true).first() else {
+    let Some(&(i, j, _)) = crossings(&l.points, 1).first() else {
         out.push(l);
         return;
     };

@@ -32,10 +32,11 @@ pub const MAX_COORDINATE: f64 = 1.0e6;
 pub const INFLATION_RANGE: (f64, f64) = (1.0e-3, 1.0e3);
 /// Largest sketch file read (bytes): more than a million points with their pressures.
 pub const MAX_FILE_BYTES: usize = 64 << 20;
-/// Most vertices a model may have. The quadruped at the default density has ~6,400; a
-/// canvas-filling blob at 1000 × 800 px about 20,000. Sketches that would exceed it are
-/// modelled coarser (see [`density_scale`]).
-pub const VERTEX_BUDGET: usize = 60_000;
+/// Most vertices a model may have. The quadruped at the default density has ~6,400, a
+/// canvas-filling blob at 1000 × 800 px about 22,000; a model of 40,000 is built in about
+/// 0.3 s natively. Sketches that would exceed it are modelled coarser (see
+/// [`density_scale`]).
+pub const VERTEX_BUDGET: usize = 40_000;
 
 /// Why a sketch is refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -166,14 +167,17 @@ pub fn stroke_extent(points: &[DVec2]) -> (f64, f64) {
 /// [`VERTEX_BUDGET`] when sampled at `spacing` px on its boundary with interior edges of
 /// `edge` px. 1 for every drawing of ordinary size.
 ///
-/// Estimate: boundary samples `L/spacing` (each also seeds about two grading vertices per
-/// side), plus interior vertices on both sides, `2·A / (0.866·edge²)`. Both terms shrink
-/// with `s` (as `1/s` and `1/s²`), so `s` is the positive root of a quadratic.
+/// Estimate, fitted to the quadruped, generated characters and disks (within 10 %):
+/// `2·L/spacing` for the boundary samples and the grading rows they seed on both sides, plus
+/// `2·A / (0.56·edge²)` interior vertices on both sides (refinement leaves triangles somewhat
+/// smaller than its area limit). Both terms shrink with `s` (as `1/s` and `1/s²`), so `s` is
+/// the positive root of a quadratic.
 pub fn density_scale(total_length: f64, total_area: f64, spacing: f64, edge: f64) -> f64 {
-    const GRADING: f64 = 3.0;
+    const GRADING: f64 = 2.0;
+    const AREA_PER_VERTEX: f64 = 0.56;
     let budget = VERTEX_BUDGET as f64;
     let b = GRADING * total_length / spacing.max(1e-9);
-    let a = 2.0 * total_area / (0.866 * edge.max(1e-9).powi(2));
+    let a = 2.0 * total_area / (AREA_PER_VERTEX * edge.max(1e-9).powi(2));
     if !(a.is_finite() && b.is_finite()) {
         return f64::MAX;
     }

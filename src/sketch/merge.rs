@@ -11,8 +11,10 @@
 
 use super::cleanup::Outline;
 use super::Side;
-use crate::geometry::polygon::segments_touch;
+use crate::geometry::band_index::BandIndex;
+use crate::geometry::polygon::{for_each_overlapping_pair, segments_touch};
 use glam::DVec2;
+use std::collections::HashSet;
 
 /// Classification settings (px).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,28 +75,39 @@ pub struct MergePlan {
     pub notes: Vec<(usize, String)>,
 }
 
-fn host_of(outlines: &[Option<Outline>], p: usize, q: DVec2, margin: f64) -> Option<usize> {
+fn host_of(index: &[Option<BandIndex>], p: usize, q: DVec2, margin: f64) -> Option<usize> {
     let inside = |h: usize| {
-        outlines[h].as_ref().is_some_and(|o| {
+        index[h].as_ref().is_some_and(|o| {
             let (lo, hi) = o.bounds();
             q.x > lo.x
                 && q.y > lo.y
                 && q.x < hi.x
                 && q.y < hi.y
                 && o.contains(q)
-                && o.distance_to_boundary(q) > margin
+                && !o.any_edge_within(q, margin)
         })
     };
     (0..p)
         .rev()
         .find(|&h| inside(h))
-        .or_else(|| (p + 1..outlines.len()).find(|&h| inside(h)))
+        .or_else(|| (p + 1..index.len()).find(|&h| inside(h)))
+}
+
+fn index_of(outlines: &[Option<Outline>]) -> Vec<Option<BandIndex>> {
+    outlines
+        .iter()
+        .map(|o| {
+            o.as_ref()
+                .map(|o| BandIndex::new(o.loops.iter().map(|l| l.points.as_slice())))
+        })
+        .collect()
 }
 
 /// Classifies every part's closing segments, rotating loops so no seam wraps past index 0.
 /// `outlines[i]` is `None` for parts that were rejected.
 pub fn classify(outlines: &mut [Option<Outline>], params: &MergeParams) -> MergePlan {
     let mut plan = MergePlan::default();
+    let index = index_of(outlines);
     for p in 0..outlines.len() {
         let Some(outline) = &outlines[p] else {
             continue;
@@ -104,7 +117,7 @@ pub fn classify(outlines: &mut [Option<Outline>], params: &MergeParams) -> Merge
             let hosts: Vec<Option<usize>> = (0..l.len())
                 .map(|k| {
                     if l.closing[k] {
-                        host_of(outlines, p, l.points[k], params.inside_margin)
+                        host_of(&index, p, l.points[k], params.inside_margin)
                     } else {
                         None
                     }
@@ -160,7 +173,7 @@ pub fn classify(outlines: &mut [Option<Outline>], params: &MergeParams) -> Merge
         }
     }
     drop_conflicting_runs(outlines, &mut plan);
-    find_lying_on(outlines, &mut plan);
+    find_lying_on(outlines, &index, &mut plan);
     plan
 }
 
@@ -176,34 +189,49 @@ fn outline_contains(loops: &[super::cleanup::Loop], p: DVec2) -> bool {
 /// Two seams cut into the same host surface must not touch: spade cannot insert crossing
 /// constraints, and two children sharing one lip would make the surface non-manifold. The later
 /// part (nearer the viewer) gives its seam up and keeps that stretch as drawn contour.
+///
+/// Touching pairs are found in one sweep over every seam's edges, so hundreds of seams cost
+/// little more than a few.
 fn drop_conflicting_runs(outlines: &[Option<Outline>], plan: &mut MergePlan) {
     const TOUCH: f64 = 0.5;
-    let mut keep = vec![true; plan.runs.len()];
-    for b in 0..plan.runs.len() {
-        for a in 0..b {
-            if !keep[a] {
-                continue;
-            }
-            let (ra, rb) = (&plan.runs[a], &plan.runs[b]);
-            // Two parts each stitched into the other: their seam ends would be joined by an
-            // edge of both hosts (four triangles on one edge). Keep one of the two seams.
-            if ra.child == rb.host && rb.child == ra.host {
-                keep[b] = false;
-                break;
-            }
-            if ra.host != rb.host || ra.side != rb.side {
-                continue;
-            }
-            let (pa, pb) = (ra.points(outlines), rb.points(outlines));
-            let touch = pa.windows(2).any(|sa| {
-                pb.windows(2)
-                    .any(|sb| segments_touch(sa[0], sa[1], sb[0], sb[1], TOUCH))
-            });
-            if touch {
-                keep[b] = false;
-                break;
-            }
+    let runs = &plan.runs;
+    let mut segs = Vec::new();
+    let mut owner = Vec::new();
+    for (r, run) in runs.iter().enumerate() {
+        for w in run.points(outlines).windows(2) {
+            segs.push((w[0], w[1]));
+            owner.push(r);
         }
+    }
+    // conflicts[b]: earlier runs a that b conflicts with.
+    let mut conflicts: Vec<HashSet<usize>> = vec![HashSet::new(); runs.len()];
+    for_each_overlapping_pair(&segs, TOUCH, |i, j| {
+        let (a, b) = (owner[i].min(owner[j]), owner[i].max(owner[j]));
+        let (ra, rb) = (&runs[a], &runs[b]);
+        if a != b
+            && ra.host == rb.host
+            && ra.side == rb.side
+            && !conflicts[b].contains(&a)
+            && segments_touch(segs[i].0, segs[i].1, segs[j].0, segs[j].1, TOUCH)
+        {
+            conflicts[b].insert(a);
+        }
+        true
+    });
+    // Two parts each stitched into the other: their seam ends would be joined by an edge of
+    // both hosts (four triangles on one edge). Keep one of the two seams.
+    let mut by_pair: std::collections::HashMap<(usize, usize), Vec<usize>> = Default::default();
+    for (r, run) in runs.iter().enumerate() {
+        by_pair.entry((run.child, run.host)).or_default().push(r);
+    }
+    for (b, rb) in runs.iter().enumerate() {
+        if let Some(others) = by_pair.get(&(rb.host, rb.child)) {
+            conflicts[b].extend(others.iter().copied().filter(|&a| a < b));
+        }
+    }
+    let mut keep = vec![true; runs.len()];
+    for b in 0..runs.len() {
+        keep[b] = !conflicts[b].iter().any(|&a| keep[a]);
     }
     let mut i = 0;
     plan.runs.retain(|r| {
@@ -222,7 +250,7 @@ fn drop_conflicting_runs(outlines: &[Option<Outline>], plan: &mut MergePlan) {
 }
 
 /// Closed parts (no seam) whose region lies inside another part's region.
-fn find_lying_on(outlines: &[Option<Outline>], plan: &mut MergePlan) {
+fn find_lying_on(outlines: &[Option<Outline>], index: &[Option<BandIndex>], plan: &mut MergePlan) {
     for p in 0..outlines.len() {
         let Some(o) = &outlines[p] else { continue };
         if plan.runs.iter().any(|r| r.child == p) {
@@ -233,10 +261,22 @@ fn find_lying_on(outlines: &[Option<Outline>], plan: &mut MergePlan) {
             .iter()
             .flat_map(|l| l.points.iter().copied())
             .collect();
+        let (plo, phi) = o.bounds();
+        let need = (0.9 * pts.len() as f64).ceil() as usize;
         let covers = |h: usize| {
-            outlines[h].as_ref().is_some_and(|oh| {
-                let inside = pts.iter().filter(|&&q| oh.contains(q)).count();
-                inside as f64 >= 0.9 * pts.len() as f64
+            index[h].as_ref().is_some_and(|oh| {
+                let (lo, hi) = oh.bounds();
+                if phi.x < lo.x || plo.x > hi.x || phi.y < lo.y || plo.y > hi.y {
+                    return false;
+                }
+                let mut inside = 0;
+                for (k, &q) in pts.iter().enumerate() {
+                    inside += usize::from(oh.contains(q));
+                    if inside + (pts.len() - k - 1) < need {
+                        return false;
+                    }
+                }
+                inside >= need
             })
         };
         let host = (0..p)

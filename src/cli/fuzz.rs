@@ -1,0 +1,230 @@
+//! `mm fuzz`: models generated characters and hostile files by the thousand and prints one
+//! JSON line of counts.
+//!
+//! ```text
+//! mm fuzz [--count N] [--seed S] [--density PX] [--hostile H] [--jobs J] [--dump DIR]
+//! ```
+//! Characters use seeds `S, S+1, …, S+N−1`; hostile files (default `H = N/20`) seeds
+//! `S, …, S+H−1`, their kind chosen by the seed. A case fails when a character gives no model
+//! or loses its body, any model is not closed, oriented, manifold and finite, anything
+//! panics, or a case takes longer than [`SLOW_MS`]. The seeds of failures are listed; one is
+//! reproduced with `mm fuzz --count 1 --seed SEED --hostile 0` (or `--count 0 --hostile 1`).
+
+use super::Args;
+use crate::clock::{Clock, SystemClock};
+use crate::fuzz::{characters, check_file, check_sketch, hostile, Outcome};
+use crate::reconstruct::ReconstructParams;
+use crate::sketch::format;
+use serde_json::{json, Map, Value};
+use std::collections::BTreeMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// A case that takes longer than this (ms) counts as a hang.
+pub const SLOW_MS: f64 = 2_000.0;
+/// Most failing seeds listed in the summary.
+const LISTED: usize = 20;
+
+#[derive(Default)]
+struct Tally {
+    models: usize,
+    warnings: usize,
+    messages: usize,
+    failures: usize,
+    panics: usize,
+    slow: usize,
+    total_ms: f64,
+    max_ms: f64,
+    max_seed: u64,
+    failed: Vec<Value>,
+    by_kind: BTreeMap<String, ([usize; 3], f64)>,
+}
+
+#[derive(Clone, Copy)]
+enum Case {
+    Character(u64),
+    Hostile(u64),
+}
+
+fn run_case(case: Case, params: &ReconstructParams, clock: &dyn Clock) -> (Outcome, String) {
+    match case {
+        Case::Character(seed) => {
+            let c = characters::character(seed);
+            (
+                check_sketch(&c.sketch, params, Some(c.body), clock),
+                "character".into(),
+            )
+        }
+        Case::Hostile(seed) => {
+            let (text, kind) = hostile::file(seed);
+            (check_file(&text, params, clock), kind.to_string())
+        }
+    }
+}
+
+fn dump(dir: &str, case: Case) {
+    let (name, text) = match case {
+        Case::Character(s) => (
+            format!("character-{s}.json"),
+            format::to_json(&characters::character(s).sketch),
+        ),
+        Case::Hostile(s) => (format!("hostile-{s}.json"), hostile::file(s).0),
+    };
+    let _ = std::fs::create_dir_all(dir);
+    let _ = std::fs::write(std::path::Path::new(dir).join(name), text);
+}
+
+pub fn run(args: &[String]) -> Result<(), String> {
+    let a = Args::parse(
+        args,
+        &["count", "seed", "density", "hostile", "jobs", "dump"],
+        &[],
+    )?;
+    let int = |name: &str, default: u64| -> Result<u64, String> {
+        match a.value(name) {
+            None => Ok(default),
+            Some(v) => v
+                .parse::<u64>()
+                .map_err(|_| format!("--{name} must be a whole number, not \"{v}\"")),
+        }
+    };
+    let count = int("count", 1_000)?;
+    let seed = int("seed", 1)?;
+    let hostile_count = int("hostile", count / 20)?;
+    let jobs = int("jobs", 1)?.clamp(1, 64) as usize;
+    let params = a.reconstruct_params()?;
+    let dump_dir = a.value("dump").map(str::to_string);
+
+    let cases: Vec<Case> = (0..count)
+        .map(|i| Case::Character(seed.wrapping_add(i)))
+        .chain((0..hostile_count).map(|i| Case::Hostile(seed.wrapping_add(i))))
+        .collect();
+    let next = AtomicUsize::new(0);
+    let tally = Mutex::new(Tally::default());
+    // Panics are counted, not printed (the seeds say where to look).
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let started = SystemClock::default();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                let clock = SystemClock::default();
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&case) = cases.get(i) else { break };
+                    let t0 = clock.now_ms();
+                    let result = catch_unwind(AssertUnwindSafe(|| run_case(case, &params, &clock)));
+                    let ms = clock.now_ms() - t0;
+                    let (case_seed, hostile) = match case {
+                        Case::Character(s) => (s, false),
+                        Case::Hostile(s) => (s, true),
+                    };
+                    let mut t = match tally.lock() {
+                        Ok(t) => t,
+                        Err(p) => p.into_inner(),
+                    };
+                    t.total_ms += ms;
+                    if ms > t.max_ms {
+                        t.max_ms = ms;
+                        t.max_seed = case_seed;
+                    }
+                    let (failure, kind) = match result {
+                        Err(_) => {
+                            t.panics += 1;
+                            (Some("panic".to_string()), None)
+                        }
+                        Ok((outcome, kind)) => {
+                            let slot = match &outcome {
+                                Outcome::Model | Outcome::Warnings(_) => 0,
+                                Outcome::Message(_) => 1,
+                                Outcome::Failure(_) => 2,
+                            };
+                            if hostile {
+                                let k = t.by_kind.entry(kind.clone()).or_default();
+                                k.0[slot] += 1;
+                                k.1 = k.1.max(ms);
+                            }
+                            match outcome {
+                                Outcome::Model => t.models += 1,
+                                Outcome::Warnings(_) => t.warnings += 1,
+                                Outcome::Message(_) => t.messages += 1,
+                                Outcome::Failure(why) => {
+                                    t.failures += 1;
+                                    return_failure(&mut t, case_seed, hostile, &why);
+                                }
+                            }
+                            (None, Some(kind))
+                        }
+                    };
+                    if let Some(why) = failure {
+                        return_failure(&mut t, case_seed, hostile, &why);
+                    }
+                    if ms > SLOW_MS {
+                        t.slow += 1;
+                        let why = format!("took {ms:.0} ms ({})", kind.unwrap_or_default());
+                        return_failure(&mut t, case_seed, hostile, &why);
+                    }
+                    let failed = t.failed.last().is_some_and(|f| {
+                        f["seed"] == json!(case_seed) && f["hostile"] == json!(hostile)
+                    });
+                    drop(t);
+                    if failed {
+                        if let Some(dir) = &dump_dir {
+                            dump(dir, case);
+                        }
+                    }
+                }
+            });
+        }
+    });
+    std::panic::set_hook(hook);
+    let wall_ms = started.now_ms();
+    let t = match tally.into_inner() {
+        Ok(t) => t,
+        Err(p) => p.into_inner(),
+    };
+    let n = cases.len().max(1) as f64;
+    let by_kind: Map<String, Value> = t
+        .by_kind
+        .iter()
+        .map(|(k, ([ok, msg, fail], max_ms))| {
+            let counts = json!({"models": ok, "messages": msg, "failures": fail, "max_ms": max_ms});
+            (k.clone(), counts)
+        })
+        .collect();
+    let line = json!({
+        "characters": count,
+        "hostile": hostile_count,
+        "seed": seed,
+        "density_px": params.density.interior_edge,
+        "models": t.models,
+        "warnings": t.warnings,
+        "messages": t.messages,
+        "failures": t.failures + t.panics + t.slow,
+        "panics": t.panics,
+        "slow": t.slow,
+        "mean_ms": t.total_ms / n,
+        "max_ms": t.max_ms,
+        "max_ms_seed": t.max_seed,
+        "wall_ms": wall_ms,
+        "failed": t.failed,
+        "hostile_kinds": by_kind,
+    });
+    super::emit(&line.to_string())?;
+    if t.failures + t.panics + t.slow > 0 {
+        Err(format!(
+            "{} case(s) failed; their seeds are listed above",
+            t.failures + t.panics + t.slow
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+fn return_failure(t: &mut Tally, seed: u64, hostile: bool, why: &str) {
+    if t.failed.len() < LISTED {
+        t.failed
+            .push(json!({"seed": seed, "hostile": hostile, "why": why}));
+    }
+}

@@ -1,0 +1,128 @@
+//! Fuzzing the modeling core: seeded generators of plausible characters ([`characters`]) and
+//! of hostile sketch files ([`hostile`]), and the check that says what became of one case
+//! ([`Outcome`]). `mm fuzz` runs them by the thousand; the test suite runs a few thousand at a
+//! low density.
+//!
+//! Every case is generated from one `u64` seed alone, so a failure reported with its seed is
+//! reproduced by `mm fuzz --count 1 --seed SEED`.
+
+pub mod characters;
+pub mod hostile;
+
+use crate::clock::Clock;
+use crate::mesh::topology::analyze;
+use crate::reconstruct::{reconstruct, ReconstructError, ReconstructParams};
+use crate::sketch::Sketch;
+
+/// splitmix64: small, fast, and every seed (0 included) gives a good stream.
+#[derive(Debug, Clone)]
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed ^ 0x6A09_E667_F3BC_C908)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    /// Uniform integer in lo..=hi.
+    pub fn int(&mut self, lo: usize, hi: usize) -> usize {
+        lo + (self.next_u64() % (hi - lo + 1) as u64) as usize
+    }
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+    /// Roughly normal (sum of uniforms), mean 0, deviation `sd`.
+    pub fn normal(&mut self, sd: f64) -> f64 {
+        (self.unit() + self.unit() + self.unit() + self.unit() - 2.0) * sd * 1.732
+    }
+}
+
+/// What became of one case.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// A clean model with no warning.
+    Model,
+    /// A clean model with per-part warnings.
+    Warnings(usize),
+    /// A clear refusal (file or sketch), with its text.
+    Message(String),
+    /// Something that must never happen: the reason.
+    Failure(String),
+}
+
+/// Models `sketch` and checks the result: every model closed, oriented, manifold and finite.
+/// `body`: the sketch is a generated character whose part `body` every model must contain;
+/// for it no model at all is a failure too.
+pub fn check_sketch(
+    sketch: &Sketch,
+    params: &ReconstructParams,
+    body: Option<usize>,
+    clock: &dyn Clock,
+) -> Outcome {
+    match reconstruct(sketch, params, clock) {
+        Ok(rec) => {
+            let m = &rec.model;
+            if let Some(p) = m.positions.iter().find(|p| !p.is_finite()) {
+                return Outcome::Failure(format!("non-finite vertex {p}"));
+            }
+            let topo = analyze(m.vertex_count(), &m.faces);
+            if !topo.is_clean() || topo.unreferenced_vertices > 0 {
+                return Outcome::Failure(format!("model not clean: {topo:?}"));
+            }
+            if let Some(b) = body {
+                if !m.vertex_part.iter().any(|&p| p as usize == b) {
+                    let why: Vec<&str> = rec
+                        .warnings
+                        .iter()
+                        .filter(|w| w.index == b)
+                        .map(|w| w.message.as_str())
+                        .collect();
+                    return Outcome::Failure(format!(
+                        "the body is missing from the model: {why:?}"
+                    ));
+                }
+            }
+            if rec.warnings.is_empty() {
+                Outcome::Model
+            } else {
+                Outcome::Warnings(rec.warnings.len())
+            }
+        }
+        Err(e) => {
+            let text = e.to_string();
+            if body.is_some() || matches!(e, ReconstructError::Solve(_)) {
+                Outcome::Failure(text)
+            } else {
+                Outcome::Message(text)
+            }
+        }
+    }
+}
+
+/// Parses and models a sketch file's text (hostile input: refusals are expected).
+pub fn check_file(text: &str, params: &ReconstructParams, clock: &dyn Clock) -> Outcome {
+    match crate::sketch::format::parse(text) {
+        Ok(sketch) => check_sketch(&sketch, params, None, clock),
+        Err(e) => {
+            let m = e.to_string();
+            if m.is_empty() {
+                Outcome::Failure("a refusal with no message".into())
+            } else {
+                Outcome::Message(m)
+            }
+        }
+    }
+}
