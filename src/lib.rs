@@ -19,6 +19,8 @@ pub mod cli;
 pub mod clock;
 pub mod editor;
 pub mod formats;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod fuzz;
 pub mod geometry;
 pub mod inflate;
 pub mod linalg;

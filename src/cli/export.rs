@@ -219,8 +219,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     for w in &warnings {
         eprintln!("export: warning: {w}");
     }
-    println!("{stats}");
-    Ok(())
+    super::emit(&stats.to_string())
 }
 
 fn drive(mut b: Baker, on_progress: &mut dyn FnMut(Progress) -> bool) -> Result<Baker, String> {
