@@ -516,3 +516,63 @@ fn xyz_pins_hold_depth_too_and_xy_pins_leave_it_free() {
         pb.z
     );
 }
+
+#[test]
+fn a_vertex_listed_twice_in_a_pin_set_is_held_once() {
+    // Two pins 7 px apart whose triangles share a vertex, both held still, given to the solver
+    // as their raw corner lists (the shared vertex twice, as a page building its own targets
+    // would): nothing may move.
+    let mut solver = settled(&quadruped());
+    let m = solver.posed_model();
+    let grid = pick_grid(&m);
+    let a = bind(&m, &grid, &pin_spec(DVec2::new(500.0, 340.0), None)).unwrap();
+    let fa = m.faces[a.face as usize];
+    let b = (0..16)
+        .map(|k| {
+            let angle = k as f64 / 16.0 * std::f64::consts::TAU;
+            DVec2::new(500.0, 340.0) + 7.0 * DVec2::new(angle.cos(), angle.sin())
+        })
+        .filter_map(|at| bind(&m, &grid, &pin_spec(at, None)).ok())
+        .find(|b| {
+            let fb = m.faces[b.face as usize];
+            b.face != a.face && fb.iter().any(|v| fa.contains(v))
+        })
+        .expect("a pin 7 px away on a triangle sharing a vertex");
+    let corners = |p: monster_mash::solver::pins::PinBinding| {
+        let f = m.faces[p.face as usize];
+        (0..3).map(|k| (f[k], p.corners[k])).collect::<Vec<_>>()
+    };
+    let before = solver.positions();
+    let raw: Vec<(u32, DVec2, Option<f64>)> = corners(a)
+        .into_iter()
+        .chain(corners(b))
+        .map(|(v, c)| (v, c.truncate(), None))
+        .collect();
+    assert!(raw.len() == 6, "{raw:?}");
+    let worst_move = |solver: &ArapL| {
+        solver
+            .positions()
+            .iter()
+            .zip(&before)
+            .map(|(p, q)| p.distance(*q))
+            .fold(0.0, f64::max)
+    };
+    solver.set_pins(&raw).unwrap();
+    for _ in 0..8 {
+        solver.step(BIG, &NoClock).unwrap();
+    }
+    let moved = worst_move(&solver);
+    assert!(moved < 0.01, "xy pins: a vertex moved {moved} px");
+    // The same as xyz pins: depth is held once per vertex too.
+    let raw_xyz: Vec<_> = corners(a)
+        .into_iter()
+        .chain(corners(b))
+        .map(|(v, c)| (v, c.truncate(), Some(c.z)))
+        .collect();
+    solver.set_pins(&raw_xyz).unwrap();
+    for _ in 0..8 {
+        solver.step(BIG, &NoClock).unwrap();
+    }
+    let moved = worst_move(&solver);
+    assert!(moved < 0.01, "xyz pins: a vertex moved {moved} px");
+}

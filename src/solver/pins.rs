@@ -96,6 +96,27 @@ pub fn pick_grid(model: &Model) -> TriangleGrid {
 /// (vertex, target xy px, target depth for xyz pins).
 pub type VertexTarget = (u32, DVec2, Option<f64>);
 
+/// The usable vertex targets of a pin set given to a solver: in-range vertices with finite
+/// targets, one per vertex, the first winning (as [`targets`] does). A vertex listed twice would
+/// otherwise have its couplings eliminated twice from the right-hand side and wreck the pose.
+pub fn first_per_vertex<T: Copy>(
+    pins: &[(u32, T)],
+    vertex_count: usize,
+    finite: impl Fn(&T) -> bool,
+) -> Vec<(u32, T)> {
+    let mut seen = vec![false; vertex_count];
+    let mut out = Vec::with_capacity(pins.len());
+    for &(v, t) in pins {
+        if let Some(s) = seen.get_mut(v as usize) {
+            if !*s && finite(&t) {
+                *s = true;
+                out.push((v, t));
+            }
+        }
+    }
+    out
+}
+
 /// Vertex targets for pins moved to `to` (xy px; `None` = held where bound). When two pins hold
 /// one vertex the first wins and the pair is reported as conflicting (indices into `pins`).
 pub fn targets(

@@ -3,6 +3,7 @@
 //! rotations using the latest z it was given.
 
 use super::pinned::PinnedSystem;
+use super::pins::first_per_vertex;
 use super::rest::RestModel;
 use super::rotations;
 use super::{Budget, PhaseTimes, StepReport};
@@ -47,16 +48,13 @@ impl XySolver {
     }
 
     /// Sets the pins: (vertex, target xy). Re-factorises (numerically) only when the set of
-    /// pinned vertices changes; moving pins is free.
+    /// pinned vertices changes; moving pins is free. Out-of-range vertices and non-finite
+    /// targets are ignored; a vertex listed twice keeps its first target.
     pub fn set_pins(&mut self, pins: &[(u32, DVec2)]) -> Result<(), SolveError> {
-        let n = self.rest.vertex_count();
         let rest = Arc::clone(&self.rest);
-        self.system.pin(&rest, pins.iter().map(|&(v, _)| v))?;
-        self.targets = pins
-            .iter()
-            .copied()
-            .filter(|(v, t)| (*v as usize) < n && t.is_finite())
-            .collect();
+        let targets = first_per_vertex(pins, rest.vertex_count(), |t| t.is_finite());
+        self.system.pin(&rest, targets.iter().map(|&(v, _)| v))?;
+        self.targets = targets;
         Ok(())
     }
 

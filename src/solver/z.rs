@@ -6,6 +6,7 @@
 use super::depth_qp::{DepthQp, QpReport};
 use super::layering::{LayerRow, LayerSearch};
 use super::pinned::PinnedSystem;
+use super::pins::first_per_vertex;
 use super::rest::RestModel;
 use super::{Budget, PhaseTimes, StepReport};
 use crate::clock::Clock;
@@ -49,18 +50,15 @@ impl ZSolver {
     }
 
     /// Depth pins (xyz pins only; xy pins leave depth free). Re-factorises only when the set
-    /// changes, which also drops the cached inverse block.
+    /// changes, which also drops the cached inverse block. Out-of-range vertices and non-finite
+    /// targets are ignored; a vertex listed twice keeps its first target.
     pub fn set_pins(&mut self, pins: &[(u32, f64)]) -> Result<(), SolveError> {
-        let n = self.rest.vertex_count();
         let rest = Arc::clone(&self.rest);
-        if self.system.pin(&rest, pins.iter().map(|&(v, _)| v))? {
+        let targets = first_per_vertex(pins, rest.vertex_count(), |t| t.is_finite());
+        if self.system.pin(&rest, targets.iter().map(|&(v, _)| v))? {
             self.qp.invalidate();
         }
-        self.targets = pins
-            .iter()
-            .copied()
-            .filter(|(v, t)| (*v as usize) < n && t.is_finite())
-            .collect();
+        self.targets = targets;
         Ok(())
     }
 
