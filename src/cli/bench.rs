@@ -1,5 +1,6 @@
-//! `mm bench`: per-phase timings of the modeling pipeline on the quadruped fixture (or a given
-//! sketch) at the default density and scaled by 0.5 and 1.4, several runs each.
+//! `mm bench`: per-phase timings of the modeling pipeline and the solver on the quadruped fixture
+//! (or a given sketch) at the default density and scaled by 0.5 and 1.4 (and 2 with `--big`),
+//! several runs each. `--only modeling|solver` runs one half.
 //!
 //! Plain output is a table; `--json` prints one object per line:
 //! `{"name", "vertices", "runs", "min_ms", "median_ms", "max_ms"}`.
@@ -119,15 +120,31 @@ pub fn modeling_rows(text: &str, runs: usize) -> Result<Vec<Row>, String> {
     Ok(rows)
 }
 
+/// The sizes the solver benchmark runs: label, sketch scale and whether only `--big` runs it.
+/// `x2` is the quadruped scaled by 2 at the default density (about 25,000 vertices): the "big
+/// character" of issue 10.
+const SOLVER_SIZES: [(&str, f64, bool); 4] = [
+    ("default", 1.0, false),
+    ("x0.5", 0.5, false),
+    ("x1.4", 1.4, false),
+    ("x2", 2.0, true),
+];
+
 /// Runs the solver benchmark: settle after inflate, then a scripted drag of the fixture's pins
 /// (back and forth, so the active set keeps changing) with whole frames of 4 xy iterations plus
-/// the layering update and depth QP, and per-phase times per frame.
-pub fn solver_rows(text: &str, frames: usize) -> Result<Vec<Row>, String> {
+/// the layering update and depth QP, and per-phase times per frame. The xy and z halves are
+/// timed apart too (`xy_step`, `z_step`: what each worker does per step), and the vertex
+/// normals the renderer needs per frame (`normals`, computed by the core's `vertex_normals`).
+pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, String> {
+    use crate::formats::space::vertex_normals;
     use crate::solver::pins::{bind, pick_grid, targets};
     use crate::solver::{ArapL, Budget, SolverParams};
     let clock = SystemClock::default();
     let mut rows = Vec::new();
-    for (label, scale) in [("default", 1.0), ("x0.5", 0.5), ("x1.4", 1.4)] {
+    for (label, scale, only_big) in SOLVER_SIZES {
+        if only_big && !big {
+            continue;
+        }
         let sketch = format::parse(text)
             .map_err(|e| e.to_string())?
             .scaled(scale);
@@ -167,6 +184,9 @@ pub fn solver_rows(text: &str, frames: usize) -> Result<Vec<Row>, String> {
             .filter_map(|p| bind(&m, &grid, p).ok().map(|b| (b, p)))
             .collect();
         let mut frame_ms = Vec::new();
+        let mut xy_ms = Vec::new();
+        let mut z_ms = Vec::new();
+        let mut normals_ms = Vec::new();
         let mut phases: [(&str, Vec<f64>); 5] = [
             ("rotation_fit", Vec::new()),
             ("rhs", Vec::new()),
@@ -175,6 +195,10 @@ pub fn solver_rows(text: &str, frames: usize) -> Result<Vec<Row>, String> {
             ("active_set", Vec::new()),
         ];
         let warmup = 10;
+        let iterations = Budget {
+            ms: f64::INFINITY,
+            iterations: Some(4),
+        };
         for f in 0..frames + warmup {
             // 0 → 1 → 0 … along each pin's drag, 40 frames a sweep.
             let phase = (f % 80) as f64 / 40.0;
@@ -189,20 +213,30 @@ pub fn solver_rows(text: &str, frames: usize) -> Result<Vec<Row>, String> {
             let (tg, _) = targets(&solver.rest.model, &pins);
             solver.set_pins(&tg).map_err(|e| e.to_string())?;
             let _ = solver.take_times();
+            // One whole frame as `ArapL::step` does it (planar rotations), with each half timed.
             let t0 = clock.now_ms();
             solver
-                .step(
-                    Budget {
-                        ms: f64::INFINITY,
-                        iterations: Some(4),
-                    },
-                    &clock,
-                )
+                .xy
+                .step(iterations, &clock)
                 .map_err(|e| e.to_string())?;
-            let dt = clock.now_ms() - t0;
+            let t1 = clock.now_ms();
+            solver.z.set_xy(&solver.xy.xy);
+            solver
+                .z
+                .step(Budget::ms(f64::INFINITY), &clock)
+                .map_err(|e| e.to_string())?;
+            let t2 = clock.now_ms();
             let pt = solver.take_times();
+            let positions = solver.positions();
+            let t3 = clock.now_ms();
+            let normals = vertex_normals(&positions, &solver.rest.model.faces);
+            let t4 = clock.now_ms();
+            std::hint::black_box(normals);
             if f >= warmup {
-                frame_ms.push(dt);
+                frame_ms.push(t2 - t0);
+                xy_ms.push(t1 - t0);
+                z_ms.push(t2 - t1);
+                normals_ms.push(t4 - t3);
                 for (p, v) in phases.iter_mut().zip([
                     pt.rotation_fit,
                     pt.rhs,
@@ -221,26 +255,48 @@ pub fn solver_rows(text: &str, frames: usize) -> Result<Vec<Row>, String> {
                 samples,
             });
         }
-        rows.push(Row {
-            name: format!("solver/frame@{label}"),
-            vertices,
-            samples: frame_ms,
-        });
+        for (name, samples) in [
+            ("xy_step", xy_ms),
+            ("z_step", z_ms),
+            ("normals", normals_ms),
+            ("frame", frame_ms),
+        ] {
+            rows.push(Row {
+                name: format!("solver/{name}@{label}"),
+                vertices,
+                samples,
+            });
+        }
     }
     Ok(rows)
 }
 
 pub fn run(args: &[String]) -> Result<(), String> {
-    let a = Args::parse(args, &["runs"], &["json"])?;
+    let a = Args::parse(args, &["runs", "only"], &["json", "big"])?;
     let runs = a.number("runs")?.map(|r| r as usize).unwrap_or(15).max(1);
+    let (modeling, solver) = match a.value("only") {
+        None => (true, true),
+        Some("modeling") => (true, false),
+        Some("solver") => (false, true),
+        Some(other) => {
+            return Err(format!(
+                "--only must be modeling or solver, not \"{other}\""
+            ))
+        }
+    };
     let text = match a.positional.first() {
         Some(path) => {
             std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?
         }
         None => QUADRUPED.to_string(),
     };
-    let mut rows = modeling_rows(&text, runs)?;
-    rows.extend(solver_rows(&text, (runs * 4).max(20))?);
+    let mut rows = Vec::new();
+    if modeling {
+        rows.extend(modeling_rows(&text, runs)?);
+    }
+    if solver {
+        rows.extend(solver_rows(&text, (runs * 4).max(20), a.has("big"))?);
+    }
     print_rows(&rows, a.has("json"));
     Ok(())
 }
@@ -268,5 +324,17 @@ pub fn print_rows(rows: &[Row], as_json: bool) {
             med,
             max
         );
+    }
+    // Steps per second of each half: what a worker can do at most, one step after another.
+    let rates: Vec<String> = rows
+        .iter()
+        .filter(|r| r.name.contains("/xy_step@") || r.name.contains("/z_step@"))
+        .map(|r| {
+            let (_, med, _) = r.stats();
+            format!("{} {:.0}/s", r.name.trim_start_matches("solver/"), 1000.0 / med.max(1e-9))
+        })
+        .collect();
+    if !rates.is_empty() {
+        println!("steps per second (1000 / median): {}", rates.join(", "));
     }
 }

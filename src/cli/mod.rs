@@ -24,7 +24,7 @@ pub const USAGE: &str = "usage:
              [--settle none|depth]
   mm pose SKETCH.json --out POSED.obj|POSED.glb [--space export|canvas]
           [--rotations planar|full] [--frames N] [--density PX] [--budget-ms MS]
-  mm bench [--json] [--runs N] [SKETCH.json]";
+  mm bench [--json] [--runs N] [--only modeling|solver] [--big] [SKETCH.json]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.
 pub struct Args {
