@@ -1526,11 +1526,16 @@ fn a_project_keeps_its_image_title_and_view_and_saves_back_to_the_same_bytes() {
     let saved = h.downloads.last().unwrap().clone();
     // Open it in a fresh editor: the same project, saved again byte for byte.
     let mut r = Harness::empty();
+    r.draw(&circle((300.0, 300.0), 60.0));
+    let (plain, fresh) = (r.autosaves - r.fresh_projects, r.fresh_projects);
     r.input(Input::Open {
         name: "cat.mmproj".into(),
         bytes: saved.clone().into_bytes(),
     });
     assert!(r.last_message().starts_with("Opened cat.mmproj"));
+    // An opened file is a new entry: the work before it is not overwritten by it.
+    assert_eq!(r.autosaves - r.fresh_projects, plain);
+    assert_eq!(r.fresh_projects, fresh + 1);
     assert_eq!(r.editor.document().project.title, "My <b>cat</b>");
     assert_eq!(
         r.editor.tracing_image().map(|i| i.bytes.to_vec()),

@@ -17,6 +17,7 @@ impl Editor {
             Ok((p, notes)) => {
                 self.replace_project(p);
                 self.history.clear();
+                self.viewer = false;
                 for n in notes {
                     self.message(format!("The autosaved work was mended: {n}."), HINT_MS);
                 }
@@ -65,7 +66,7 @@ impl Editor {
                 self.begin_edit(false);
                 self.replace_project(p);
                 self.after_edit();
-                self.effects.push(Effect::Autosave { fresh: true });
+                self.start_fresh_entry();
                 let parts = self.doc.parts().len();
                 let mut text = format!("Opened {name}: {parts} part{}.", super::plural(parts));
                 for n in notes {
@@ -132,6 +133,14 @@ impl Editor {
     /// The tracing image the host should draw (PNG or JPEG bytes, and their type).
     pub fn tracing_image(&self) -> Option<&Image> {
         self.doc.project.tracing_image.as_ref()
+    }
+
+    /// What is stored from now on is another piece of work: the one before keeps its last state
+    /// (an autosave of this edit into the old entry is taken back).
+    pub(super) fn start_fresh_entry(&mut self) {
+        self.effects
+            .retain(|e| !matches!(e, Effect::Autosave { fresh: false }));
+        self.effects.push(Effect::Autosave { fresh: true });
     }
 
     /// The document changed: stored (unless it is a shared animation being viewed).
@@ -256,7 +265,7 @@ impl Editor {
             return;
         }
         self.viewer = false;
-        self.effects.push(Effect::Autosave { fresh: true });
+        self.start_fresh_entry();
         self.effects.push(Effect::Toolbar);
         self.message(
             "This is your copy now: it is kept with your other projects.".into(),
@@ -277,5 +286,14 @@ impl Editor {
 
     pub fn is_viewer(&self) -> bool {
         self.viewer
+    }
+
+    /// Nothing worth keeping yet: no parts, no pins, no title, no image.
+    pub fn is_blank(&self) -> bool {
+        let p = &self.doc.project;
+        p.sketch.parts.is_empty()
+            && p.sketch.pins.is_empty()
+            && p.title.is_empty()
+            && p.tracing_image.is_none()
     }
 }

@@ -25,6 +25,7 @@ pub mod overlay;
 mod pins;
 mod pointer;
 pub mod preview;
+mod thumbnail;
 pub mod view;
 
 pub use command::Command;
@@ -802,7 +803,7 @@ impl Editor {
                 }
             }
             NewProject => {
-                if self.doc.parts().is_empty() && self.doc.pins().is_empty() {
+                if self.is_blank() {
                     return;
                 }
                 self.set_mode(Mode::Draw);
@@ -811,11 +812,11 @@ impl Editor {
                 self.doc.project.sketch.pins.clear();
                 self.doc.part_ids.clear();
                 self.doc.pin_ids.clear();
-                self.after_edit();
                 self.doc.project.title.clear();
                 self.doc.project.tracing_image = None;
-                self.sync_image();
-                self.effects.push(Effect::Autosave { fresh: true });
+                self.doc.project.background_image = None;
+                self.after_edit();
+                self.start_fresh_entry();
                 self.message(
                     "Started over. Ctrl+Z brings the previous work back.".into(),
                     5000,

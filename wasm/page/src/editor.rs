@@ -239,10 +239,29 @@ impl WebEditor {
         self.core.project_bytes()
     }
 
+    /// A shared animation is being viewed (nothing is stored until "Edit a copy").
+    #[wasm_bindgen(getter)]
+    pub fn viewer(&self) -> bool {
+        self.core.is_viewer()
+    }
+
+    /// Nothing worth storing yet (no parts, pins, title or image).
+    #[wasm_bindgen(js_name = isBlank)]
+    pub fn is_blank(&self) -> bool {
+        self.core.is_blank()
+    }
+
     /// The project's title ("" when untitled) and the file stem it saves under.
     #[wasm_bindgen(js_name = projectTitle)]
     pub fn project_title(&self) -> String {
         self.core.document().project.title.clone()
+    }
+
+    /// A picture of the drawing for the project list: SVG text, `width × height` px, numbers
+    /// only (no names).
+    #[wasm_bindgen(js_name = thumbnailSvg)]
+    pub fn thumbnail_svg(&self, width: u32, height: u32) -> String {
+        self.core.thumbnail_svg(width, height)
     }
 
     /// The tracing image's bytes, to decode and draw (`undefined` when there is none).
