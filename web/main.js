@@ -5,8 +5,7 @@
 import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
-import { ProjectStore, LocalStore, LEGACY_KEY, isQuotaError } from './storage.js';
-import { ProjectsDialog } from './projects.js';
+import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showProjects, linkUrl, decodedImage, whenStored, storedProjects } from './work.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -22,9 +21,6 @@ let scene = null;
 let metronome = null;
 let timelineBar = null;
 let lastError = null;
-let image = null; // the tracing image as decoded ({w, h, rgba}), kept to restore a lost device
-let store = null; // where projects are kept (IndexedDB, else localStorage)
-let projects = null; // the open screen
 const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 };
 const shown = []; // times of frames drawn in the last second
 let xyToAck = false; // an xy result came in since the last frame: tell worker xy it was drawn
@@ -42,7 +38,7 @@ function run(json) {
       case 'autosave': autosave(e.fresh); break;
       case 'tracingImage': showImage(); break;
       case 'share': share(e.fragment, e.notes); break;
-      case 'showProjects': projects?.show(); break;
+      case 'showProjects': showProjects(); break;
       case 'toolbar': syncToolbar(); break;
       case 'openFileDialog': $('openfile').click(); break;
       case 'openImageDialog': $('imagefile').click(); break;
@@ -57,7 +53,7 @@ function run(json) {
   }
 }
 
-// ---------------------------------------------------------------- messages and storage
+// ---------------------------------------------------------------- messages
 let messageTimer = 0;
 function showMessage(text, ms = 6000, tone = 'info') {
   if (tone === 'error') lastError = text;
@@ -67,97 +63,6 @@ function showMessage(text, ms = 6000, tone = 'info') {
   el.hidden = false;
   clearTimeout(messageTimer);
   messageTimer = setTimeout(() => { el.hidden = true; }, ms);
-}
-/** Stores the document (every edit). `fresh`: it is another piece of work from now on, so it
- *  gets an entry of its own. A shared animation being viewed is never stored. */
-function autosave(fresh = false) {
-  if (!editor || !store || editor.viewer) return;
-  if (location.hash) history.replaceState(null, '', location.pathname + location.search);
-  if (fresh) store.startNew();
-  if (fresh && editor.isBlank()) return; // stored at its first real edit
-  store.save({ title: editor.projectTitle(), bytes: editor.projectBytes(), thumb: editor.thumbnailSvg(160, 120) });
-}
-let storageFailed = false;
-function onStorageError(err) {
-  // Say so once per failure streak, and offer the file save that keeps the work.
-  if (storageFailed) return;
-  storageFailed = true;
-  $('storage-text').textContent = isQuotaError(err)
-    ? 'The browser’s storage is full, so your latest changes are not kept here.'
-    : `Autosave failed (${err?.name ?? 'storage unavailable'}): your latest changes are not kept in this browser.`;
-  $('storage').hidden = false;
-}
-function onStorageSaved() {
-  storageFailed = false;
-}
-async function openStored(id) {
-  const bytes = await store.bytes(id);
-  if (!bytes) { showMessage('That project is no longer stored.', 6000, 'error'); return; }
-  if (location.hash) history.replaceState(null, '', location.pathname + location.search);
-  store.use(id);
-  run(editor.restore(bytes));
-  syncToolbar();
-  requestDraw();
-}
-
-// ---------------------------------------------------------------- share links
-const linkUrl = (fragment) => `${location.origin}${location.pathname}#${fragment}`;
-async function share(fragment, notes) {
-  const url = linkUrl(fragment);
-  let copied = false;
-  try { await navigator.clipboard.writeText(url); copied = true; } catch (_) { /* shown to copy by hand */ }
-  $('share-url').value = url;
-  $('share-text').textContent = `${copied ? 'Link copied to the clipboard' : 'Copy this link'} (${url.length.toLocaleString()} characters): it plays the animation for anyone who opens it.`
-    + (notes.length ? ` Note: ${notes.join('; ')}.` : '');
-  $('share').hidden = false;
-  $('share-url').select();
-}
-function openLinkInHash() {
-  const fragment = location.hash.slice(1);
-  if (fragment) run(editor.openLink(fragment, now()));
-}
-
-// ---------------------------------------------------------------- the tracing image
-let imageGeneration = 0;
-/** Decodes the project's image and hands it to the renderer, fitted to the drawing area. */
-async function showImage() {
-  const generation = ++imageGeneration;
-  const bytes = editor.tracingImageBytes();
-  if (!bytes) {
-    image = null;
-    scene?.setImage(0, 0, new Uint8Array());
-    requestDraw();
-    return;
-  }
-  try {
-    const bitmap = await createImageBitmap(new Blob([bytes], { type: editor.tracingImageType() }));
-    if (generation !== imageGeneration) return;
-    const [w, h] = editor.canvasSize();
-    const s = Math.min(w / bitmap.width, h / bitmap.height);
-    const c = new OffscreenCanvas(w, h);
-    const g = c.getContext('2d');
-    g.drawImage(bitmap, (w - bitmap.width * s) / 2, (h - bitmap.height * s) / 2, bitmap.width * s, bitmap.height * s);
-    image = { w, h, rgba: new Uint8Array(g.getImageData(0, 0, w, h).data.buffer) };
-    scene?.setImage(image.w, image.h, image.rgba);
-    requestDraw();
-  } catch (_) {
-    if (generation === imageGeneration) showMessage('The project’s image could not be decoded by this browser; it is kept in the project.', 8000, 'error');
-  }
-}
-/** An image file the user chose: PNG and JPEG go in as they are; anything else the browser can
- *  decode (WebP, GIF, …) is converted to PNG first. */
-async function chooseImage(f) {
-  let bitmap;
-  try { bitmap = await createImageBitmap(f); } catch (_) { run(editor.imageUnreadable(f.name, now())); return; }
-  let bytes;
-  if (f.type === 'image/png' || f.type === 'image/jpeg') {
-    bytes = new Uint8Array(await f.arrayBuffer());
-  } else {
-    const c = new OffscreenCanvas(bitmap.width, bitmap.height);
-    c.getContext('2d').drawImage(bitmap, 0, 0);
-    bytes = new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
-  }
-  run(editor.tracingImage(f.name, bytes, now()));
 }
 function download(name, text, type) {
   const a = document.createElement('a');
@@ -290,7 +195,7 @@ function attachCanvasListeners() {
 attachCanvasListeners();
 window.addEventListener('keydown', (e) => {
   if (!editor || e.target instanceof HTMLInputElement) return;
-  if (projects?.shown) return;
+  if (e.target.closest?.('[role=dialog]')) return;
   const ctrl = e.ctrlKey || e.metaKey;
   if (WebEditor.isShortcut(e.key, e.shiftKey, ctrl, e.altKey)) e.preventDefault();
   run(editor.keyDown(e.key, e.shiftKey, ctrl, e.altKey, e.repeat, now()));
@@ -302,23 +207,11 @@ $('recovery-save').addEventListener('click', () => editor && run(editor.command(
 $('bpm').addEventListener('change', (e) => editor && run(editor.tempo(Number(e.target.value), now())));
 // Enter or Esc hands the keyboard back to the shortcuts.
 $('bpm').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') e.target.blur(); });
-$('title').addEventListener('change', (e) => editor && run(editor.title(e.target.value, now())));
-$('title').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') e.target.blur(); });
-$('share-close').addEventListener('click', () => { $('share').hidden = true; });
-$('storage-save').addEventListener('click', () => { $('storage').hidden = true; if (editor) run(editor.command('save', now())); });
-$('storage-close').addEventListener('click', () => { $('storage').hidden = true; });
-window.addEventListener('hashchange', () => { if (editor) openLinkInHash(); });
 $('openfile').addEventListener('change', async (e) => {
   const f = e.target.files[0];
   e.target.value = '';
   if (f) run(editor.open(f.name, new Uint8Array(await f.arrayBuffer()), now()));
 });
-$('imagefile').addEventListener('change', (e) => {
-  const f = e.target.files[0];
-  e.target.value = '';
-  if (f && editor) chooseImage(f);
-});
-
 // ---------------------------------------------------------------- frames
 let drawRequested = false;
 function requestDraw() {
@@ -378,6 +271,7 @@ async function recoverFromDeviceLoss() {
     return;
   }
   try { old?.free(); } catch (_) { /* already gone */ }
+  const image = decodedImage();
   if (image) scene.setImage(image.w, image.h, image.rgba);
   resize();
   showMessage('The graphics device was reset; drawing continues with WebGL2.');
@@ -412,26 +306,9 @@ async function start() {
   await init();
   installPanicHook();
   window.__mmPanic = (m) => crashed('page', m);
-  try {
-    store = await ProjectStore.open();
-  } catch (err) {
-    store = new LocalStore();
-    showMessage(`Projects are kept in a smaller store in this browser (${err?.message ?? err}): save big ones to files.`, 8000, 'error');
-  }
-  store.onError = onStorageError;
-  store.onSaved = onStorageSaved;
-  let saved = null;
-  try { saved = await store.last(); } catch (_) { /* unreadable: start as on a first visit */ }
-  let legacy = null;
-  if (!saved) { try { legacy = localStorage.getItem(LEGACY_KEY); } catch (_) { /* storage denied */ } }
+  const { saved, legacy } = await openStore();
   editor = new WebEditor(!saved && !legacy && !TEST);
-  projects = new ProjectsDialog($('projects'), store, {
-    open: (id) => openStored(id),
-    remove: (id) => store.remove(id),
-    newProject: () => run(editor.command('newProject', now())),
-    current: () => store.current,
-    message: (text) => showMessage(text, 8000, 'error'),
-  });
+  attachWork({ editor, run, showMessage, requestDraw, syncToolbar, scene: () => scene, projectsEl: $('projects') });
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
@@ -446,17 +323,7 @@ async function start() {
   workers.start();
   canvas.width = 1;
   resize();
-  if (saved) {
-    store.use(saved.id);
-    run(editor.restore(saved.bytes));
-  } else if (legacy) {
-    // Autosave from before projects: it becomes the first stored project.
-    run(editor.restore(new TextEncoder().encode(legacy)));
-    autosave(true);
-    store.writing?.then(() => { if (!storageFailed) localStorage.removeItem(LEGACY_KEY); });
-  }
-  showImage();
-  openLinkInHash();
+  restoreAtStart(saved, legacy);
   syncToolbar();
   run(editor.wake(now())); // builds the model ahead of time
   probeSent = now(); probe.port2.postMessage(0);
@@ -496,10 +363,10 @@ function installTestHook() {
       shareUrl: () => { const f = editor.shareFragment(); return f ? linkUrl(f) : null; },
       get viewer() { return editor.viewer; },
       get title() { return editor.projectTitle(); },
-      get hasImage() { return image !== null; },
+      get hasImage() { return decodedImage() !== null; },
       /** Resolves when every autosave so far is stored. */
-      stored: async () => { while (store.writing) await store.writing; },
-      storedProjects: () => store.list(),
+      stored: whenStored,
+      storedProjects,
       loseDevice: () => { scene?.loseDevice(); requestDraw(); },
     }),
   });

@@ -2,8 +2,8 @@
 // writes (`WebEditor.projectBytes`, images included), a title, a thumbnail and a date. The page
 // never reads a project itself: the bytes go back to the editor as they came out.
 //
-// Writes are queued one at a time and the newest document always wins, so an edit made while a
-// write is in flight is stored right after it and a closed tab loses at most the write under way.
+// Every edit is written in its own transaction, issued in the same task as the edit: IndexedDB
+// runs them in order, so the newest document always wins and a closed tab loses nothing finished.
 
 const DB_NAME = 'monster-mash';
 const DB_VERSION = 1;
@@ -45,8 +45,8 @@ export class ProjectStore {
   constructor(db) {
     this.db = db;
     this.current = null; // id of the project being edited
-    this.pending = null; // newest unsaved record
-    this.writing = null; // promise of the write in flight
+    this.writing = null; // promise of the newest write
+    this.saves = 0;
     this.onError = () => {};
     this.onSaved = () => {};
   }
@@ -90,30 +90,27 @@ export class ProjectStore {
     this.current = id;
   }
 
-  /** Queues `record` ({title, bytes, thumb}) as the current project's newest state. Resolves
-   *  when it (or a newer one) is stored; failures go to `onError` (a quota error among them). */
+  /** Stores `record` ({title, bytes, thumb}) as the current project's newest state, in a
+   *  transaction of its own issued now (IndexedDB runs them in order, so the newest wins and a
+   *  reload right after an edit still finds it). Resolves when stored; failures go to `onError`
+   *  (a quota error among them). */
   save(record) {
     if (this.current == null) this.startNew();
-    this.pending = { ...record, id: this.current, updated: Date.now(), size: record.bytes.byteLength };
-    if (!this.writing) this.writing = this.flush().finally(() => { this.writing = null; });
-    return this.writing;
-  }
-
-  async flush() {
-    while (this.pending) {
-      const p = this.pending;
-      this.pending = null;
-      try {
-        const tx = this.db.transaction(['projects', 'meta'], 'readwrite');
-        tx.objectStore('projects').put(p);
-        tx.objectStore('meta').put(p.id, 'current');
-        await done(tx);
-        this.onSaved();
-        await this.prune();
-      } catch (err) {
-        this.onError(err);
-      }
+    const p = { ...record, id: this.current, updated: Date.now(), size: record.bytes.byteLength };
+    let tx;
+    try {
+      tx = this.db.transaction(['projects', 'meta'], 'readwrite');
+      tx.objectStore('projects').put(p);
+      tx.objectStore('meta').put(p.id, 'current');
+      tx.commit?.();
+    } catch (err) {
+      this.onError(err);
+      return Promise.resolve();
     }
+    const write = done(tx).then(() => { this.onSaved(); this.saves++; if (this.saves % 20 === 1) return this.prune(); }, (err) => this.onError(err));
+    this.writing = write;
+    write.finally(() => { if (this.writing === write) this.writing = null; });
+    return write;
   }
 
   async prune() {

@@ -164,6 +164,46 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.ok(Math.hypot(r1[0] - r0[0], r1[1] - r0[1]) > 5, 'plays after a reload');
       assert.deepEqual(errors, []);
       assert.equal(await mm(() => window.__mm.lastError), null);
+
+      // The recorded animation as a link, opened in a fresh browser that has work of its own:
+      // the same parts and motions (samples within the link's 1/16 px), already playing, and
+      // the recipient's own project still there afterwards.
+      const url = await mm(() => window.__mm.shareUrl());
+      const sent = JSON.parse(await sketchJson(page));
+      const other = await openApp(base, query);
+      try {
+        const r = other.page;
+        await drawMouse(r, [[200, 200], [300, 200], [300, 300], [200, 300], [200, 200]]);
+        await r.waitForFunction(() => window.__mm.parts.length === 1);
+        await r.evaluate(() => window.__mm.stored());
+        const own = await sketchJson(r);
+        await r.goto(`${base}/?test${query}${new URL(url).hash}`);
+        await r.waitForFunction(() => window.__mm && window.__mm.backend && window.__mm.viewer && window.__mm.motion.playing, null, { timeout: 60_000 });
+        const got = JSON.parse(await sketchJson(r));
+        assert.deepEqual(got.parts.map((p) => p.name), sent.parts.map((p) => p.name));
+        assert.equal(got.pins.length, sent.pins.length);
+        let worst = 0;
+        sent.pins.forEach((p, i) => {
+          const q = got.pins[i];
+          worst = Math.max(worst, Math.hypot(q.at[0] - p.at[0], q.at[1] - p.at[1]));
+          assert.equal(!!q.motion, !!p.motion, `pin ${i} motion`);
+          if (!p.motion) return;
+          assert.equal(q.motion.samples.length, p.motion.samples.length);
+          p.motion.samples.forEach((a, k) => { worst = Math.max(worst, Math.hypot(q.motion.samples[k][0] - a[0], q.motion.samples[k][1] - a[1])); });
+        });
+        assert.ok(worst <= 0.5, `samples within ${worst} px`);
+        await waitSettled(r, 5000);
+        const q0 = (await r.evaluate(() => window.__mm.pins))[head].to;
+        await r.waitForTimeout(Math.max(400, (await r.evaluate(() => window.__mm.motion)).cycleMs / 4));
+        const q1 = (await r.evaluate(() => window.__mm.pins))[head].to;
+        assert.ok(Math.hypot(q1[0] - q0[0], q1[1] - q0[1]) > 5, 'the shared animation plays');
+        await r.goto(`${base}/?test${query}`);
+        await r.waitForFunction(() => window.__mm && window.__mm.backend);
+        assert.equal(await sketchJson(r), own, "the recipient's own work is still there");
+        assert.deepEqual(other.errors, []);
+      } finally {
+        await other.browser.close();
+      }
     } finally {
       await browser.close();
     }

@@ -229,3 +229,34 @@ test('the tracing image goes through save, open and reload; the reference app\'s
     await other.browser.close();
   }
 });
+
+test('a full storage says so and offers a file save that keeps the work', { timeout: 200_000 }, async () => {
+  const { browser, page, errors } = await openApp(base);
+  try {
+    await drawMouse(page, circle(500, 400, 100));
+    await page.waitForFunction(() => window.__mm.parts.length === 1);
+    await stored(page);
+    // From here on the storage is full: every write is refused as a full disk refuses it.
+    // (Chromium's own quota override through CDP does not reach IndexedDB writes headless.)
+    await page.evaluate(() => {
+      IDBObjectStore.prototype.put = function put() { throw new DOMException('The quota has been exceeded.', 'QuotaExceededError'); };
+    });
+    const png = await page.evaluate(async () => {
+      const c = new OffscreenCanvas(64, 64);
+      const g = c.getContext('2d');
+      g.fillStyle = '#00aa00';
+      g.fillRect(0, 0, 64, 64);
+      return Array.from(new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer()));
+    });
+    await page.setInputFiles('#imagefile', { name: 'noise.png', mimeType: 'image/png', buffer: Buffer.from(png) });
+    await page.waitForSelector('#storage:not([hidden])', { timeout: 30_000 });
+    assert.match(await page.textContent('#storage-text'), /storage is full/);
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#storage-save')]);
+    const saved = readFileSync(await download.path(), 'utf8');
+    assert.equal(saved, await page.evaluate(() => window.__mm.projectJson()));
+    assert.ok(await page.evaluate(() => window.__mm.hasImage));
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
