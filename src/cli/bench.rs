@@ -331,7 +331,11 @@ pub fn print_rows(rows: &[Row], as_json: bool) {
         .filter(|r| r.name.contains("/xy_step@") || r.name.contains("/z_step@"))
         .map(|r| {
             let (_, med, _) = r.stats();
-            format!("{} {:.0}/s", r.name.trim_start_matches("solver/"), 1000.0 / med.max(1e-9))
+            format!(
+                "{} {:.0}/s",
+                r.name.trim_start_matches("solver/"),
+                1000.0 / med.max(1e-9)
+            )
         })
         .collect();
     if !rates.is_empty() {

@@ -2,6 +2,7 @@
 
 use super::{load_sketch, Args};
 use crate::clock::{Clock, SystemClock};
+use crate::mesh::crease::crease_report;
 use crate::mesh::topology::analyze;
 use crate::mesh::Model;
 use crate::reconstruct::{reconstruct, PartWarning};
@@ -26,6 +27,7 @@ pub fn part_vertex_counts(model: &Model) -> Map<String, Value> {
 /// The statistics object printed by `mm inflate`.
 pub fn statistics(model: &Model, ms: Value, warnings: &[PartWarning]) -> Value {
     let topo = analyze(model.vertex_count(), &model.faces);
+    let crease = crease_report(model);
     json!({
         "vertices": topo.vertices,
         "faces": topo.faces,
@@ -36,6 +38,9 @@ pub fn statistics(model: &Model, ms: Value, warnings: &[PartWarning]) -> Value {
         "misoriented_edges": topo.misoriented_edges,
         "euler_characteristic": topo.euler_characteristic,
         "volume_px3": model.volume(),
+        "crease_p99_deg": crease.all.p99_deg,
+        "crease_max_deg": crease.all.max_deg,
+        "crease": crease,
         "parts": part_vertex_counts(model),
         "ms": ms,
         "warnings": warnings,
