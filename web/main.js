@@ -5,6 +5,7 @@
 import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
+import { ExportDialog } from './export.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -20,6 +21,7 @@ let editor = null;
 let scene = null;
 let metronome = null;
 let timelineBar = null;
+let exportDialog = null;
 let lastError = null;
 let image = null; // the tracing image as decoded ({w, h, rgba}), kept to restore a lost device
 const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 };
@@ -41,6 +43,7 @@ function run(json) {
       case 'openFileDialog': $('openfile').click(); break;
       case 'openImageDialog': $('imagefile').click(); break;
       case 'download': download(e.name, e.text, e.mime); break;
+      case 'exportDialog': exportDialog.open(); break;
       case 'toggleHelp': $('sheet').hidden = !$('sheet').hidden; break;
       case 'metronome':
         try { metronome.set(e.on); } catch (err) { run(editor.metronomeFailed(err.message, now())); }
@@ -213,7 +216,7 @@ $('bpm').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key ===
 $('openfile').addEventListener('change', async (e) => {
   const f = e.target.files[0];
   e.target.value = '';
-  if (f) run(editor.open(f.name, await f.text(), now()));
+  if (f) run(editor.open(f.name, new Uint8Array(await f.arrayBuffer()), now()));
 });
 $('imagefile').addEventListener('change', async (e) => {
   const f = e.target.files[0];
@@ -334,6 +337,7 @@ async function start() {
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
+  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2') });
   if (TEST) installTestHook();
   try {
     if (NO_GRAPHICS) throw new Error('graphics disabled for this test');
@@ -381,6 +385,7 @@ function installTestHook() {
       get canUndo() { return st().canUndo; },
       get undoDepth() { return st().undoDepth; },
       sketchJson: () => editor.documentJson(),
+      get lastExport() { return exportDialog.lastExport ?? null; },
       loseDevice: () => { scene?.loseDevice(); requestDraw(); },
     }),
   });
