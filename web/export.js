@@ -159,6 +159,7 @@ export class ExportDialog {
     this.lastExport = { format: o.format, pending: true };
     this.sync();
     const t0 = performance.now();
+    this.workerMs = null;
     try {
       let files;
       if (o.format === 'png') files = [await this.png(o)];
@@ -168,7 +169,7 @@ export class ExportDialog {
       await this.save(files);
       const bytes = files.reduce((s, f) => s + f.blob.size, 0);
       const ms = performance.now() - t0;
-      this.lastExport = { format: o.format, files: files.length, bytes, ms };
+      this.lastExport = { format: o.format, files: files.length, bytes, ms, workerMs: this.workerMs };
       this.setProgress(1, `Exported ${files.length === 1 ? files[0].name : `${files.length} files`} (${formatBytes(bytes)}) in ${(ms / 1000).toFixed(1)} s.`);
     } catch (err) {
       this.progress.hidden = true;
@@ -205,7 +206,7 @@ export class ExportDialog {
         if (m.type === 'progress') {
           const stage = { model: 'Building the model…', bake: `Baking frame ${m.done} of ${m.total}…`, encode: 'Encoding…' }[m.stage];
           this.setProgress((share * m.done) / Math.max(1, m.total), stage);
-        } else if (m.type === 'done') end(() => resolve(m.result));
+        } else if (m.type === 'done') end(() => { this.workerMs = m.result.ms; resolve(m.result); });
         else if (m.type === 'cancelled') end(() => reject(new Cancelled()));
         else if (m.type === 'error' || m.type === 'panic') end(() => reject(new Error(m.message)));
       };
