@@ -26,10 +26,10 @@ try {
     await page.keyboard.press('Control+e');
     await page.waitForSelector('#export-dialog[open]');
     await page.selectOption('#export-dialog select[name=format]', format);
-    await page.fill('#export-dialog input[name=fps]', opts.fps ?? '30');
+    if (format !== 'png' && format !== 'obj-pose') await page.fill('#export-dialog input[name=fps]', opts.fps ?? '30');
     if (opts.loops) await page.fill('#export-dialog input[name=loops]', opts.loops);
     if (opts.time) await page.fill('#export-dialog input[name=time]', opts.time);
-    await page.selectOption('#export-dialog select[name=scale]', opts.scale ?? '1');
+    if (opts.scale) await page.selectOption('#export-dialog select[name=scale]', opts.scale);
     const size = await page.textContent('#export-dialog output[name=size]');
     page.on('download', () => {});
     await page.click('#export-dialog button[value=export]');

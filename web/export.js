@@ -248,12 +248,16 @@ export class ExportDialog {
     const stride = clip.vertexCount * 3;
     const encoder = o.format === 'gif' ? new GifFrames(w, h, clip) : await VideoFrames.open(w, h, clip, o);
     this.job.onCancel(() => encoder.abort());
-    for (let k = 0; k < n; k++) {
+    // Frame i of the file is frame i mod n of the loop, drawn again on every loop rather than
+    // kept (a frame at 2 × a large view is tens of MB).
+    const total = (o.format === 'gif' ? 1 : o.loops) * n;
+    for (let i = 0; i < total; i++) {
       this.job.check();
+      const k = i % n;
       scene.setModel(clip.positions.subarray(k * stride, (k + 1) * stride), clip.indices, clip.facePart);
       const px = await scene.renderPixels(clipFrom, eyeFrom, 1.0, w, h);
-      await encoder.add(px, k);
-      this.setProgress(0.5 + (0.5 * (k + 1)) / n, `Encoding frame ${k + 1} of ${n}…`);
+      await encoder.add(px, i);
+      this.setProgress(0.5 + (0.5 * (i + 1)) / total, `Encoding frame ${i + 1} of ${total}…`);
       await new Promise((r) => setTimeout(r, 0)); // let the page draw and Cancel arrive
     }
     const blob = await encoder.finish();
@@ -349,7 +353,6 @@ class WebCodecsFrames {
   constructor(w, h, clip, o, config, muxCodec) {
     this.extension = 'webm';
     this.w = w; this.h = h; this.clip = clip; this.loops = o.loops;
-    this.frames = []; // each frame once; the loops reuse them
     const audio = o.click && typeof AudioEncoder !== 'undefined';
     this.muxer = new Muxer({
       target: new ArrayBufferTarget(),
@@ -365,26 +368,20 @@ class WebCodecsFrames {
     this.encoder.configure(config);
     this.audio = audio ? { bpm: o.bpm } : null;
   }
-  async add(px) {
-    this.frames.push(px);
+  /** Frame `i` of the file, at i · duration / frames (µs) whatever the time now. */
+  async add(px, i) {
+    const step = (this.clip.durationS / this.clip.frameCount) * 1e6;
+    const frame = new VideoFrame(px, {
+      format: 'RGBA', codedWidth: this.w, codedHeight: this.h,
+      timestamp: Math.round(i * step), duration: Math.round(step),
+    });
+    this.encoder.encode(frame, { keyFrame: i % Math.max(1, Math.round(this.clip.fps)) === 0 });
+    frame.close();
+    while (this.encoder.encodeQueueSize > 4 && !this.error) await new Promise((r) => setTimeout(r, 1));
+    if (this.error) throw this.error;
   }
   abort() { try { this.encoder.close(); } catch (_) { /* closed */ } }
   async finish() {
-    const n = this.clip.frameCount;
-    const step = (this.clip.durationS / n) * 1e6; // µs
-    for (let l = 0; l < this.loops; l++) {
-      for (let k = 0; k < n; k++) {
-        const i = l * n + k;
-        const frame = new VideoFrame(this.frames[k], {
-          format: 'RGBA', codedWidth: this.w, codedHeight: this.h,
-          timestamp: Math.round(i * step), duration: Math.round(step),
-        });
-        this.encoder.encode(frame, { keyFrame: i % Math.max(1, Math.round(this.clip.fps)) === 0 });
-        frame.close();
-        if (this.encoder.encodeQueueSize > 8) await new Promise((r) => setTimeout(r, 0));
-        if (this.error) throw this.error;
-      }
-    }
     await this.encoder.flush();
     if (this.error) throw this.error;
     if (this.audio) await this.clicks(this.loops * this.clip.durationS);
@@ -429,7 +426,7 @@ class RecorderFrames {
     this.extension = mime.startsWith('video/mp4') ? 'mp4' : 'webm';
     this.aborted = false;
   }
-  async add(px) { this.frames.push(px); }
+  async add(px, i) { if (i < this.clip.frameCount) this.frames.push(px); } // one loop, replayed
   abort() { this.aborted = true; }
   async finish() {
     const g = this.canvas.getContext('2d');
