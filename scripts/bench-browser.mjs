@@ -102,7 +102,7 @@ try {
       try { return { ...f, ...fileSizes(local) }; } catch (_) { return f; }
     });
     // Each file once (both workers load the workers' module; the second is answered 304).
-    const once = [...new Map(files.map((f) => [f.path, f])).values()];
+    const once = [...new Map([...files].sort((a, b) => (a.transferred ?? 0) - (b.transferred ?? 0)).map((f) => [f.path, f])).values()];
     const sum = (k) => once.reduce((a, f) => a + (f[k] ?? 0), 0);
     // What the first stroke needs: the page and its module (the workers' load beside it).
     const pageOnly = once.filter((f) => !/worker/.test(f.path));
