@@ -725,7 +725,6 @@ impl Editor {
                 | Help
                 | EditCopy
                 | Share
-                | Export
                 | Metronome
                 | PinsVisible
                 | Save
@@ -838,7 +837,6 @@ impl Editor {
             Save => self.save_project(),
             SaveSketch => self.save_sketch(),
             Share => self.share(),
-            Export => self.effects.push(Effect::ExportDialog),
             EditCopy => self.edit_copy(),
             Projects => self.effects.push(Effect::ShowProjects),
             Image => self.effects.push(Effect::OpenImageDialog),

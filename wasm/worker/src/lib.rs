@@ -1,7 +1,6 @@
 //! The workers' wasm module: reconstruction and the two halves of ARAP-L (`workers.rs`), with no
-//! renderer in it; and the export baker (`export.rs`).
+//! renderer in it.
 
-pub mod export;
 pub mod workers;
 
 pub use mm_bridge::{inject_panic, install as install_panic_hook};
