@@ -342,10 +342,9 @@ impl Editor {
         self.history.push(self.doc.clone());
     }
 
-    /// What follows every change of the document.
+    /// What follows every change of the document: what pointed into it is dropped where its
+    /// target went, the change is stored, then the view follows as after a load.
     fn after_edit(&mut self) {
-        self.revision += 1;
-        self.load_motions();
         let (parts, pins) = (&self.doc.part_ids, &self.doc.pin_ids);
         self.selected_parts.retain(|id| parts.contains(id));
         self.selected_pins.retain(|id| pins.contains(id));
@@ -353,17 +352,7 @@ impl Editor {
             self.set_redraw(None);
         }
         self.autosave();
-        self.sync_image();
-        self.effects.push(Effect::Toolbar);
-        self.effects.push(Effect::Redraw);
-        if self.mode == Mode::Draw {
-            self.prebuild_at = Some(self.now_ms + PREBUILD_MS);
-            self.effects.push(Effect::Wake {
-                ms: PREBUILD_MS as u32,
-            });
-        } else {
-            self.rebuild_if_needed();
-        }
+        self.after_load();
     }
 
     fn load_motions(&mut self) {
@@ -389,31 +378,36 @@ impl Editor {
     }
 
     fn undo(&mut self) {
-        if !self.history.can_undo() {
-            return;
-        }
-        // Undo in the middle of a take discards the take (that is what is being undone).
-        if !self.drags.is_empty() {
-            self.finish_drags(false, false);
-        }
-        let settings = self.doc.project.settings.clone();
-        if let Some(mut d) = self.history.undo(self.doc.clone()) {
-            // Settings are the user's choices, not edits: undo leaves them as they are.
-            d.project.settings = settings;
-            self.doc = d;
-            self.after_edit();
-        }
+        self.step_history(false);
     }
 
     fn redo(&mut self) {
-        if !self.history.can_redo() {
+        self.step_history(true);
+    }
+
+    /// One step back (or forward) in the history. Mid-take, undo discards the take (that is
+    /// what is being undone) and redo keeps it. Settings are the user's choices, not edits:
+    /// they stay as they are.
+    fn step_history(&mut self, forward: bool) {
+        let possible = if forward {
+            self.history.can_redo()
+        } else {
+            self.history.can_undo()
+        };
+        if !possible {
             return;
         }
         if !self.drags.is_empty() {
-            self.finish_drags(true, false);
+            self.finish_drags(forward, false);
         }
         let settings = self.doc.project.settings.clone();
-        if let Some(mut d) = self.history.redo(self.doc.clone()) {
+        let now = self.doc.clone();
+        let step = if forward {
+            self.history.redo(now)
+        } else {
+            self.history.undo(now)
+        };
+        if let Some(mut d) = step {
             d.project.settings = settings;
             self.doc = d;
             self.after_edit();
