@@ -1330,6 +1330,34 @@ fn the_shortcut_sheet_shows_one_key_cap_per_key_and_says_the_rest_in_words() {
     }
 }
 
+#[test]
+fn ctrl_e_opens_the_export_dialog_and_e_still_arms_recording() {
+    let mut h = Harness::new(Start::Example);
+    h.key("3");
+    let ctrl = Modifiers {
+        ctrl: true,
+        ..Default::default()
+    };
+    let effects = h.editor.handle(
+        Input::KeyDown {
+            key: "e".into(),
+            modifiers: ctrl,
+            repeat: false,
+        },
+        h.now,
+    );
+    assert!(effects.contains(&Effect::ExportDialog), "{effects:?}");
+    assert!(!h.editor.toolbar().record, "Ctrl+E does not arm recording");
+    h.run(effects);
+    h.key("e");
+    assert!(h.editor.toolbar().record, "E still arms recording");
+    let by_name = h.editor.handle(
+        Input::Command(Command::from_name("export").expect("named")),
+        h.now,
+    );
+    assert!(by_name.contains(&Effect::ExportDialog));
+}
+
 // ---------------------------------------------------------------------------------- random edits
 
 /// One random user action in draw or animate mode.

@@ -6,6 +6,7 @@ import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_pa
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
 import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showProjects, linkUrl, decodedImage, whenStored, storedProjects } from './work.js';
+import { ExportDialog } from './export.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -20,6 +21,7 @@ let editor = null;
 let scene = null;
 let metronome = null;
 let timelineBar = null;
+let exportDialog = null;
 let lastError = null;
 const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 };
 const shown = []; // times of frames drawn in the last second
@@ -43,6 +45,7 @@ function run(json) {
       case 'openFileDialog': $('openfile').click(); break;
       case 'openImageDialog': $('imagefile').click(); break;
       case 'download': download(e.name, e.text, e.mime); break;
+      case 'exportDialog': exportDialog.open(); break;
       case 'toggleHelp': $('sheet').hidden = !$('sheet').hidden; break;
       case 'metronome':
         try { metronome.set(e.on); } catch (err) { run(editor.metronomeFailed(err.message, now())); }
@@ -312,6 +315,7 @@ async function start() {
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
+  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2') });
   if (TEST) installTestHook();
   try {
     if (NO_GRAPHICS) throw new Error('graphics disabled for this test');
@@ -359,6 +363,7 @@ function installTestHook() {
       get canUndo() { return st().canUndo; },
       get undoDepth() { return st().undoDepth; },
       sketchJson: () => editor.documentJson(),
+      get lastExport() { return exportDialog.lastExport ?? null; },
       projectJson: () => new TextDecoder().decode(editor.projectBytes()),
       shareUrl: () => { const f = editor.shareFragment(); return f ? linkUrl(f) : null; },
       get viewer() { return editor.viewer; },

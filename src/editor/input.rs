@@ -215,6 +215,8 @@ pub enum Effect {
     },
     /// Show the list of stored projects.
     ShowProjects,
+    /// Open the Export dialog (the page bakes `Editor::project_bytes` in its export worker).
+    ExportDialog,
     /// The toolbar's state changed (`Editor::toolbar`).
     Toolbar,
     OpenFileDialog,

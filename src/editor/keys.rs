@@ -81,6 +81,7 @@ pub fn shortcuts() -> Vec<Shortcut> {
         key!(["Ctrl+S"], None, "Save the project (.mmproj, with its image and settings)", Save, |k, m| m.ctrl && !m.shift && k.eq_ignore_ascii_case("s")),
         key!(["Ctrl+Shift+S"], None, "Save the sketch alone (.json interchange format)", SaveSketch, |k, m| m.ctrl && m.shift && k.eq_ignore_ascii_case("s")),
         key!(["Ctrl+Shift+L"], None, "Copy a link that plays the animation", Share, |k, m| m.ctrl && m.shift && k.eq_ignore_ascii_case("l")),
+        key!(["Ctrl+E"], None, "Export: animated glTF, OBJ, PNG, video or GIF", Export, |k, m| m.ctrl && !m.shift && k.eq_ignore_ascii_case("e")),
         key!(["?"], None, "Show or hide this sheet", Help, |k, _| k == "?"),
     ]
 }

@@ -719,6 +719,7 @@ impl Editor {
                 | Help
                 | EditCopy
                 | Share
+                | Export
                 | Metronome
                 | PinsVisible
                 | Save
@@ -831,6 +832,7 @@ impl Editor {
             Save => self.save_project(),
             SaveSketch => self.save_sketch(),
             Share => self.share(),
+            Export => self.effects.push(Effect::ExportDialog),
             EditCopy => self.edit_copy(),
             Projects => self.effects.push(Effect::ShowProjects),
             Image => self.effects.push(Effect::OpenImageDialog),

@@ -473,6 +473,17 @@ impl WebEditor {
             .to_vec()
     }
 
+    /// The view's transforms, column-major: `clip_from_model` (16 floats) then `eye_from_model`
+    /// (16), for rendering the view offscreen (`Scene.renderPixels`) at any size of the same
+    /// aspect as the canvas (exports).
+    #[wasm_bindgen(js_name = viewTransforms)]
+    pub fn view_transforms(&self) -> Vec<f32> {
+        let v = self.core.view();
+        let mut out = v.clip_from_model().to_cols_array().to_vec();
+        out.extend_from_slice(&v.eye_from_model().to_cols_array());
+        out
+    }
+
     /// Canvas px of a screen point.
     #[wasm_bindgen(js_name = canvasFromScreen)]
     pub fn canvas_from_screen(&self, x: f64, y: f64) -> Vec<f64> {

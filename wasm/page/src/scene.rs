@@ -19,6 +19,8 @@ pub struct Scene {
     colors: Vec<[f32; 3]>,
     vertex_buffer: Vec<f32>,
     overlay_buffer: Vec<f32>,
+    /// `renderPixels` clears to a transparent background (PNG exports).
+    transparent: bool,
 }
 
 #[wasm_bindgen]
@@ -40,6 +42,7 @@ impl Scene {
             colors: Vec::new(),
             vertex_buffer: Vec::new(),
             overlay_buffer: Vec::new(),
+            transparent: false,
         })
     }
 
@@ -94,6 +97,23 @@ impl Scene {
             .map_err(|e| JsValue::from_str(&e))
     }
 
+    /// Whether `renderPixels` leaves the background transparent (alpha 0) instead of the
+    /// page's grey.
+    #[wasm_bindgen(setter)]
+    pub fn set_transparent(&mut self, on: bool) {
+        self.transparent = on;
+    }
+
+    /// Gets ready for `renderPixels` of what `editor` shows, for a PNG of the view: its model at
+    /// the newest positions, without the overlay (pins, strokes) and the tracing image. The next
+    /// `draw` puts them back.
+    #[wasm_bindgen(js_name = prepareSnapshot)]
+    pub fn prepare_snapshot(&mut self, editor: &mut WebEditor) {
+        self.sync(editor.core_mut().model());
+        self.renderer.set_overlay(&[]);
+        self.renderer.place_image([0.0; 4], 0.0);
+    }
+
     /// Sets a model directly: rest positions (xyz px), indices, per-face part (for tests of the
     /// renderer alone).
     #[wasm_bindgen(js_name = setModel)]
@@ -127,7 +147,12 @@ impl Scene {
             .render_pixels(
                 mat4(&clip_from_model),
                 mat4(&eye_from_model),
-                BACKGROUND,
+                [
+                    BACKGROUND[0],
+                    BACKGROUND[1],
+                    BACKGROUND[2],
+                    if self.transparent { 0.0 } else { 1.0 },
+                ],
                 mesh_alpha,
                 w,
                 h,

@@ -1,6 +1,7 @@
 //! The workers' wasm module: reconstruction and the two halves of ARAP-L (`workers.rs`), with no
-//! renderer in it.
+//! renderer in it; and the export baker (`export.rs`).
 
+pub mod export;
 pub mod workers;
 
 pub use mm_bridge::{inject_panic, install as install_panic_hook};

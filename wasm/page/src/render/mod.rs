@@ -557,7 +557,7 @@ impl Renderer {
             &self.depth,
             clip_from_model,
             eye_from_model,
-            background,
+            [background[0], background[1], background[2], 1.0],
             mesh_alpha,
         );
         self.queue.submit([encoder.finish()]);
@@ -566,12 +566,13 @@ impl Renderer {
     }
 
     /// Renders the same frame into an offscreen `w × h` texture and reads it back as RGBA8 rows
-    /// (for tests and thumbnails; the surface format's channel order is normalised to RGBA).
+    /// (for tests, thumbnails and exports; the surface format's channel order is normalised to
+    /// RGBA). `background` is RGBA: alpha 0 gives a transparent background (exports).
     pub async fn render_pixels(
         &mut self,
         clip_from_model: Mat4,
         eye_from_model: Mat4,
-        background: [f64; 3],
+        background: [f64; 4],
         mesh_alpha: f32,
         w: u32,
         h: u32,
@@ -677,7 +678,7 @@ impl Renderer {
         depth: &wgpu::TextureView,
         clip_from_model: Mat4,
         eye_from_model: Mat4,
-        background: [f64; 3],
+        background: [f64; 4],
         mesh_alpha: f32,
     ) -> wgpu::CommandEncoder {
         let mut u = Vec::with_capacity(36);
@@ -702,7 +703,7 @@ impl Renderer {
                             r: background[0],
                             g: background[1],
                             b: background[2],
-                            a: 1.0,
+                            a: background[3],
                         }),
                         store: wgpu::StoreOp::Store,
                     },
