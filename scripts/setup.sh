@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the build and the tests need, skipping whatever is already there:
 # the wasm32 target, the wasm-bindgen CLI matching Cargo.lock, npm packages, and (with
-# --browser) Debian's chromium and chromium-driver for the browser tests.
+# --browser) Debian's chromium and chromium-driver for the browser tests. npm brings binaryen's
+# wasm-opt for scripts/build-web.sh (never Debian's binaryen: it breaks the output).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v cargo >/dev/null || { echo "cargo is required (https://rustup.rs)" >&2; exit 1; }
@@ -27,6 +28,6 @@ if [ "${1:-}" = "--browser" ] && { [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq chromium chromium-driver
 fi
 
-if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/gltf-validator ] || [ ! -d node_modules/three ]; then
+if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/gltf-validator ] || [ ! -d node_modules/three ] || [ ! -x node_modules/.bin/wasm-opt ]; then
   npm install --no-audit --no-fund
 fi

@@ -11,6 +11,6 @@ node --test tests/formats/
 echo "== wasm build"
 bash scripts/build-web.sh
 echo "== wasm-bindgen tests in headless Chromium"
-cargo test --release --target wasm32-unknown-unknown -p mm-page --test wasm
+cargo test --profile web --target wasm32-unknown-unknown -p mm-page --test wasm
 echo "== end-to-end tests in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/

@@ -377,4 +377,13 @@ function installTestHook() {
   });
 }
 
-start().catch((err) => showMessage(`The app could not start: ${err?.message ?? err}`, 60000, 'error'));
+start().catch((err) => showMessage(`The app could not start: ${err?.message ?? err}`, 60000, 'error')).finally(offline);
+
+// Offline: the service worker (sw.js, written by scripts/build-web.sh) keeps the app in a cache,
+// registered once the page runs so it never delays the first stroke; tests opt in with `?sw`.
+function offline() {
+  if (!('serviceWorker' in navigator) || (TEST && !params.has('sw'))) return;
+  const hadOne = !!navigator.serviceWorker.controller;
+  navigator.serviceWorker.addEventListener('controllerchange', () => { if (hadOne) showMessage('A new version of Monster Mash is ready: reload the page to use it.', 15000); });
+  navigator.serviceWorker.register('sw.js').catch(() => { /* no sw.js (not built): online only */ });
+}
