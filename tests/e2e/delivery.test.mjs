@@ -108,6 +108,12 @@ test('after one visit the app loads, draws and builds with no network; a new bui
     await page.keyboard.press('3');
     await waitSettled(page, 100);
     assert.ok(await page.evaluate(() => window.__mm.vertexCount) > 100);
+    // A share link opens with no network too, already playing in the viewer.
+    const link = new URL(await page.evaluate(() => window.__mm.shareUrl()));
+    await page.goto('about:blank');
+    await page.goto(`${own.base}/?test&sw${link.hash}`);
+    await page.waitForFunction(() => window.__mm && window.__mm.backend && window.__mm.viewer && window.__mm.motion.playing, null, { timeout: 60_000 });
+    assert.equal((await page.evaluate(() => window.__mm.parts)).length, 1);
     assert.deepEqual(errors, []);
 
     // A new build (here: the same files under another version) installs beside the old one,
