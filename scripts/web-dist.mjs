@@ -62,7 +62,7 @@ for (const size of [192, 512]) writeFileSync(`dist/icons/icon-${size}.png`, icon
 const list = (dir, exts) => readdirSync(dir).filter((f) => exts.includes(extname(f))).sort().map((f) => `${dir}/${f}`);
 const shell = [
   'index.html', 'web/manifest.webmanifest',
-  ...list('web', ['.js', '.css']).filter((f) => f !== 'web/sw.js'),
+  ...list('web', ['.js', '.css']).filter((f) => f !== 'web/sw.js'), ...list('web/vendor', ['.js', '.mjs']),
   ...list('dist/pkg/page', ['.js', '.wasm']), ...list('dist/pkg/worker', ['.js', '.wasm']),
   ...list('dist/icons', ['.png']),
 ];

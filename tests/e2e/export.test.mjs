@@ -56,12 +56,19 @@ async function exportFromPage(page, options, files = 1) {
     });
     if (files === 0) resolve(got);
   });
-  await page.click(`${d} button[value=export]`);
-  await page.waitForFunction(() => window.__mm.lastExport && !window.__mm.lastExport.pending, null, { timeout: 180_000 });
-  const result = await page.evaluate(() => window.__mm.lastExport);
-  assert.ok(!result.error && !result.cancelled, `export failed: ${JSON.stringify(result)}`);
-  const out = await downloads;
-  await page.click(`${d} button[value=close]`);
+  let result;
+  let out;
+  try {
+    await page.click(`${d} button[value=export]`);
+    await page.waitForFunction(() => window.__mm.lastExport && !window.__mm.lastExport.pending, null, { timeout: 180_000 });
+    result = await page.evaluate(() => window.__mm.lastExport);
+    assert.ok(!result.error && !result.cancelled, `export failed: ${JSON.stringify(result)}`);
+    out = await downloads;
+  } finally {
+    // Closed whatever happened, so that a failed export does not leave the dialog open under
+    // the next test's Ctrl+E.
+    if (await page.isVisible(`${d} button[value=close]`)) await page.click(`${d} button[value=close]`);
+  }
   const [w, h] = size.split(' × ').map((s) => parseInt(s, 10));
   return { files: out, result, size: [w, h] };
 }
@@ -187,7 +194,8 @@ test('the PNG has the chosen size and a transparent background', { timeout: 120_
   const dv = new DataView(png.buffer, png.byteOffset);
   assert.deepEqual([dv.getUint32(16), dv.getUint32(20)], size);
   const alpha = await page.evaluate(async (b64) => {
-    const bmp = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob(), { premultiplyAlpha: 'none' });
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0)); // no fetch: the CSP's connect-src is 'self'
+    const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }), { premultiplyAlpha: 'none' });
     const c = new OffscreenCanvas(bmp.width, bmp.height);
     const g = c.getContext('2d');
     g.drawImage(bmp, 0, 0);
