@@ -19,10 +19,9 @@ const types = {
 const compressible = new Set(['.html', '.js', '.mjs', '.css', '.wasm', '.json', '.svg', '.wgsl', '.webmanifest']);
 
 /** The app's policy: its own scripts and wasm only (no inline script or style, no eval); images
- *  also from data: and blob: URLs (a tracing image, the tests' screenshots), and media from blob:
- *  URLs (an exported video played back in the export dialog). */
+ *  also from data: and blob: URLs (a tracing image, the tests' screenshots). */
 export const CSP = [
-  "default-src 'self'", "script-src 'self' 'wasm-unsafe-eval'", "style-src 'self'", "img-src 'self' data: blob:", "media-src 'self' blob:",
+  "default-src 'self'", "script-src 'self' 'wasm-unsafe-eval'", "style-src 'self'", "img-src 'self' data: blob:",
   "worker-src 'self'", "connect-src 'self'", "object-src 'none'", "base-uri 'none'", "form-action 'none'",
   "frame-ancestors 'none'",
 ].join('; ');

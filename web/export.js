@@ -72,7 +72,7 @@ export class ExportDialog {
     this.button('cancel').addEventListener('click', () => this.job?.cancel());
     this.button('close').addEventListener('click', () => this.close());
     this.el.addEventListener('cancel', (e) => { e.preventDefault(); if (this.job) this.job.cancel(); else this.close(); });
-    this.el.addEventListener('keydown', (e) => e.stopPropagation()); // keys here are not shortcuts
+    this.el.addEventListener('keydown', (e) => { if (this.el.open) e.stopPropagation(); }); // keys here are not shortcuts
   }
 
   open() {
@@ -88,6 +88,9 @@ export class ExportDialog {
   close() {
     if (this.job) return; // Cancel first
     this.el.close();
+    // Chromium leaves the focus on the clicked button of the closed dialog when nothing had it
+    // before; the shortcuts (Ctrl+E again) would then go nowhere.
+    if (this.el.contains(document.activeElement)) document.activeElement.blur();
   }
 
   /** Shows the options of the chosen format and what the browser cannot do. */

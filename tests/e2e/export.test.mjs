@@ -37,8 +37,9 @@ after(async () => {
 
 /** Opens the dialog with Ctrl+E, sets the options, exports and returns the downloads. */
 async function exportFromPage(page, options, files = 1) {
+  const focused = await page.evaluate(() => `${document.activeElement?.tagName}#${document.activeElement?.id} ${document.querySelector('#export-dialog')?.open}`);
   await page.keyboard.press('Control+e');
-  await page.waitForSelector('#export-dialog[open]');
+  await page.waitForSelector('#export-dialog[open]', { timeout: 10_000 }).catch((e) => { throw new Error(`${e.message}; focus was ${focused}`); });
   const d = '#export-dialog';
   await page.selectOption(`${d} select[name=format]`, options.format);
   for (const [k, v] of Object.entries(options)) {
@@ -151,10 +152,12 @@ test('the WebM decodes with the expected size and duration', { timeout: 300_000 
   const { files, size } = await exportFromPage(page, { format: 'webm', fps, loops, scale: 0.5, click: true });
   assert.match(files[0].name, /\.webm$/);
   const cycle = await page.evaluate(() => window.__mm.motion.cycleMs / 1000);
-  const video = await page.evaluate(async (b64) => {
+  // Decoded in a page of its own: the app's CSP allows no media (the app plays none).
+  const decoder = await app.context.newPage();
+  const video = await decoder.evaluate(async (b64) => {
     const v = document.createElement('video');
     v.muted = true;
-    v.src = `data:video/webm;base64,${b64}`;
+    v.src = URL.createObjectURL(new Blob([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], { type: 'video/webm' }));
     await new Promise((ok, fail) => { v.onloadeddata = ok; v.onerror = () => fail(new Error(`video error ${v.error?.code}: ${v.error?.message}`)); });
     if (!Number.isFinite(v.duration)) { v.currentTime = 1e6; await new Promise((r) => { v.ondurationchange = r; setTimeout(r, 2000); }); }
     v.currentTime = 0.3;
@@ -166,7 +169,7 @@ test('the WebM decodes with the expected size and duration', { timeout: 300_000 
     let lit = 0;
     for (let i = 0; i < px.length; i += 4) if (px[i] + px[i + 1] + px[i + 2] > 30) lit++;
     return { w: v.videoWidth, h: v.videoHeight, duration: v.duration, lit };
-  }, Buffer.from(files[0].bytes).toString('base64'));
+  }, Buffer.from(files[0].bytes).toString('base64')).finally(() => decoder.close());
   assert.deepEqual([video.w, video.h], size);
   assert.ok(Math.abs(video.duration - loops * cycle) <= 1 / fps + 1e-3, `${video.duration} s, expected ${loops * cycle} s`);
   assert.ok(video.lit > (video.w * video.h) / 2, 'a decoded frame has the picture');
