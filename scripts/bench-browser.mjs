@@ -1,7 +1,8 @@
 // In-browser benchmark (headless Chromium, SwiftShader), one run on both backends (WebGPU, then
 // WebGL2) at 1280×900 with the quadruped fixture. Per backend:
 // - first stroke: a fresh browser navigates to the app, draws a stroke as soon as the page can
-//   take one, and times navigation → the editor has the part (3 tries); with the files it
+//   take one, and times navigation → the editor has the part, and → the first frame drawn (3
+//   tries), with the page's startup marks (module, editor, renderer); with the files it
 //   downloaded for that and their sizes (raw, gzip -9, brotli 11; what was transferred);
 // - edit → settled: the fixture opened, Animate pressed at once, until both workers have the
 //   model and its settled depth;
@@ -84,8 +85,11 @@ async function firstStroke(base, backend) {
     const drawn = Date.now() - t0;
     await page.waitForFunction(() => window.__mm.parts.length === 1, null, { timeout: 60_000, polling: 10 });
     const ms = Date.now() - t0;
+    await page.waitForFunction(() => window.__mm.backend && window.__mm.frameStats.framesShown > 0, null, { timeout: 60_000, polling: 10 });
+    const shown = Date.now() - t0;
+    const marks = await page.evaluate(() => Object.fromEntries(performance.getEntriesByType('mark').map((e) => [e.name, Math.round(e.startTime)])));
     await sleep(300); // late requestfinished events
-    return { ms, ready, drawn, files };
+    return { ms, ready, drawn, shown, marks, files };
   } finally {
     await browser.close();
   }
@@ -110,6 +114,7 @@ try {
     emit({
       name: 'browser/first-stroke', backend, tries_ms: tries.map((t) => t.ms), ms_median: median(tries.map((t) => t.ms)),
       page_ready_ms: tries.map((t) => t.ready), stroke_drawn_ms: tries.map((t) => t.drawn),
+      first_frame_ms: tries.map((t) => t.shown), marks: tries.map((t) => t.marks),
       files, total: { raw: sum('raw'), gz: sum('gz'), br: sum('br'), transferred: sum('transferred') },
       page_only: { raw: sumPage('raw'), gz: sumPage('gz'), br: sumPage('br') },
     });

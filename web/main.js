@@ -307,6 +307,7 @@ window.addEventListener('resize', () => requestDraw());
 
 async function start() {
   await init();
+  performance.mark('mm:module'); // startup phases, for the browser benchmark
   installPanicHook();
   window.__mmPanic = (m) => crashed('page', m);
   const { saved, legacy } = await openStore();
@@ -319,7 +320,9 @@ async function start() {
   if (TEST) installTestHook();
   try {
     if (NO_GRAPHICS) throw new Error('graphics disabled for this test');
+    performance.mark('mm:editor');
     scene = await Scene.create(canvas, FORCE_WEBGL);
+    performance.mark('mm:renderer');
   } catch (err) {
     showMessage(`This browser cannot draw the model: ${err}`, 60000, 'error');
     return;
