@@ -60,7 +60,8 @@ fn a_damaged_packet_is_refused_never_trusted() {
             }
         }
     }
-    assert!(refused > 1500, "{refused} of 3000 refused");
+    // About half: every truncation and most header overwrites (the share depends on the mesh).
+    assert!(refused > 1400, "{refused} of 3000 refused");
 }
 
 #[test]

@@ -620,3 +620,73 @@ fn strokes_that_retrace_or_pinch_themselves_are_separated() {
         0.4
     ));
 }
+
+/// A stadium (a stroke of width `w` from `a` to `b` with round ends), drawn as a closed outline
+/// with points about 1.5 px apart, as a pen would give them.
+fn stadium(a: DVec2, b: DVec2, w: f64) -> Vec<DVec2> {
+    let r = 0.5 * w;
+    let d = (b - a).normalize();
+    let n = d.perp();
+    let mut pts = Vec::new();
+    let side = ((b - a).length() / 1.5).ceil() as usize;
+    for i in 0..side {
+        pts.push(a.lerp(b, i as f64 / side as f64) - n * r);
+    }
+    let cap = ((std::f64::consts::PI * r / 1.5).ceil() as usize).max(4);
+    for i in 0..cap {
+        let t = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / cap as f64;
+        pts.push(b + r * (d * t.cos() + n * t.sin()));
+    }
+    for i in 0..side {
+        pts.push(b.lerp(a, i as f64 / side as f64) + n * r);
+    }
+    for i in 0..cap {
+        let t = std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / cap as f64;
+        pts.push(a + r * (d * t.cos() + n * t.sin()));
+    }
+    pts
+}
+
+/// A comb of thin strokes 6–8 px wide: some on their own, some as open strokes growing out of
+/// a spine, some slanted.
+fn thin_comb() -> monster_mash::sketch::Sketch {
+    let mut parts = vec![part(
+        "spine",
+        stadium(DVec2::new(100.0, 100.0), DVec2::new(700.0, 100.0), 8.0),
+    )];
+    for i in 0..12 {
+        let x = 130.0 + 45.0 * i as f64;
+        let w = 6.0 + (i % 3) as f64;
+        let slant = if i % 2 == 0 { 0.0 } else { 30.0 };
+        parts.push(part(
+            &format!("tooth{i}"),
+            stadium(DVec2::new(x, 140.0), DVec2::new(x + slant, 300.0), w),
+        ));
+    }
+    for i in 0..6 {
+        // Open strokes starting and ending inside the spine: the closing segment merges.
+        let x = 150.0 + 90.0 * i as f64;
+        let w = 6.0 + (i % 3) as f64;
+        let pts = limb(DVec2::new(x, 101.0), w, 60.0);
+        parts.push(part(&format!("bristle{i}"), pts));
+    }
+    sketch(parts)
+}
+
+#[test]
+fn thin_parts_keep_their_drawn_width() {
+    let s = thin_comb();
+    let rec = model(&s);
+    assert_clean(&rec.model, "thin comb");
+    assert!(rec.warnings.is_empty(), "{:?}", rec.warnings);
+    assert_eq!(
+        rec.model.seams.len(),
+        6,
+        "every bristle grows out of the spine"
+    );
+    let r = Raster::front_view(&rec.model, DVec2::ZERO, 800, 400);
+    let drawn = drawn_union(&s, DVec2::ZERO, 800, 400);
+    let score = iou(&r.covered(), &drawn);
+    // The issue asks ≥ 0.97; the 1-2-1 smoothing this replaced gave 0.971 here, Taubin 0.983.
+    assert!(score >= 0.98, "IoU {score}");
+}

@@ -302,23 +302,34 @@ fn resample(pts: &[DVec2], spacing: f64) -> Loop {
     Loop { points, closing }
 }
 
-/// 1-2-1 smoothing of the drawn contour. Closing-segment points and their drawn neighbours'
-/// junction points stay put, so seams stay straight and exactly where they were classified.
+/// Taubin λ|μ smoothing of the drawn contour: each pass is a 1-2-1 step (λ = ½) that takes out
+/// pen jitter, then a slightly larger negative step (μ = −0.53) that puts back what the first
+/// took from smooth curves. Plain 1-2-1 passes shrink every curve by about h²/(4r) per pass
+/// (h the spacing, r the radius): on a stroke 6 px wide that is a pixel off each round tip
+/// after four passes, and the part visibly loses its width; the λ|μ pair leaves curves down
+/// to a few samples' radius nearly in place (gain ≥ 0.99) and still damps sample-to-sample
+/// noise to nothing. Closing-segment points stay put, so seams stay straight and exactly where
+/// they were classified.
 fn smooth(l: &mut Loop, passes: usize) {
+    const LAMBDA: f64 = 0.5;
+    const MU: f64 = -0.53;
     let n = l.len();
     if n < 5 {
         return;
     }
     let mut next = l.points.clone();
     for _ in 0..passes {
-        for i in 0..n {
-            if l.closing[i] {
-                continue;
+        for step in [LAMBDA, MU] {
+            for i in 0..n {
+                if l.closing[i] {
+                    continue;
+                }
+                let (a, b) = (l.points[(i + n - 1) % n], l.points[(i + 1) % n]);
+                let p = l.points[i];
+                next[i] = p + step * (0.5 * (a + b) - p);
             }
-            let (a, b) = (l.points[(i + n - 1) % n], l.points[(i + 1) % n]);
-            next[i] = 0.25 * a + 0.5 * l.points[i] + 0.25 * b;
+            std::mem::swap(&mut l.points, &mut next);
+            next.copy_from_slice(&l.points);
         }
-        std::mem::swap(&mut l.points, &mut next);
-        next.copy_from_slice(&l.points);
     }
 }
