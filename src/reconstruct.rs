@@ -602,7 +602,7 @@ fn attachments(model: &Model, outlines: &[Option<Outline>], plan: &MergePlan) ->
         let mut anchors = Vec::new();
         for v in 0..model.positions.len() {
             if model.vertex_part[v] as usize != lo.part
-                || model.vertex_role[v] != VertexRole::Contour
+                || !model.vertex_role[v].is_contour()
             {
                 continue;
             }

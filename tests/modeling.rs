@@ -690,3 +690,43 @@ fn thin_parts_keep_their_drawn_width() {
     // The issue asks ≥ 0.97; the 1-2-1 smoothing this replaced gave 0.971 here, Taubin 0.983.
     assert!(score >= 0.98, "IoU {score}");
 }
+
+/// Settles a sketch's depth order (as `mm inflate` does) and returns the crease statistics of
+/// the settled model, after checking it is still clean and the layering holds.
+fn settled_creases(
+    what: &str,
+    s: &monster_mash::sketch::Sketch,
+    density: f64,
+) -> monster_mash::mesh::crease::CreaseReport {
+    use monster_mash::solver::{ArapL, SolverParams};
+    let rec = reconstruct(s, &ReconstructParams::with_density(density), &NoClock).unwrap();
+    assert!(!rec.model.seams.is_empty(), "{what}: has joints");
+    let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
+    let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+    assert!(last.max_violation < 1e-3, "{what}: {last:?}");
+    let m = solver.posed_model();
+    assert_clean(&m, what);
+    monster_mash::mesh::crease::crease_report(&m)
+}
+
+/// Issue 9, "smooth joints": where a part grows out of its host, no triangle folds (the
+/// dihedral angle stays well below 180°) and the 99th percentile stays low, after the depth
+/// settle that pushes each part in front of (or behind) its host. Before the crotch at lip B
+/// was rooted like a silhouette and the contour next to seam ends stopped being held in front
+/// of the host's dimple, these were (settled p99 / max): quadruped 65.7° / 171.2°, example
+/// 74.4° / 168.5°, half quadruped 104.2° / 154.4°.
+#[test]
+fn joints_are_not_creased_after_the_depth_settle() {
+    let example = format::parse(include_str!("scenes/example/sketch.json")).unwrap();
+    let half = format::parse(include_str!("scenes/quadruped-half/sketch.json")).unwrap();
+    for (what, s, density, p99_max) in [
+        ("quadruped", quadruped(), 12.0, 58.0),
+        ("example", example, 20.0, 60.0),
+        ("quadruped-half", half, 20.0, 80.0),
+    ] {
+        let c = settled_creases(what, &s, density);
+        assert!(c.all.max_deg < 125.0, "{what}: folded: {c:?}");
+        assert!(c.seam.max_deg < 125.0, "{what}: seam folded: {c:?}");
+        assert!(c.all.p99_deg < p99_max, "{what}: creased: {c:?}");
+    }
+}

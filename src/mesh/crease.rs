@@ -7,7 +7,7 @@
 //! end points' roles: both on one seam → seam; both on a drawn contour → silhouette; else
 //! interior.
 
-use super::{Model, VertexRole};
+use super::Model;
 use glam::DVec3;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -103,7 +103,7 @@ pub fn edge_kind(model: &Model, seam_of: &[u32], a: u32, b: u32) -> EdgeKind {
     if sa != u32::MAX && sa == sb {
         return EdgeKind::Seam;
     }
-    let contour = |v: u32| model.vertex_role[v as usize] == VertexRole::Contour;
+    let contour = |v: u32| model.vertex_role[v as usize].is_contour();
     if contour(a) && contour(b) {
         EdgeKind::Silhouette
     } else {

@@ -21,6 +21,19 @@ pub enum VertexRole {
     /// On a seam where a part joins its host (including the closed other-side seam).
     Seam,
     Interior,
+    /// On a part's drawn contour within [`stitch::JOINING_CONTOUR_PX`] of a seam end, where the
+    /// part grows out of its host: height 0 at inflation like any contour, but no layering
+    /// constraint holds it in front of (or behind) the host, because there the host's surface
+    /// *is* the joint. Held in front of the host's surface dimpled round the seam end, these
+    /// vertices dragged the child's other side through the host's lip and folded it.
+    Joining,
+}
+
+impl VertexRole {
+    /// On a drawn contour (shared by the part's front and back), joining or not.
+    pub fn is_contour(self) -> bool {
+        matches!(self, VertexRole::Contour | VertexRole::Joining)
+    }
 }
 
 /// One named surface: a part's front or back.

@@ -114,6 +114,7 @@ pub fn encode(m: &Model) -> Vec<u8> {
             VertexRole::Contour => 0,
             VertexRole::Seam => 1,
             VertexRole::Interior => 2,
+            VertexRole::Joining => 3,
         });
     }
     w.u32(m.parts.len());
@@ -184,6 +185,7 @@ pub fn decode(bytes: &[u8]) -> Result<Model, PacketError> {
             0 => VertexRole::Contour,
             1 => VertexRole::Seam,
             2 => VertexRole::Interior,
+            3 => VertexRole::Joining,
             v => return Err(PacketError(format!("{v} is not a vertex role"))),
         });
     }

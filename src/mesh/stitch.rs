@@ -11,8 +11,20 @@
 //!   [`crate::inflate::closure`] closes it afterwards.
 //!
 //! The run's two end points are single vertices shared by the host and both child sides.
+//!
+//! The crotch at lip B: the child's other side and the host surface under the child both leave
+//! lip B towards the same side in the plane (a hairpin). Held at height 0 like a drawn contour
+//! (lip B and the other-side copies are Dirichlet), the two surfaces leave it in opposite depth
+//! directions with the square-root profile's vertical tangent — a rounded fold like a
+//! silhouette, where a seam left free and closed afterwards met at a sharp wedge that the depth
+//! settle then closed into folded triangles. Both copies are 0, so the closing pairs are equal
+//! by construction and only merged.
+//!
+//! The child's drawn contour next to each seam end is [`VertexRole::Joining`]: there the host's
+//! surface is dimpled towards the end point (held at 0), and a layering row holding the contour
+//! in front of that dimple dragged the child's other side through lip B.
 
-use super::triangulate::{triangulate_side, Density, TriangulateError};
+use super::triangulate::{triangulate_side, Density, TriangulateError, DEFAULT_INTERIOR_EDGE};
 use super::{Seam, Surface, VertexRole};
 use crate::clock::Clock;
 use crate::sketch::cleanup::Outline;
@@ -20,6 +32,12 @@ use crate::sketch::merge::Run;
 use crate::sketch::Side;
 use glam::DVec2;
 use std::f64::consts::TAU;
+
+/// How far (px of drawn contour, at the default density; it scales with the interior edge) the
+/// child's contour is [`VertexRole::Joining`] on each side of a seam end: about the size of the
+/// host's dimple round the end point (its triangles are ~12 px). Measured on the quadruped
+/// (settled max dihedral): 0 px 176°, 8 px 141°, 12 px 116°, 16 px 116°.
+pub const JOINING_CONTOUR_PX: f64 = 16.0;
 
 /// The stitched but not yet closed mesh, flat (z = 0), in canvas px.
 #[derive(Debug, Clone, Default)]
@@ -63,7 +81,7 @@ impl Ids {
         let id = self.next;
         self.next += 1;
         self.a.positions.push(p);
-        self.a.dirichlet.push(role == VertexRole::Contour);
+        self.a.dirichlet.push(role.is_contour());
         self.a.vertex_part.push(part as u32);
         self.a.vertex_role.push(role);
         id
@@ -127,6 +145,29 @@ pub fn assemble(
         shared.push(ids_here);
         run_at.push(at);
     }
+    let joining = JOINING_CONTOUR_PX * density.interior_edge / DEFAULT_INTERIOR_EDGE;
+    for run in runs {
+        let Some(o) = &outlines[run.child] else {
+            continue;
+        };
+        let l = &o.loops[run.loop_index].points;
+        let n = l.len();
+        for (from, step) in [(run.start, n - 1), (run.end, 1)] {
+            let (mut k, mut walked) = (from, 0.0);
+            for _ in 0..n {
+                match shared[run.child][run.loop_index][k] {
+                    Some(v) => ids.a.vertex_role[v as usize] = VertexRole::Joining,
+                    None => break,
+                }
+                let next = (k + step) % n;
+                walked += l[k].distance(l[next]);
+                if walked > joining + 1e-9 {
+                    break;
+                }
+                k = next;
+            }
+        }
+    }
     // Per run: lip A, lip B, other-side copies for the inner points (index i − 1).
     let mut lips: Vec<[Vec<u32>; 3]> = Vec::with_capacity(runs.len());
     for run in runs {
@@ -139,6 +180,9 @@ pub fn assemble(
         }
         for (&o, &b) in l[2].iter().zip(&l[1]) {
             ids.a.closure_pairs.push((o, b));
+            // The crotch is rooted at 0 like a silhouette (module docs).
+            ids.a.dirichlet[o as usize] = true;
+            ids.a.dirichlet[b as usize] = true;
         }
         lips.push(l);
     }
