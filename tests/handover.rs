@@ -7,6 +7,7 @@ use common::{quadruped, Rng};
 use glam::DVec2;
 use monster_mash::clock::NoClock;
 use monster_mash::mesh::packet::{decode, encode};
+use monster_mash::mesh::Model;
 use monster_mash::reconstruct::{reconstruct, ReconstructParams};
 use monster_mash::solver::pin_set::{PinRequest, PinSet, PinsMessage};
 use monster_mash::solver::{ArapL, SolverParams};
@@ -31,7 +32,8 @@ fn a_damaged_packet_is_refused_never_trusted() {
     .model;
     let bytes = encode(&m);
     let mut rng = Rng(7);
-    let mut refused = 0;
+    // Per kind of damage: (tried, refused).
+    let mut count = [(0usize, 0usize); 3];
     for k in 0..3000 {
         let mut b = bytes.clone();
         match k % 3 {
@@ -45,23 +47,52 @@ fn a_damaged_packet_is_refused_never_trusted() {
                 b[i] = 0xff;
             }
         }
+        count[k % 3].0 += 1;
         match decode(&b) {
             Err(e) => {
-                refused += 1;
+                count[k % 3].1 += 1;
                 assert!(e
                     .to_string()
                     .starts_with("the model could not be handed over"));
             }
             // A flip inside a coordinate can still be a valid model: then every index is in
-            // range (it was checked).
+            // range and every position finite (they were checked).
             Ok(d) => {
                 let n = d.positions.len() as u32;
                 assert!(d.faces.iter().flatten().all(|&v| v < n));
+                assert!(d.positions.iter().all(|p| p.is_finite()));
             }
         }
     }
-    // About half: every truncation and most header overwrites (the share depends on the mesh).
-    assert!(refused > 1400, "{refused} of 3000 refused");
+    // Every truncation is refused. (The share of flips and overwrites refused depends on the
+    // mesh: most land inside a coordinate, which stays a valid model, so only the structural
+    // bytes are checked below, one by one.)
+    assert_eq!(count[0].1, count[0].0, "{count:?}");
+    assert!(count[1].1 > 0 && count[2].1 > 0, "{count:?}");
+    // The vertex count made larger than the packet holds.
+    for i in [10, 11] {
+        let mut b = bytes.clone();
+        b[i] = 0xff;
+        assert!(decode(&b).is_err(), "byte {i}");
+    }
+    // A face corner made out of range, anywhere in the face list: the face section starts
+    // where a packet of the same model without faces (and without the seams and attachments
+    // after them: two zero counts) has its face count.
+    let bare = Model {
+        faces: Vec::new(),
+        face_surface: Vec::new(),
+        seams: Vec::new(),
+        attachments: Vec::new(),
+        ..m.clone()
+    };
+    let faces_at = encode(&bare).len() - 8;
+    for f in (0..m.faces.len()).step_by(97) {
+        for corner in 0..3 {
+            let mut b = bytes.clone();
+            b[faces_at + 16 * f + 4 * corner + 3] = 0x80;
+            assert!(decode(&b).is_err(), "face {f} corner {corner}");
+        }
+    }
 }
 
 #[test]
