@@ -601,9 +601,7 @@ fn attachments(model: &Model, outlines: &[Option<Outline>], plan: &MergePlan) ->
         let grid = TriangleGrid::build(&xy, &tris, 16.0);
         let mut anchors = Vec::new();
         for v in 0..model.positions.len() {
-            if model.vertex_part[v] as usize != lo.part
-                || !model.vertex_role[v].is_contour()
-            {
+            if model.vertex_part[v] as usize != lo.part || !model.vertex_role[v].is_contour() {
                 continue;
             }
             if let Some((t, w)) = grid.locate_all(xy[v], &xy, &tris, 1e-9).next() {
