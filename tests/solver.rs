@@ -576,3 +576,107 @@ fn a_vertex_listed_twice_in_a_pin_set_is_held_once() {
     let moved = worst_move(&solver);
     assert!(moved < 0.01, "xyz pins: a vertex moved {moved} px");
 }
+
+/// A grid Laplacian plus a varying diagonal: SPD, with a non-trivial ordering and fill.
+fn grid_system(side: usize) -> (monster_mash::linalg::sparse_spd::SpdPattern, Vec<f64>) {
+    use monster_mash::linalg::sparse_spd::SpdPattern;
+    let n = side * side;
+    let mut edges = Vec::new();
+    for r in 0..side {
+        for c in 0..side {
+            let v = r * side + c;
+            if c + 1 < side {
+                edges.push((v, v + 1));
+            }
+            if r + 1 < side {
+                edges.push((v, v + side));
+            }
+            if c + 1 < side && r + 1 < side {
+                edges.push((v, v + side + 1));
+            }
+        }
+    }
+    let pattern = SpdPattern::from_edges(n, edges.iter().copied());
+    let mut values = vec![0.0; pattern.nnz()];
+    for (k, &(i, j)) in edges.iter().enumerate() {
+        let w = 1.0 + (k % 7) as f64 * 0.25;
+        values[pattern.index(i, j).unwrap()] -= w;
+        values[pattern.diagonal(i)] += w;
+        values[pattern.diagonal(j)] += w;
+    }
+    for v in 0..n {
+        values[pattern.diagonal(v)] += 1e-3 * (1 + v % 5) as f64;
+    }
+    (pattern, values)
+}
+
+#[test]
+fn the_factors_solve_layouts_all_give_the_solution() {
+    use monster_mash::linalg::sparse_spd::SpdFactor;
+    let (pattern, values) = grid_system(23);
+    let n = pattern.size();
+    let mut f = SpdFactor::analyse(pattern.clone()).unwrap();
+    f.factor(&values).unwrap();
+    let rhs = |c: usize, v: usize| ((v * 31 + c * 17) % 13) as f64 - 6.0;
+    // Residual of one column (column-major `x`).
+    let residual = |x: &[f64], c: usize| {
+        let mut ax = vec![0.0; n];
+        pattern.mul_add(&values, x, &mut ax);
+        (0..n).map(|v| (ax[v] - rhs(c, v)).abs()).fold(0.0, f64::max)
+    };
+    let mut work = Vec::new();
+    for k in [1usize, 2, 3, 5, 16, 19] {
+        let mut b: Vec<f64> = (0..k * n).map(|i| rhs(i / n, i % n)).collect();
+        f.solve_in_place_with(&mut b, k, &mut work).unwrap();
+        for c in 0..k {
+            let r = residual(&b[c * n..(c + 1) * n], c);
+            assert!(r < 1e-9, "{k} columns, column {c}: residual {r}");
+        }
+        if k <= 16 {
+            // Interleaved by vertex: the same solution.
+            let mut bi: Vec<f64> = (0..k * n).map(|i| rhs(i % k, i / k)).collect();
+            f.solve_interleaved(&mut bi, k, &mut work).unwrap();
+            for i in 0..k * n {
+                let want = b[(i % k) * n + i / k];
+                assert!((bi[i] - want).abs() < 1e-9, "interleaved {k}: {} vs {want}", bi[i]);
+            }
+        }
+    }
+    // The two halves apart: forward then backward is the whole solve.
+    let b: Vec<f64> = (0..n).map(|v| rhs(0, v)).collect();
+    let mut w = Vec::new();
+    f.forward_permuted(&b, &mut w).unwrap();
+    let mut x = vec![0.0; n];
+    f.backward_into(&mut w, &mut x).unwrap();
+    assert!(residual(&x, 0) < 1e-9);
+    // Unit columns along elimination-tree paths: (A⁻¹)_uv as the dot product over the common
+    // prefix, against whole solves.
+    let mut scratch = vec![0.0; n];
+    let paths: Vec<(Vec<u32>, Vec<f64>)> = [0u32, 7, 100, 263, 264, (n - 1) as u32]
+        .iter()
+        .map(|&v| {
+            let (mut nodes, mut vals) = (Vec::new(), Vec::new());
+            f.unit_forward(v, &mut scratch, &mut nodes, &mut vals).unwrap();
+            assert!(nodes.len() < n, "a path is not the whole matrix");
+            (nodes, vals)
+        })
+        .collect();
+    assert!(scratch.iter().all(|&s| s == 0.0), "scratch left as zeros");
+    let vs = [0usize, 7, 100, 263, 264, n - 1];
+    for (a, &u) in vs.iter().enumerate() {
+        let mut e = vec![0.0; n];
+        e[u] = 1.0;
+        f.solve_in_place(&mut e, 1).unwrap();
+        for (b, &v) in vs.iter().enumerate() {
+            let (an, av) = &paths[a];
+            let (bn, bv) = &paths[b];
+            let common = an.iter().zip(bn).take_while(|(x, y)| x == y).count();
+            let g: f64 = av[..common].iter().zip(&bv[..common]).map(|(x, y)| x * y).sum();
+            assert!(
+                (g - e[v]).abs() < 1e-10 * e[u].abs().max(1.0),
+                "A⁻¹[{u}][{v}]: path {g} vs solve {}",
+                e[v]
+            );
+        }
+    }
+}

@@ -1,14 +1,27 @@
 //! Sparse symmetric positive-definite systems with a fixed pattern: the symbolic Cholesky
-//! analysis is done once per pattern, numeric factorisations as often as values change, and
-//! solves reuse faer's solver. Built directly as a lower-triangle CSC from an edge list —
-//! going through triplets (sort + dedupe of ~12 entries per face) costs more than the
-//! factorisation itself on our meshes.
+//! analysis (faer: AMD ordering, elimination tree) is done once per pattern, numeric
+//! factorisations (faer's simplicial LLᵀ) as often as values change. Built directly as a
+//! lower-triangle CSC from an edge list — going through triplets (sort + dedupe of ~12 entries
+//! per face) costs more than the factorisation itself on our meshes.
+//!
+//! Solves are the solver's hottest loop (8 columns of back-substitution per xy frame, 2–4 per
+//! depth frame, and batches of unit columns when the depth QP caches A⁻¹ entries), so the factor
+//! is copied once per factorisation into a layout made for them: u32 indices, the reciprocal
+//! diagonal, L by rows for the forward sweep and by columns for the backward sweep (both
+//! gathers, no scattered stores), and right-hand sides interleaved (row-major, `k` values per
+//! vertex) so one index load serves every column. That is about twice as fast as faer's
+//! general simplicial solve on these meshes (measured; `docs/PERFORMANCE.md`).
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{MatMut, Side};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Par, Side};
 use std::fmt;
+use std::sync::Arc;
 
 /// Why a system could not be solved.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,6 +94,11 @@ impl SpdPattern {
         self.row_idx.len()
     }
 
+    /// Column pointers and row indices of the lower triangle (CSC).
+    pub fn csc(&self) -> (&[usize], &[usize]) {
+        (&self.col_ptr, &self.row_idx)
+    }
+
     /// Position of entry (i, j) (either order) in the value array.
     #[inline]
     pub fn index(&self, i: usize, j: usize) -> Option<usize> {
@@ -110,11 +128,141 @@ impl SpdPattern {
     }
 }
 
+/// Columns solved together by [`SpdFactor::solve_in_place`] (a block of interleaved columns
+/// stays in cache: 16 × 8 bytes per vertex).
+const BLOCK: usize = 16;
+
+/// The numeric factor in the layout the solves use (see the module notes).
+#[derive(Debug, Clone, Default)]
+struct Triangular {
+    /// `perm[i]`: the original index of permuted row i; `perm_inv` the other way.
+    perm: Vec<u32>,
+    perm_inv: Vec<u32>,
+    inv_diag: Vec<f64>,
+    /// Strictly lower L by columns: the forward sweep scatters down a column, the backward
+    /// sweep (Lᵀ by rows) gathers along it. Rows in column j are ancestors of j in the
+    /// elimination tree.
+    col_ptr: Vec<u32>,
+    col_rows: Vec<u32>,
+    col_vals: Vec<f64>,
+    /// Elimination tree (permuted indices): the parent of j is the first row below the
+    /// diagonal in column j; `u32::MAX` for a root.
+    parent: Vec<u32>,
+}
+
+impl Triangular {
+    /// From faer's simplicial factor: column pointers, row indices (diagonal first in each
+    /// column) and values; `perm_fwd[i]` is the original index of permuted row i.
+    fn new(col_ptr: &[usize], row_idx: &[usize], values: &[f64], perm_fwd: &[usize]) -> Self {
+        let n = col_ptr.len() - 1;
+        let strict = values.len().saturating_sub(n);
+        let mut t = Triangular {
+            perm: perm_fwd.iter().map(|&p| p as u32).collect(),
+            perm_inv: vec![0; n],
+            inv_diag: vec![0.0; n],
+            col_ptr: Vec::with_capacity(n + 1),
+            col_rows: Vec::with_capacity(strict),
+            col_vals: Vec::with_capacity(strict),
+            parent: vec![u32::MAX; n],
+        };
+        for (i, &p) in t.perm.iter().enumerate() {
+            t.perm_inv[p as usize] = i as u32;
+        }
+        t.col_ptr.push(0);
+        for j in 0..n {
+            let (a, b) = (col_ptr[j], col_ptr[j + 1]);
+            for k in a..b {
+                let i = row_idx[k];
+                if i == j {
+                    t.inv_diag[j] = 1.0 / values[k];
+                } else {
+                    t.col_rows.push(i as u32);
+                    t.col_vals.push(values[k]);
+                    t.parent[j] = t.parent[j].min(i as u32);
+                }
+            }
+            t.col_ptr.push(t.col_rows.len() as u32);
+        }
+        t
+    }
+
+    /// Solves L Lᵀ y = y in place for `K` interleaved columns (`y` is n × K, row-major, in the
+    /// permuted order).
+    #[inline(never)]
+    fn sweep<const K: usize>(&self, y: &mut [f64]) {
+        self.forward::<K>(y);
+        self.backward::<K>(y);
+    }
+
+    /// L y = y in place (scatter down each column).
+    fn forward<const K: usize>(&self, y: &mut [f64]) {
+        let n = self.inv_diag.len();
+        let y = &mut y[..n * K];
+        for j in 0..n {
+            let d = self.inv_diag[j];
+            let mut yj = [0.0; K];
+            for c in 0..K {
+                yj[c] = y[j * K + c] * d;
+                y[j * K + c] = yj[c];
+            }
+            let (a, b) = (self.col_ptr[j] as usize, self.col_ptr[j + 1] as usize);
+            for (&i, &l) in self.col_rows[a..b].iter().zip(&self.col_vals[a..b]) {
+                let yi = &mut y[i as usize * K..i as usize * K + K];
+                for c in 0..K {
+                    yi[c] -= l * yj[c];
+                }
+            }
+        }
+    }
+
+    /// Lᵀ y = y in place (gather along each column, last column first).
+    fn backward<const K: usize>(&self, y: &mut [f64]) {
+        let n = self.inv_diag.len();
+        let y = &mut y[..n * K];
+        for j in (0..n).rev() {
+            let (a, b) = (self.col_ptr[j] as usize, self.col_ptr[j + 1] as usize);
+            let mut acc = [0.0; K];
+            for (&i, &l) in self.col_rows[a..b].iter().zip(&self.col_vals[a..b]) {
+                let yi = &y[i as usize * K..i as usize * K + K];
+                for c in 0..K {
+                    acc[c] += l * yi[c];
+                }
+            }
+            let d = self.inv_diag[j];
+            let yj = &mut y[j * K..j * K + K];
+            for c in 0..K {
+                yj[c] = (yj[c] - acc[c]) * d;
+            }
+        }
+    }
+
+    /// [`Self::sweep`] for any width up to [`BLOCK`].
+    fn sweep_any(&self, y: &mut [f64], k: usize) {
+        match k {
+            1 => self.sweep::<1>(y),
+            2 => self.sweep::<2>(y),
+            3 => self.sweep::<3>(y),
+            4 => self.sweep::<4>(y),
+            5..=8 => self.sweep::<8>(y),
+            _ => self.sweep::<BLOCK>(y),
+        }
+    }
+}
+
+/// Widths the kernels exist for: `k` columns are solved as `padded(k)` (spare columns zero).
+fn padded(k: usize) -> usize {
+    match k {
+        0..=4 => k,
+        5..=8 => 8,
+        _ => BLOCK,
+    }
+}
+
 /// A Cholesky factorisation over a fixed pattern.
 pub struct SpdFactor {
     pattern: SpdPattern,
-    symbolic: Option<SymbolicLlt<usize>>,
-    llt: Option<Llt<usize, f64>>,
+    symbolic: Option<Arc<SymbolicCholesky<usize>>>,
+    numeric: Option<Triangular>,
     /// Numeric factorisations done so far.
     pub numeric_count: usize,
 }
@@ -125,22 +273,26 @@ impl SpdFactor {
         let symbolic = if pattern.n == 0 {
             None
         } else {
-            let sym = SymbolicSparseColMat::<usize>::new_checked(
+            let sym = SymbolicSparseColMatRef::<usize>::new_checked(
                 pattern.n,
                 pattern.n,
-                pattern.col_ptr.clone(),
+                &pattern.col_ptr,
                 None,
-                pattern.row_idx.clone(),
+                &pattern.row_idx,
             );
-            Some(
-                SymbolicLlt::try_new(sym.as_ref(), Side::Lower)
-                    .map_err(|e| SolveError::Build(format!("{e:?}")))?,
-            )
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+                ..Default::default()
+            };
+            let symbolic =
+                factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params)
+                    .map_err(|e| SolveError::Build(format!("{e:?}")))?;
+            Some(Arc::new(symbolic))
         };
         Ok(SpdFactor {
             pattern,
             symbolic,
-            llt: None,
+            numeric: None,
             numeric_count: 0,
         })
     }
@@ -151,7 +303,7 @@ impl SpdFactor {
         SpdFactor {
             pattern: self.pattern.clone(),
             symbolic: self.symbolic.clone(),
-            llt: None,
+            numeric: None,
             numeric_count: 0,
         }
     }
@@ -160,44 +312,269 @@ impl SpdFactor {
         &self.pattern
     }
 
+    /// Non-zeros of the factor L (diagonal included; 0 before the first factorisation).
+    pub fn factor_nnz(&self) -> usize {
+        self.numeric
+            .as_ref()
+            .map_or(0, |t| t.inv_diag.len() + t.col_vals.len())
+    }
+
+    /// (height, mean depth) of the elimination tree: a unit right-hand side's forward solve
+    /// touches only the vertex's ancestors, so this is what [`Self::unit_forward`] costs.
+    pub fn etree_depths(&self) -> (usize, f64) {
+        let Some(t) = &self.numeric else {
+            return (0, 0.0);
+        };
+        let n = t.inv_diag.len();
+        let mut depth = vec![0usize; n];
+        for j in (0..n).rev() {
+            if let Some(&d) = t.parent.get(j).and_then(|&p| depth.get(p as usize)) {
+                depth[j] = d + 1;
+            }
+        }
+        (
+            depth.iter().copied().max().unwrap_or(0),
+            depth.iter().sum::<usize>() as f64 / n.max(1) as f64,
+        )
+    }
+
     /// Numeric factorisation of the matrix with these lower-triangle values.
     pub fn factor(&mut self, values: &[f64]) -> Result<(), SolveError> {
-        self.llt = None;
+        self.numeric = None;
         let Some(symbolic) = &self.symbolic else {
             return Ok(());
         };
-        if values.iter().any(|v| !v.is_finite()) {
+        if values.len() != self.pattern.nnz() || values.iter().any(|v| !v.is_finite()) {
             return Err(SolveError::NotPositiveDefinite);
         }
-        let sym = SymbolicSparseColMat::<usize>::new_checked(
-            self.pattern.n,
-            self.pattern.n,
-            self.pattern.col_ptr.clone(),
+        let n = self.pattern.n;
+        let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
+            return Err(SolveError::Build("expected a simplicial factor".into()));
+        };
+        let sym = SymbolicSparseColMatRef::<usize>::new_checked(
+            n,
+            n,
+            &self.pattern.col_ptr,
             None,
-            self.pattern.row_idx.clone(),
+            &self.pattern.row_idx,
         );
-        let mat = SparseColMat::new(sym, values.to_vec());
-        let llt = Llt::try_new_with_symbolic(symbolic.clone(), mat.as_ref(), Side::Lower)
+        let mat = SparseColMatRef::new(sym, values);
+        let mut l_values = vec![0.0; symbolic.len_val()];
+        let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let mut mem =
+            MemBuffer::try_new(scratch).map_err(|_| SolveError::Build("out of memory".into()))?;
+        symbolic
+            .factorize_numeric_llt(
+                &mut l_values,
+                mat,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut mem),
+                Default::default(),
+            )
             .map_err(|_| SolveError::NotPositiveDefinite)?;
-        self.llt = Some(llt);
+        let identity: Vec<usize>;
+        let perm_fwd = match symbolic.perm() {
+            Some(p) => p.arrays().0,
+            None => {
+                identity = (0..n).collect();
+                &identity
+            }
+        };
+        self.numeric = Some(Triangular::new(
+            simplicial.col_ptr(),
+            simplicial.row_idx(),
+            &l_values,
+            perm_fwd,
+        ));
         self.numeric_count += 1;
         Ok(())
     }
 
     /// Solves `A x = b` in place for each column of `b` (column-major, `ncols` columns).
     pub fn solve_in_place(&self, b: &mut [f64], ncols: usize) -> Result<(), SolveError> {
+        let mut work = Vec::new();
+        self.solve_in_place_with(b, ncols, &mut work)
+    }
+
+    /// [`Self::solve_in_place`] with a caller-kept workspace (no allocation once it has grown).
+    pub fn solve_in_place_with(
+        &self,
+        b: &mut [f64],
+        ncols: usize,
+        work: &mut Vec<f64>,
+    ) -> Result<(), SolveError> {
         let n = self.pattern.n;
-        if n == 0 {
+        if n == 0 || ncols == 0 {
             return Ok(());
         }
-        let Some(llt) = &self.llt else {
+        let Some(t) = &self.numeric else {
             return Err(SolveError::NotPositiveDefinite);
         };
-        let mat = MatMut::from_column_major_slice_mut(&mut b[..n * ncols], n, ncols);
-        llt.solve_in_place(mat);
+        if b.len() < n * ncols {
+            return Err(SolveError::Build(format!(
+                "{} right-hand-side values for {ncols} columns of {n}",
+                b.len()
+            )));
+        }
+        for c0 in (0..ncols).step_by(BLOCK) {
+            let k = (ncols - c0).min(BLOCK);
+            let w = padded(k);
+            work.clear();
+            work.resize(n * w, 0.0);
+            for (i, &p) in t.perm.iter().enumerate() {
+                for c in 0..k {
+                    work[i * w + c] = b[(c0 + c) * n + p as usize];
+                }
+            }
+            t.sweep_any(work, w);
+            for (i, &p) in t.perm.iter().enumerate() {
+                for c in 0..k {
+                    b[(c0 + c) * n + p as usize] = work[i * w + c];
+                }
+            }
+        }
         if b[..n * ncols].iter().any(|v| !v.is_finite()) {
             return Err(SolveError::NonFinite);
         }
         Ok(())
+    }
+
+    /// Solves `A X = B` in place for `k` ≤ 16 columns interleaved by vertex: `b[v * k + c]` is
+    /// column c at vertex v (e.g. xy pairs). `work` is a caller-kept workspace.
+    pub fn solve_interleaved(
+        &self,
+        b: &mut [f64],
+        k: usize,
+        work: &mut Vec<f64>,
+    ) -> Result<(), SolveError> {
+        let n = self.pattern.n;
+        if n == 0 || k == 0 {
+            return Ok(());
+        }
+        let Some(t) = &self.numeric else {
+            return Err(SolveError::NotPositiveDefinite);
+        };
+        if k > BLOCK || b.len() < n * k {
+            return Err(SolveError::Build(format!(
+                "{} interleaved values for {k} columns of {n}",
+                b.len()
+            )));
+        }
+        let w = padded(k);
+        work.clear();
+        work.resize(n * w, 0.0);
+        for (i, &p) in t.perm.iter().enumerate() {
+            let p = p as usize;
+            work[i * w..i * w + k].copy_from_slice(&b[p * k..p * k + k]);
+        }
+        t.sweep_any(work, w);
+        let mut finite = true;
+        for (i, &p) in t.perm.iter().enumerate() {
+            let p = p as usize;
+            let src = &work[i * w..i * w + k];
+            finite &= src.iter().all(|v| v.is_finite());
+            b[p * k..p * k + k].copy_from_slice(src);
+        }
+        if finite {
+            Ok(())
+        } else {
+            Err(SolveError::NonFinite)
+        }
+    }
+
+    /// The forward half of a solve: `w = L⁻¹ P b` (n values in the factor's permuted order) for
+    /// one column `b` (original order). With [`Self::backward_into`], `A⁻¹ b = Pᵀ L⁻ᵀ w`; the
+    /// depth QP works on `w` so that each active-set iteration costs only a backward sweep.
+    pub fn forward_permuted(&self, b: &[f64], w: &mut Vec<f64>) -> Result<(), SolveError> {
+        let n = self.pattern.n;
+        w.clear();
+        if n == 0 {
+            return Ok(());
+        }
+        let Some(t) = &self.numeric else {
+            return Err(SolveError::NotPositiveDefinite);
+        };
+        if b.len() < n {
+            return Err(SolveError::Build(format!("{} values for {n} rows", b.len())));
+        }
+        w.extend(t.perm.iter().map(|&p| b[p as usize]));
+        t.forward::<1>(w);
+        Ok(())
+    }
+
+    /// The backward half: `x = Pᵀ L⁻ᵀ w` (original order) from `w` (permuted order; used as
+    /// workspace).
+    pub fn backward_into(&self, w: &mut [f64], x: &mut [f64]) -> Result<(), SolveError> {
+        let n = self.pattern.n;
+        if n == 0 {
+            return Ok(());
+        }
+        let Some(t) = &self.numeric else {
+            return Err(SolveError::NotPositiveDefinite);
+        };
+        if w.len() < n || x.len() < n {
+            return Err(SolveError::Build(format!("{} values for {n} rows", w.len())));
+        }
+        t.backward::<1>(w);
+        let mut finite = true;
+        for (i, &p) in t.perm.iter().enumerate() {
+            finite &= w[i].is_finite();
+            x[p as usize] = w[i];
+        }
+        if finite {
+            Ok(())
+        } else {
+            Err(SolveError::NonFinite)
+        }
+    }
+
+    /// `L⁻¹ P e_v` for the unit vector at vertex `v` (original index): non-zero only on the
+    /// elimination-tree path from v's row to its root, so it costs that path's columns instead
+    /// of a whole solve. Returns the path root first (`nodes`, permuted indices) with the values
+    /// (`values`); `scratch` must hold n zeros and is left so. Two vertices' paths share a prefix
+    /// (their common ancestors), and (A⁻¹)_{uv} is the dot product of the values over it.
+    pub fn unit_forward(
+        &self,
+        v: u32,
+        scratch: &mut [f64],
+        nodes: &mut Vec<u32>,
+        values: &mut Vec<f64>,
+    ) -> Result<(), SolveError> {
+        nodes.clear();
+        values.clear();
+        let n = self.pattern.n;
+        if n == 0 {
+            return Ok(());
+        }
+        let Some(t) = &self.numeric else {
+            return Err(SolveError::NotPositiveDefinite);
+        };
+        let (Some(&start), true) = (t.perm_inv.get(v as usize), scratch.len() >= n) else {
+            return Err(SolveError::Build(format!("vertex {v} of {n}")));
+        };
+        let mut j = start as usize;
+        scratch[j] = 1.0;
+        loop {
+            let yj = scratch[j] * t.inv_diag[j];
+            scratch[j] = 0.0;
+            nodes.push(j as u32);
+            values.push(yj);
+            for k in t.col_ptr[j] as usize..t.col_ptr[j + 1] as usize {
+                scratch[t.col_rows[k] as usize] -= t.col_vals[k] * yj;
+            }
+            match t.parent[j] {
+                u32::MAX => break,
+                p => j = p as usize,
+            }
+        }
+        nodes.reverse();
+        values.reverse();
+        if values.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(SolveError::NonFinite)
+        }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::rest::RestModel;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor};
+use glam::DVec2;
 
 /// `A` with pinned rows eliminated, numerically re-factorised only when the pinned set changes.
 pub struct PinnedSystem {
@@ -48,7 +49,8 @@ impl PinnedSystem {
     }
 
     /// Eliminates pinned vertices from one right-hand-side column: free rows lose the pinned
-    /// couplings times the targets, pinned rows become the targets.
+    /// couplings times the targets, pinned rows become the targets. Each pinned vertex must be
+    /// listed once (the solvers' `set_pins` see to it).
     pub fn eliminate(
         &self,
         rest: &RestModel,
@@ -69,6 +71,28 @@ impl PinnedSystem {
         }
         for (p, t) in targets {
             rhs[p as usize] = t;
+        }
+    }
+
+    /// [`Self::eliminate`] for xy pairs interleaved by vertex (`rhs[2v]`, `rhs[2v + 1]`).
+    pub fn eliminate_xy(&self, rest: &RestModel, rhs: &mut [f64], targets: &[(u32, DVec2)]) {
+        let values = if self.depth {
+            &rest.base_values_z
+        } else {
+            &rest.base_values
+        };
+        for &(p, t) in targets {
+            for &(i, e) in &rest.couplings[p as usize] {
+                if !self.pinned[i as usize] {
+                    let i = i as usize;
+                    rhs[2 * i] -= values[e] * t.x;
+                    rhs[2 * i + 1] -= values[e] * t.y;
+                }
+            }
+        }
+        for &(p, t) in targets {
+            rhs[2 * p as usize] = t.x;
+            rhs[2 * p as usize + 1] = t.y;
         }
     }
 

@@ -87,6 +87,14 @@ pub struct RestModel {
     pub attached_to: Vec<Option<u32>>,
     /// Per face: (part, side) of the surface it belongs to.
     pub face_owner: Vec<(u32, Side)>,
+    /// Rest positions in xy (px): what the per-frame loops read (16 bytes a vertex, not 24).
+    pub rest_xy: Vec<DVec2>,
+    /// Per vertex: ½ Σ_j w_ij e_ij (xy): the R_i part of the ARAP right-hand side is R_i times
+    /// this, for any rotation.
+    pub half_edge_sum: Vec<DVec2>,
+    /// Per vertex: Σ_j w_ij (p_i − p_j)_z, the depth right-hand side with planar rotations
+    /// (which leave depth differentials unchanged): constant.
+    pub depth_rhs: Vec<f64>,
 }
 
 impl RestModel {
@@ -232,7 +240,20 @@ impl RestModel {
                 (surface.part as u32, surface.side)
             })
             .collect();
+        let rest_xy: Vec<DVec2> = rest.iter().map(|p| p.truncate()).collect();
+        let mut half_edge_sum = vec![DVec2::ZERO; n];
+        let mut depth_rhs = vec![0.0; n];
+        for v in 0..n {
+            for k in adj_ptr[v] as usize..adj_ptr[v + 1] as usize {
+                let e = rest[v] - rest[adj[k] as usize];
+                half_edge_sum[v] += 0.5 * adj_w[k] * e.truncate();
+                depth_rhs[v] += adj_w[k] * e.z;
+            }
+        }
         RestModel {
+            rest_xy,
+            half_edge_sum,
+            depth_rhs,
             face_owner,
             model,
             params,

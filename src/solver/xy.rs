@@ -22,7 +22,11 @@ pub struct XySolver {
     z: Vec<f64>,
     planar: Vec<(f64, f64)>,
     full: Vec<DQuat>,
+    /// Right-hand side, xy interleaved by vertex (then the solution).
     rhs: Vec<f64>,
+    /// Solve workspace and the positions before a step (kept to avoid allocating per frame).
+    work: Vec<f64>,
+    before: Vec<DVec2>,
     iteration_ms: f64,
     pub times: PhaseTimes,
 }
@@ -39,6 +43,8 @@ impl XySolver {
             planar: vec![(1.0, 0.0); n],
             full: vec![DQuat::IDENTITY; n],
             rhs: vec![0.0; 2 * n],
+            work: Vec::new(),
+            before: Vec::with_capacity(n),
             rest,
             system,
             targets: Vec::new(),
@@ -85,7 +91,9 @@ impl XySolver {
         let start = clock.now_ms();
         let deadline = start + budget.ms;
         let mut report = StepReport::default();
-        let before = self.xy.clone();
+        let mut before = std::mem::take(&mut self.before);
+        before.clear();
+        before.extend_from_slice(&self.xy);
         for _ in 0..budget.iterations.unwrap_or(self.rest.params.xy_iterations) {
             if report.iterations > 0 && clock.now_ms() + self.iteration_ms > deadline {
                 break;
@@ -105,6 +113,7 @@ impl XySolver {
             report.energy = self.energy();
         }
         report.displacement = mean_displacement(&before, &self.xy);
+        self.before = before;
         report.numeric_factorizations = self.system.take_new_factorizations();
         report.ms = clock.now_ms() - start;
         Ok(report)
@@ -132,89 +141,135 @@ impl XySolver {
         };
         let rest = Arc::clone(&self.rest);
         let n = rest.vertex_count();
-        let full = rest.params.full_rotations;
-        // Local step.
-        for i in 0..n {
-            let pi = rest.rest[i];
-            if full {
-                let gi = self.xy[i].extend(self.z[i]);
-                let mut s = DMat3::ZERO;
-                for (j, w) in rest.neighbours(i) {
-                    let e = pi - rest.rest[j];
-                    let e2 = gi - self.xy[j].extend(self.z[j]);
-                    s += DMat3::from_cols(e * e2.x, e * e2.y, e * e2.z) * w;
-                }
-                self.full[i] = rotations::full(s.transpose(), self.full[i], 6);
-            } else {
-                let mut s = [0.0; 4];
-                for (j, w) in rest.neighbours(i) {
-                    let e = (pi - rest.rest[j]).truncate();
-                    let e2 = self.xy[i] - self.xy[j];
-                    s[0] += w * e.x * e2.x;
-                    s[1] += w * e.x * e2.y;
-                    s[2] += w * e.y * e2.x;
-                    s[3] += w * e.y * e2.y;
-                }
-                self.planar[i] = rotations::planar(s);
-            }
-        }
-        lap(&mut self.times.rotation_fit);
-        // Global step: (L + εM) x = Σ_j (w_ij/2)(R_i + R_j) e_ij + εM x_current.
         let mut rhs = std::mem::take(&mut self.rhs);
-        let (bx, by) = rhs.split_at_mut(n);
-        for i in 0..n {
-            let pi = rest.rest[i];
-            let mut b = DVec3::ZERO;
-            for (j, w) in rest.neighbours(i) {
-                let e = pi - rest.rest[j];
-                b += 0.5 * w * (self.rotate(i, e) + self.rotate(j, e));
-            }
-            bx[i] = b.x + rest.prox[i] * self.xy[i].x;
-            by[i] = b.y + rest.prox[i] * self.xy[i].y;
+        rhs.clear();
+        rhs.resize(2 * n, 0.0);
+        if rest.params.full_rotations {
+            self.local_full();
+            lap(&mut self.times.rotation_fit);
+            self.rhs_full(&mut rhs);
+        } else {
+            self.local_planar_with_rhs(&mut rhs);
+            lap(&mut self.times.rotation_fit);
         }
-        self.system
-            .eliminate(&rest, bx, self.targets.iter().map(|&(p, t)| (p, t.x)));
-        self.system
-            .eliminate(&rest, by, self.targets.iter().map(|&(p, t)| (p, t.y)));
+        self.system.eliminate_xy(&rest, &mut rhs, &self.targets);
         lap(&mut self.times.rhs);
-        let solved = self.system.factor.solve_in_place(&mut rhs, 2);
+        let solved = self
+            .system
+            .factor
+            .solve_interleaved(&mut rhs, 2, &mut self.work);
         lap(&mut self.times.back_substitution);
-        let (bx, by) = rhs.split_at(n);
         if solved.is_ok() {
-            for i in 0..n {
-                self.xy[i] = DVec2::new(bx[i], by[i]);
+            for (p, b) in self.xy.iter_mut().zip(rhs.chunks_exact(2)) {
+                *p = DVec2::new(b[0], b[1]);
             }
         }
         self.rhs = rhs;
         solved
     }
 
-    fn rotate(&self, i: usize, e: DVec3) -> DVec3 {
-        if self.rest.params.full_rotations {
-            self.full[i] * e
-        } else {
-            let (c, s) = self.planar[i];
-            rotations::rotate_planar(c, s, e)
+    /// Planar local step fused with the right-hand side (interleaved xy in `rhs`, zeroed):
+    /// b_i = Σ_j (w_ij/2)(R_i + R_j) e_ij + εM_i x_i is R_i (½ Σ_j w_ij e_ij) — precomputed —
+    /// plus, for each neighbour j, (w_ij/2) R_j e_ij, which vertex j scatters to i as soon as
+    /// R_j is known. One pass over the edges instead of two, and no rotation is read back.
+    fn local_planar_with_rhs(&mut self, rhs: &mut [f64]) {
+        let rest = &*self.rest;
+        let n = rest.vertex_count();
+        let xy = &self.xy[..n];
+        let p = &rest.rest_xy[..n];
+        let (ptr, adj, w) = (&rest.adj_ptr[..], &rest.adj[..], &rest.adj_w[..]);
+        for i in 0..n {
+            let prox = rest.prox[i];
+            rhs[2 * i] += prox * xy[i].x;
+            rhs[2 * i + 1] += prox * xy[i].y;
+        }
+        for i in 0..n {
+            let (a, b) = (ptr[i] as usize, ptr[i + 1] as usize);
+            let (xi, pi) = (xy[i], p[i]);
+            let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+            for k in a..b {
+                let j = adj[k] as usize;
+                let d = xi - xy[j];
+                let we = w[k] * (pi - p[j]);
+                s0 += we.x * d.x;
+                s1 += we.x * d.y;
+                s2 += we.y * d.x;
+                s3 += we.y * d.y;
+            }
+            let (c, s) = rotations::planar([s0, s1, s2, s3]);
+            self.planar[i] = (c, s);
+            let h = rest.half_edge_sum[i];
+            rhs[2 * i] += c * h.x - s * h.y;
+            rhs[2 * i + 1] += s * h.x + c * h.y;
+            for k in a..b {
+                let j = adj[k] as usize;
+                let he = 0.5 * w[k] * (pi - p[j]);
+                rhs[2 * j] -= c * he.x - s * he.y;
+                rhs[2 * j + 1] -= s * he.x + c * he.y;
+            }
+        }
+    }
+
+    /// Full 3D local step (Müller et al., warm-started from the last rotations).
+    fn local_full(&mut self) {
+        let rest = &*self.rest;
+        for i in 0..rest.vertex_count() {
+            let pi = rest.rest[i];
+            let gi = self.xy[i].extend(self.z[i]);
+            let mut s = DMat3::ZERO;
+            for (j, w) in rest.neighbours(i) {
+                let e = pi - rest.rest[j];
+                let e2 = gi - self.xy[j].extend(self.z[j]);
+                s += DMat3::from_cols(e * e2.x, e * e2.y, e * e2.z) * w;
+            }
+            self.full[i] = rotations::full(s.transpose(), self.full[i], 6);
+        }
+    }
+
+    /// Right-hand side with full rotations (interleaved xy in `rhs`, zeroed).
+    fn rhs_full(&self, rhs: &mut [f64]) {
+        let rest = &*self.rest;
+        for i in 0..rest.vertex_count() {
+            let pi = rest.rest[i];
+            let mut b = DVec3::ZERO;
+            for (j, w) in rest.neighbours(i) {
+                let e = pi - rest.rest[j];
+                b += 0.5 * w * (self.full[i] * e + self.full[j] * e);
+            }
+            rhs[2 * i] = b.x + rest.prox[i] * self.xy[i].x;
+            rhs[2 * i + 1] = b.y + rest.prox[i] * self.xy[i].y;
         }
     }
 
     /// ARAP energy Σ_i Σ_j w_ij |e'_ij − R_i e_ij|² over the xy components (all three with full
     /// rotations), px².
     pub fn energy(&self) -> f64 {
-        let rest = &self.rest;
-        let full = rest.params.full_rotations;
+        let rest = &*self.rest;
+        let n = rest.vertex_count();
         let mut e_total = 0.0;
-        for i in 0..rest.vertex_count() {
-            for (j, w) in rest.neighbours(i) {
-                let e = rest.rest[i] - rest.rest[j];
-                let r = self.rotate(i, e);
-                let d = if full {
-                    (self.xy[i].extend(self.z[i]) - self.xy[j].extend(self.z[j])) - r
-                } else {
-                    (self.xy[i] - self.xy[j] - r.truncate()).extend(0.0)
-                };
-                e_total += w * d.length_squared();
+        if rest.params.full_rotations {
+            for i in 0..n {
+                for (j, w) in rest.neighbours(i) {
+                    let e = rest.rest[i] - rest.rest[j];
+                    let d = (self.xy[i].extend(self.z[i]) - self.xy[j].extend(self.z[j]))
+                        - self.full[i] * e;
+                    e_total += w * d.length_squared();
+                }
             }
+            return e_total;
+        }
+        let (xy, p) = (&self.xy[..n], &rest.rest_xy[..n]);
+        for i in 0..n {
+            let (c, s) = self.planar[i];
+            let xi = xy[i];
+            let mut acc = 0.0;
+            for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+                let e = p[i] - p[rest.adj[k] as usize];
+                let r = DVec2::new(c * e.x - s * e.y, s * e.x + c * e.y);
+                let d = xi - xy[rest.adj[k] as usize] - r;
+                acc += rest.adj_w[k] * d.length_squared();
+            }
+            e_total += acc;
         }
         e_total
     }
