@@ -1,33 +1,40 @@
 //! The depth QP: minimise ½ zᵀA z − rᵀz subject to the layering rows C z ≤ d, by a primal
 //! active-set method warm-started from the previous frame's active set.
 //!
-//! The sparse factor of A is never touched: the active rows live in a small dense system.
-//! Every row involves four vertices (a contour vertex and a triangle), so the Schur complement
-//! S = C A⁻¹ Cᵀ only needs the entries of A⁻¹ between *involved* vertices. Those are cached as a
-//! dense symmetric block G (one batched back-substitution per vertex when it first appears,
-//! kept across frames while A is unchanged). Then, with z₀ = A⁻¹ r:
+//! The sparse factor A = Pᵀ L Lᵀ P is never touched: the active rows live in a small dense
+//! system. Every row involves four vertices (a contour vertex and a triangle), so the Schur
+//! complement S = C A⁻¹ Cᵀ only needs the entries of A⁻¹ between *involved* vertices. Those are
+//! cached as a dense symmetric block G, kept across frames while A is unchanged. An entry needs
+//! no whole solve: y_v = L⁻¹ P e_v is non-zero only on v's elimination-tree path (a few percent
+//! of the vertices), and (A⁻¹)_uv = y_u · y_v over the two paths' common part (their shared
+//! ancestors, a common prefix when stored root first). So a vertex entering the cache costs one
+//! short sparse forward solve and a dot product per cached vertex.
 //!
-//! - each active-set iteration solves the small system S_WW λ = C_W z₀ − d_W, then one
-//!   back-substitution gives z = z₀ − A⁻¹ C_Wᵀ λ, on which every candidate row is checked;
-//! - only rows that enter the active set need cached columns, so a frame whose active set does
-//!   not change costs two back-substitutions and a small dense Cholesky.
+//! The same split serves each frame. With w₀ = L⁻¹ P r (one forward sweep per frame), the
+//! unconstrained depth at a cached vertex is z₀_v = y_v · w₀ (a path-long dot product), and
+//! the constrained depth is z = Pᵀ L⁻ᵀ (w₀ − Σ_a λ_a L⁻¹ P c_a), where L⁻¹ P c_a is the sum of
+//! the row's four cached paths. So each active-set iteration solves the small system
+//! S_WW λ = C_W z₀ − d_W and does *one backward sweep* — half a solve — for the z on which
+//! every candidate row is checked. The small Cholesky of S_WW grows by appended rows while
+//! rows only enter (the common case within a frame) and is rebuilt when rows leave.
 
 use super::layering::LayerRow;
 use crate::clock::Clock;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor};
-use faer::linalg::solvers::Solve;
-use faer::{Mat, Side};
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
-/// Most cached vertices before the cache is rebuilt from the vertices in use (bounds memory at
-/// ~70 MB of f64).
+/// Most cached vertices before the cache is rebuilt from the vertices in use (bounds memory:
+/// G is CACHE_LIMIT² f64, ~70 MB, plus one elimination-tree path per vertex).
 const CACHE_LIMIT: usize = 3000;
-/// Vertices solved per batched back-substitution.
-const BATCH: usize = 48;
+/// Vertices added to the cache between clock checks.
+const BATCH: usize = 32;
 /// Rows added to the active set per iteration (the most violated first).
 const ADD_PER_ITERATION: usize = 32;
 /// A row counts as violated above this (px).
 const TOLERANCE: f64 = 1e-7;
+/// Relative regularisation of S_WW's diagonal (nearly dependent rows stay solvable).
+const REGULARISATION: f64 = 1e-10;
+const NONE: u32 = u32::MAX;
 
 /// What one depth solve did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -37,29 +44,144 @@ pub struct QpReport {
     pub iterations: usize,
     /// Largest violation over the candidate rows after the solve (px, margin included).
     pub max_violation: f64,
-    /// Rows left out because their vertices' inverse columns did not fit in the budget.
+    /// Rows left out because their vertices' inverse entries did not fit in the budget.
     pub deferred: usize,
     pub new_columns: usize,
     pub converged: bool,
+    /// Time spent in sparse sweeps (backward sweeps and the cache's path solves), ms.
+    pub sweep_ms: f64,
+}
+
+/// The Cholesky factor of S_WW, one row per active row in the order they entered.
+#[derive(Debug, Default)]
+struct DenseCholesky {
+    /// Row i of L holds its i + 1 entries (lower triangle).
+    rows: Vec<Vec<f64>>,
+}
+
+impl DenseCholesky {
+    fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn clear(&mut self) {
+        self.rows.clear();
+    }
+
+    fn truncate(&mut self, m: usize) {
+        self.rows.truncate(m);
+    }
+
+    /// Appends the row [s; s_rr] of S (`s` against the current rows, `diag` its own entry):
+    /// the new row of L is s solved against L, its pivot what is left of the diagonal.
+    fn append(&mut self, s: &[f64], diag: f64) -> Result<(), SolveError> {
+        let m = self.rows.len();
+        let mut l = Vec::with_capacity(m + 1);
+        let mut sum_sq = 0.0;
+        for j in 0..m {
+            let lj = &self.rows[j];
+            let v = (s[j] - dot(&l, &lj[..j])) / lj[j];
+            sum_sq += v * v;
+            l.push(v);
+        }
+        let pivot = diag * (1.0 + REGULARISATION) - sum_sq;
+        if !(pivot > 0.0 && pivot.is_finite()) {
+            return Err(SolveError::NotPositiveDefinite);
+        }
+        l.push(pivot.sqrt());
+        self.rows.push(l);
+        Ok(())
+    }
+
+    /// Solves L Lᵀ x = b in place.
+    fn solve(&self, b: &mut [f64]) {
+        let m = self.rows.len();
+        for i in 0..m {
+            let li = &self.rows[i];
+            b[i] = (b[i] - dot(&li[..i], &b[..i])) / li[i];
+        }
+        for i in (0..m).rev() {
+            let bi = b[i] / self.rows[i][i];
+            b[i] = bi;
+            for (k, bk) in b[..i].iter_mut().enumerate() {
+                *bk -= self.rows[i][k] * bi;
+            }
+        }
+    }
 }
 
 /// Active-set state carried from frame to frame.
 #[derive(Debug, Default)]
 pub struct DepthQp {
-    slot_of: HashMap<u32, usize>,
+    /// Per vertex: its cache slot, or NONE.
+    slot_of: Vec<u32>,
     vertex_of: Vec<u32>,
+    /// Per slot: the elimination-tree path of L⁻¹ P e_v (root first) and its values.
+    path_nodes: Vec<Vec<u32>>,
+    path_values: Vec<Vec<f64>>,
     /// G[s][t] = (A⁻¹) between the vertices in slots s and t.
     g: Vec<Vec<f64>>,
     prev_active: HashSet<(u32, u8)>,
-    /// Measured cost of one batched back-substitution (ms), to respect budgets.
-    batch_ms: f64,
+    /// Measured cost of caching one vertex (ms), to respect budgets.
+    vertex_ms: f64,
+    /// n zeros for the path solves.
+    scratch: Vec<f64>,
+    chol: DenseCholesky,
+    /// Bumped whenever the cache starts over (slots change meaning).
+    generation: u64,
+}
+
+/// Σ a_i b_i with four partial sums (independent chains the CPU can overlap; a plain fold is
+/// one long dependency chain, as floating-point addition may not be reordered for us).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let m = a.len().min(b.len());
+    let (a, b) = (&a[..m], &b[..m]);
+    let mut acc = [0.0; 4];
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.chunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// (A⁻¹)_uv from two root-first paths: the dot product over their common prefix.
+fn path_dot(an: &[u32], av: &[f64], bn: &[u32], bv: &[f64]) -> f64 {
+    let m = an.len().min(bn.len());
+    // Paths agree up to the deepest common ancestor and never again: binary search the end.
+    let (mut lo, mut hi) = (0, m);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if an[mid] == bn[mid] {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    dot(&av[..lo], &bv[..lo])
 }
 
 impl DepthQp {
     /// Forgets the cached inverse block (A changed).
     pub fn invalidate(&mut self) {
-        self.slot_of.clear();
+        for &v in &self.vertex_of {
+            if let Some(s) = self.slot_of.get_mut(v as usize) {
+                *s = NONE;
+            }
+        }
         self.vertex_of.clear();
+        self.generation += 1;
+        self.path_nodes.clear();
+        self.path_values.clear();
         self.g.clear();
     }
 
@@ -67,8 +189,15 @@ impl DepthQp {
         self.vertex_of.len()
     }
 
-    /// Caches A⁻¹ columns for `needed` vertices, within `deadline` (clock ms). Returns how many
-    /// were added.
+    fn slot(&self, v: u32) -> Option<usize> {
+        match self.slot_of.get(v as usize) {
+            Some(&s) if s != NONE => Some(s as usize),
+            _ => None,
+        }
+    }
+
+    /// Caches A⁻¹ entries for `needed` vertices, within `deadline` (clock ms). Returns how
+    /// many were added.
     fn ensure(
         &mut self,
         needed: &[u32],
@@ -76,59 +205,83 @@ impl DepthQp {
         clock: &dyn Clock,
         deadline: f64,
     ) -> Result<usize, SolveError> {
+        let n = factor.pattern().size();
+        if self.slot_of.len() != n {
+            self.invalidate();
+            self.slot_of = vec![NONE; n];
+            self.scratch = vec![0.0; n];
+        }
         let mut missing: Vec<u32> = needed
             .iter()
             .copied()
-            .filter(|v| !self.slot_of.contains_key(v))
+            .filter(|&v| (v as usize) < n && self.slot(v).is_none())
             .collect();
         missing.sort_unstable();
         missing.dedup();
         if self.vertex_of.len() + missing.len() > CACHE_LIMIT {
             // Start over with only what this frame needs.
             self.invalidate();
-            missing = needed.to_vec();
+            missing = needed.iter().copied().filter(|&v| (v as usize) < n).collect();
             missing.sort_unstable();
             missing.dedup();
         }
-        let n = factor.pattern().size();
         let mut added = 0;
         for chunk in missing.chunks(BATCH) {
-            if added > 0 && clock.now_ms() + self.batch_ms > deadline {
+            if added > 0 && clock.now_ms() + self.vertex_ms * chunk.len() as f64 > deadline {
                 break;
             }
             let t0 = clock.now_ms();
-            let mut b = vec![0.0; n * chunk.len()];
-            for (c, &v) in chunk.iter().enumerate() {
-                b[c * n + v as usize] = 1.0;
-            }
-            factor.solve_in_place(&mut b, chunk.len())?;
-            for (c, &v) in chunk.iter().enumerate() {
-                let col = &b[c * n..(c + 1) * n];
+            for &v in chunk {
+                let (mut nodes, mut values) = (Vec::new(), Vec::new());
+                factor.unit_forward(v, &mut self.scratch, &mut nodes, &mut values)?;
                 let s = self.vertex_of.len();
-                for (t, row) in self.g.iter_mut().enumerate() {
-                    row.push(col[self.vertex_of[t] as usize]);
+                let mut row = Vec::with_capacity(s + 1);
+                for t in 0..s {
+                    let g = path_dot(
+                        &nodes,
+                        &values,
+                        &self.path_nodes[t],
+                        &self.path_values[t],
+                    );
+                    self.g[t].push(g);
+                    row.push(g);
                 }
-                self.slot_of.insert(v, s);
-                self.vertex_of.push(v);
-                let row: Vec<f64> = self.vertex_of.iter().map(|&u| col[u as usize]).collect();
+                row.push(dot(&values, &values));
                 self.g.push(row);
+                self.path_nodes.push(nodes);
+                self.path_values.push(values);
+                self.vertex_of.push(v);
+                self.slot_of[v as usize] = s as u32;
             }
             added += chunk.len();
-            let dt = clock.now_ms() - t0;
-            self.batch_ms = if self.batch_ms == 0.0 {
+            let dt = (clock.now_ms() - t0) / chunk.len() as f64;
+            self.vertex_ms = if self.vertex_ms == 0.0 {
                 dt
             } else {
-                0.7 * self.batch_ms + 0.3 * dt
+                0.7 * self.vertex_ms + 0.3 * dt
             };
         }
         Ok(added)
     }
 
-    /// Solves the QP. `z0 = A⁻¹ r` is the unconstrained minimiser; returns the constrained one.
+    /// S entry between two rows whose vertices are cached (slots given).
+    fn s_entry(&self, ca: &[f64; 4], sa: &[usize; 4], cb: &[f64; 4], sb: &[usize; 4]) -> f64 {
+        let mut acc = 0.0;
+        for x in 0..4 {
+            let gx = &self.g[sa[x]];
+            for y in 0..4 {
+                acc += ca[x] * cb[y] * gx[sb[y]];
+            }
+        }
+        acc
+    }
+
+    /// Solves the QP. `w0 = L⁻¹ P r` is the forward half of the unconstrained solve (see the
+    /// module notes; [`SpdFactor::forward_permuted`]); returns the constrained depth.
     pub fn solve(
         &mut self,
         rows: &[LayerRow],
-        z0: &[f64],
+        w0: &[f64],
         factor: &SpdFactor,
         max_iterations: usize,
         clock: &dyn Clock,
@@ -138,75 +291,100 @@ impl DepthQp {
             candidates: rows.len(),
             ..Default::default()
         };
-        let n = z0.len();
+        let n = w0.len();
         let mut in_w: Vec<bool> = rows
             .iter()
             .map(|r| self.prev_active.contains(&r.key))
             .collect();
+        // The active rows in the order of the Cholesky factor's rows, and their slots.
+        let mut order: Vec<usize> = Vec::new();
+        let mut slots: Vec<[usize; 4]> = Vec::new();
+        self.chol.clear();
         let mut lambda = vec![0.0; rows.len()];
-        let mut z = z0.to_vec();
+        let mut z = vec![0.0; n];
+        let mut w = vec![0.0; n];
+        // z₀ at each slot, computed once per frame when first needed.
+        let mut z0_slot: Vec<f64> = Vec::new();
+        let mut mu: Vec<f64> = Vec::new();
+        let mut have_z = false;
         let mut converged = false;
-        let mut corr = vec![0.0; n];
         for it in 0..max_iterations.max(1) {
             report.iterations = it + 1;
-            // Only rows whose vertices have cached columns can be active; the rest wait for a
-            // later frame when the budget is spent.
+            // Only rows whose vertices are cached can be active; the rest wait for a later
+            // frame when the budget is spent.
             let needed: Vec<u32> = (0..rows.len())
                 .filter(|&k| in_w[k])
                 .flat_map(|k| rows[k].vertices)
                 .collect();
+            let t0 = clock.now_ms();
+            let generation = self.generation;
             report.new_columns += self.ensure(&needed, factor, clock, deadline)?;
+            if self.generation != generation {
+                // The cache started over: every slot changed.
+                self.chol.clear();
+                order.clear();
+                slots.clear();
+                z0_slot.clear();
+            }
+            report.sweep_ms += clock.now_ms() - t0;
             for k in 0..rows.len() {
-                if in_w[k]
-                    && rows[k]
-                        .vertices
-                        .iter()
-                        .any(|v| !self.slot_of.contains_key(v))
-                {
+                if in_w[k] && rows[k].vertices.iter().any(|&v| self.slot(v).is_none()) {
                     in_w[k] = false;
                     report.deferred += 1;
                 }
             }
-            let w: Vec<usize> = (0..rows.len()).filter(|&k| in_w[k]).collect();
-            lambda.iter_mut().for_each(|l| *l = 0.0);
-            if !w.is_empty() {
-                let m = w.len();
-                let slots: Vec<[usize; 4]> = w
+            // The factor's rows before the first row that left stay valid (row i of L depends
+            // only on rows ≤ i); the rest are appended again.
+            if let Some(p) = order.iter().position(|&k| !in_w[k]) {
+                order.retain(|&k| in_w[k]);
+                self.chol.truncate(p);
+                slots.truncate(p);
+            }
+            let mut listed = vec![false; rows.len()];
+            for &k in &order {
+                listed[k] = true;
+            }
+            order.extend((0..rows.len()).filter(|&k| in_w[k] && !listed[k]));
+            while self.chol.len() < order.len() {
+                let k = order[self.chol.len()];
+                let sk = rows[k].vertices.map(|v| self.slot(v).unwrap_or(0));
+                let ck = &rows[k].coeffs;
+                let s: Vec<f64> = order[..self.chol.len()]
                     .iter()
-                    .map(|&k| rows[k].vertices.map(|v| self.slot_of[&v]))
+                    .zip(&slots)
+                    .map(|(&j, sj)| self.s_entry(ck, &sk, &rows[j].coeffs, sj))
                     .collect();
-                let mut s = Mat::<f64>::zeros(m, m);
-                for a in 0..m {
-                    let ca = &rows[w[a]].coeffs;
-                    for b in 0..=a {
-                        let cb = &rows[w[b]].coeffs;
-                        let mut acc = 0.0;
-                        for x in 0..4 {
-                            let gx = &self.g[slots[a][x]];
-                            for y in 0..4 {
-                                acc += ca[x] * cb[y] * gx[slots[b][y]];
-                            }
-                        }
-                        s[(a, b)] = acc;
-                        s[(b, a)] = acc;
-                    }
+                let diag = self.s_entry(ck, &sk, ck, &sk);
+                self.chol.append(&s, diag)?;
+                slots.push(sk);
+            }
+            lambda.iter_mut().for_each(|l| *l = 0.0);
+            let m = order.len();
+            if m > 0 {
+                if z0_slot.len() < self.vertex_of.len() {
+                    let from = z0_slot.len();
+                    z0_slot.extend((from..self.vertex_of.len()).map(|s| {
+                        self.path_nodes[s]
+                            .iter()
+                            .zip(&self.path_values[s])
+                            .map(|(&i, &y)| y * w0[i as usize])
+                            .sum::<f64>()
+                    }));
                 }
-                let trace: f64 = (0..m).map(|a| s[(a, a)]).sum::<f64>() / m as f64;
-                for a in 0..m {
-                    s[(a, a)] += 1e-10 * trace.max(1e-300);
+                let mut rhs: Vec<f64> = order
+                    .iter()
+                    .zip(&slots)
+                    .map(|(&k, s)| {
+                        let c = &rows[k].coeffs;
+                        (0..4).map(|x| c[x] * z0_slot[s[x]]).sum::<f64>() - rows[k].bound
+                    })
+                    .collect();
+                self.chol.solve(&mut rhs);
+                for (a, &k) in order.iter().enumerate() {
+                    lambda[k] = rhs[a];
                 }
-                let mut rhs = Mat::<f64>::zeros(m, 1);
-                for (a, &k) in w.iter().enumerate() {
-                    rhs[(a, 0)] = rows[k].violation(z0);
-                }
-                let llt = s
-                    .llt(Side::Lower)
-                    .map_err(|_| SolveError::NotPositiveDefinite)?;
-                llt.solve_in_place(&mut rhs);
-                for (a, &k) in w.iter().enumerate() {
-                    lambda[k] = rhs[(a, 0)];
-                }
-                let negative: Vec<usize> = w.iter().copied().filter(|&k| lambda[k] < 0.0).collect();
+                let negative: Vec<usize> =
+                    order.iter().copied().filter(|&k| lambda[k] < 0.0).collect();
                 if !negative.is_empty() {
                     // Drop rows that pull instead of push: all at once early on, then only the
                     // most negative, against cycling.
@@ -221,22 +399,30 @@ impl DepthQp {
                     continue;
                 }
             }
-            // z = z0 − A⁻¹ C_Wᵀ λ.
-            corr.iter_mut().for_each(|c| *c = 0.0);
-            for &k in &w {
-                for x in 0..4 {
-                    corr[rows[k].vertices[x] as usize] += rows[k].coeffs[x] * lambda[k];
+            // z = Pᵀ L⁻ᵀ (w₀ − Σ_a λ_a L⁻¹ P c_a).
+            let t0 = clock.now_ms();
+            w.copy_from_slice(w0);
+            if m > 0 {
+                mu.clear();
+                mu.resize(self.vertex_of.len(), 0.0);
+                for (&k, s) in order.iter().zip(&slots) {
+                    for x in 0..4 {
+                        mu[s[x]] += rows[k].coeffs[x] * lambda[k];
+                    }
+                }
+                for (s, &f) in mu.iter().enumerate() {
+                    if f != 0.0 {
+                        for (&i, &y) in self.path_nodes[s].iter().zip(&self.path_values[s]) {
+                            w[i as usize] -= f * y;
+                        }
+                    }
                 }
             }
-            z.copy_from_slice(z0);
-            if !w.is_empty() {
-                factor.solve_in_place(&mut corr, 1)?;
-                for v in 0..n {
-                    z[v] -= corr[v];
-                }
-            }
-            // Add the most violated rows, a few at a time: each added row costs a cached
-            // column, and many rows violated at first become slack once a few hold.
+            factor.backward_into(&mut w, &mut z)?;
+            have_z = true;
+            report.sweep_ms += clock.now_ms() - t0;
+            // Add the most violated rows, a few at a time: many rows violated at first become
+            // slack once a few hold.
             let mut violated: Vec<(usize, f64)> = (0..rows.len())
                 .filter(|&k| !in_w[k])
                 .map(|k| (k, rows[k].violation(&z)))
@@ -259,6 +445,11 @@ impl DepthQp {
             if clock.now_ms() > deadline {
                 break;
             }
+        }
+        if !have_z {
+            // Every iteration only dropped rows: the unconstrained depth, as a start.
+            w.copy_from_slice(w0);
+            factor.backward_into(&mut w, &mut z)?;
         }
         self.prev_active = (0..rows.len())
             .filter(|&k| in_w[k] && lambda[k] > 0.0)

@@ -25,6 +25,8 @@ pub struct ZSolver {
     search: LayerSearch,
     rows: Vec<LayerRow>,
     qp: DepthQp,
+    /// The forward half of the unconstrained depth solve, L⁻¹ P r (kept between frames).
+    w0: Vec<f64>,
     pub last: QpReport,
     pub times: PhaseTimes,
 }
@@ -44,6 +46,7 @@ impl ZSolver {
             rotations: None,
             rows: Vec::new(),
             qp: DepthQp::default(),
+            w0: Vec::new(),
             last: QpReport::default(),
             times: PhaseTimes::default(),
         })
@@ -95,24 +98,32 @@ impl ZSolver {
         let rest = Arc::clone(&self.rest);
         let n = rest.vertex_count();
         let mut r = vec![0.0; n];
-        for i in 0..n {
-            let pi = rest.rest[i];
-            let mut b = 0.0;
-            for (j, w) in rest.neighbours(i) {
-                let e = pi - rest.rest[j];
-                b += match &self.rotations {
-                    Some(rot) => 0.5 * w * (rot[i] * e + rot[j] * e).z,
-                    None => w * e.z,
-                };
+        match &self.rotations {
+            Some(rot) => {
+                for i in 0..n {
+                    let pi = rest.rest[i];
+                    let mut b = 0.0;
+                    for (j, w) in rest.neighbours(i) {
+                        let e = pi - rest.rest[j];
+                        b += 0.5 * w * (rot[i] * e + rot[j] * e).z;
+                    }
+                    r[i] = b + rest.prox_z[i] * self.z[i];
+                }
             }
-            r[i] = b + rest.prox_z[i] * self.z[i];
+            // Planar rotations keep depth differentials: the edge part is constant.
+            None => {
+                for i in 0..n {
+                    r[i] = rest.depth_rhs[i] + rest.prox_z[i] * self.z[i];
+                }
+            }
         }
         self.system
             .eliminate(&rest, &mut r, self.targets.iter().copied());
         let t1 = clock.now_ms();
         self.times.rhs += t1 - start;
-        self.system.factor.solve_in_place(&mut r, 1)?;
-        let z0 = r;
+        // Only the forward half here: the QP finishes each candidate depth with a backward
+        // sweep (see depth_qp).
+        self.system.factor.forward_permuted(&r, &mut self.w0)?;
         let t2 = clock.now_ms();
         self.times.back_substitution += t2 - t1;
         self.search.rows(&rest, &self.xy, &self.z, &mut self.rows);
@@ -120,13 +131,14 @@ impl ZSolver {
         self.times.correspondence += t3 - t2;
         let (z, qp) = self.qp.solve(
             &self.rows,
-            &z0,
+            &self.w0,
             &self.system.factor,
             budget.iterations.unwrap_or(rest.params.qp_iterations),
             clock,
             deadline,
         )?;
-        self.times.active_set += clock.now_ms() - t3;
+        self.times.active_set += clock.now_ms() - t3 - qp.sweep_ms;
+        self.times.back_substitution += qp.sweep_ms;
         let displacement = z
             .iter()
             .zip(&self.z)
@@ -149,12 +161,16 @@ impl ZSolver {
 
     /// Depth part of the ARAP energy: Σ_i Σ_j w_ij ((z_i − z_j) − (p_i − p_j)_z)² (planar).
     pub fn energy(&self) -> f64 {
-        let rest = &self.rest;
+        let rest = &*self.rest;
+        let n = rest.vertex_count();
+        let (z, rz) = (&self.z[..n], &rest.rest[..n]);
         let mut e = 0.0;
-        for i in 0..rest.vertex_count() {
-            for (j, w) in rest.neighbours(i) {
-                let d = (self.z[i] - self.z[j]) - (rest.rest[i].z - rest.rest[j].z);
-                e += w * d * d;
+        for i in 0..n {
+            let di = z[i] - rz[i].z;
+            for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+                let j = rest.adj[k] as usize;
+                let d = di - (z[j] - rz[j].z);
+                e += rest.adj_w[k] * d * d;
             }
         }
         e
