@@ -622,7 +622,9 @@ fn the_factors_solve_layouts_all_give_the_solution() {
     let residual = |x: &[f64], c: usize| {
         let mut ax = vec![0.0; n];
         pattern.mul_add(&values, x, &mut ax);
-        (0..n).map(|v| (ax[v] - rhs(c, v)).abs()).fold(0.0, f64::max)
+        (0..n)
+            .map(|v| (ax[v] - rhs(c, v)).abs())
+            .fold(0.0, f64::max)
     };
     let mut work = Vec::new();
     for k in [1usize, 2, 3, 5, 16, 19] {
@@ -638,7 +640,11 @@ fn the_factors_solve_layouts_all_give_the_solution() {
             f.solve_interleaved(&mut bi, k, &mut work).unwrap();
             for i in 0..k * n {
                 let want = b[(i % k) * n + i / k];
-                assert!((bi[i] - want).abs() < 1e-9, "interleaved {k}: {} vs {want}", bi[i]);
+                assert!(
+                    (bi[i] - want).abs() < 1e-9,
+                    "interleaved {k}: {} vs {want}",
+                    bi[i]
+                );
             }
         }
     }
@@ -656,7 +662,8 @@ fn the_factors_solve_layouts_all_give_the_solution() {
         .iter()
         .map(|&v| {
             let (mut nodes, mut vals) = (Vec::new(), Vec::new());
-            f.unit_forward(v, &mut scratch, &mut nodes, &mut vals).unwrap();
+            f.unit_forward(v, &mut scratch, &mut nodes, &mut vals)
+                .unwrap();
             assert!(nodes.len() < n, "a path is not the whole matrix");
             (nodes, vals)
         })
@@ -671,7 +678,11 @@ fn the_factors_solve_layouts_all_give_the_solution() {
             let (an, av) = &paths[a];
             let (bn, bv) = &paths[b];
             let common = an.iter().zip(bn).take_while(|(x, y)| x == y).count();
-            let g: f64 = av[..common].iter().zip(&bv[..common]).map(|(x, y)| x * y).sum();
+            let g: f64 = av[..common]
+                .iter()
+                .zip(&bv[..common])
+                .map(|(x, y)| x * y)
+                .sum();
             assert!(
                 (g - e[v]).abs() < 1e-10 * e[u].abs().max(1.0),
                 "A⁻¹[{u}][{v}]: path {g} vs solve {}",
@@ -679,4 +690,65 @@ fn the_factors_solve_layouts_all_give_the_solution() {
             );
         }
     }
+}
+
+#[test]
+fn the_updated_face_grid_finds_the_same_layering_rows_as_a_rebuild_on_a_drag() {
+    use monster_mash::solver::layering::LayerSearch;
+    let mut solver = settled(&quadruped());
+    let clock = FakeClock::new();
+    let rest = Arc::clone(&solver.rest);
+    let m = solver.posed_model();
+    let grid = pick_grid(&m);
+    let (at, to) = (DVec2::new(300.0, 250.0), DVec2::new(200.0, 170.0));
+    let b = bind(&m, &grid, &pin_spec(at, None)).unwrap();
+    let mut updated = LayerSearch::new(&rest);
+    let frames = 40;
+    let mut total_rows = 0;
+    let compare = |updated: &mut LayerSearch, xy: &[DVec2], z: &[f64], label: &str| {
+        let (mut kept, mut fresh) = (Vec::new(), Vec::new());
+        updated.rows(&rest, xy, z, &mut kept);
+        LayerSearch::new(&rest).rows(&rest, xy, z, &mut fresh);
+        assert_eq!(kept, fresh, "{label}: rows differ");
+        kept.len()
+    };
+    for f in 0..=frames {
+        // Out and back, so faces cross cells both ways.
+        let t = 1.0 - (2.0 * f as f64 / frames as f64 - 1.0).abs();
+        let (tg, _) = targets(
+            &rest.model,
+            &[(b, Some(b.point.truncate() + (to - at) * t))],
+        );
+        solver.set_pins(&tg).unwrap();
+        solver.step(Budget::ms(16.0), &clock).unwrap();
+        clock.advance(16.0);
+        let p = solver.positions();
+        let xy: Vec<DVec2> = p.iter().map(|q| q.truncate()).collect();
+        let z: Vec<f64> = p.iter().map(|q| q.z).collect();
+        total_rows += compare(&mut updated, &xy, &z, &format!("frame {f}"));
+    }
+    assert!(
+        total_rows > 100 * frames,
+        "{total_rows} rows in {frames} frames"
+    );
+    assert!(
+        updated.grid_rebuilds() < 4,
+        "{} rebuilds in {frames} frames: the grid was not updated in place",
+        updated.grid_rebuilds()
+    );
+    // A jump far off the grid rebuilds it, a vertex gone non-finite drops its faces, and the
+    // way back still agrees.
+    let p = solver.positions();
+    let mut xy: Vec<DVec2> = p
+        .iter()
+        .map(|q| q.truncate() + DVec2::new(5000.0, -3000.0))
+        .collect();
+    let z: Vec<f64> = p.iter().map(|q| q.z).collect();
+    let before = updated.grid_rebuilds();
+    compare(&mut updated, &xy, &z, "far away");
+    assert_eq!(updated.grid_rebuilds(), before + 1);
+    xy[rest.contour[0].0 as usize] = DVec2::NAN;
+    compare(&mut updated, &xy, &z, "one vertex not finite");
+    let xy: Vec<DVec2> = p.iter().map(|q| q.truncate()).collect();
+    compare(&mut updated, &xy, &z, "back");
 }

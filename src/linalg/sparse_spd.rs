@@ -497,7 +497,10 @@ impl SpdFactor {
             return Err(SolveError::NotPositiveDefinite);
         };
         if b.len() < n {
-            return Err(SolveError::Build(format!("{} values for {n} rows", b.len())));
+            return Err(SolveError::Build(format!(
+                "{} values for {n} rows",
+                b.len()
+            )));
         }
         w.extend(t.perm.iter().map(|&p| b[p as usize]));
         t.forward::<1>(w);
@@ -515,7 +518,10 @@ impl SpdFactor {
             return Err(SolveError::NotPositiveDefinite);
         };
         if w.len() < n || x.len() < n {
-            return Err(SolveError::Build(format!("{} values for {n} rows", w.len())));
+            return Err(SolveError::Build(format!(
+                "{} values for {n} rows",
+                w.len()
+            )));
         }
         t.backward::<1>(w);
         let mut finite = true;

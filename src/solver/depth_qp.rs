@@ -221,7 +221,11 @@ impl DepthQp {
         if self.vertex_of.len() + missing.len() > CACHE_LIMIT {
             // Start over with only what this frame needs.
             self.invalidate();
-            missing = needed.iter().copied().filter(|&v| (v as usize) < n).collect();
+            missing = needed
+                .iter()
+                .copied()
+                .filter(|&v| (v as usize) < n)
+                .collect();
             missing.sort_unstable();
             missing.dedup();
         }
@@ -237,12 +241,7 @@ impl DepthQp {
                 let s = self.vertex_of.len();
                 let mut row = Vec::with_capacity(s + 1);
                 for t in 0..s {
-                    let g = path_dot(
-                        &nodes,
-                        &values,
-                        &self.path_nodes[t],
-                        &self.path_values[t],
-                    );
+                    let g = path_dot(&nodes, &values, &self.path_nodes[t], &self.path_values[t]);
                     self.g[t].push(g);
                     row.push(g);
                 }

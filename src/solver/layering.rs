@@ -13,8 +13,9 @@
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
 //! layering against that host.
 
+use super::face_grid::FaceGrid;
 use super::rest::RestModel;
-use crate::geometry::triangle_grid::{barycentric, TriangleGrid};
+use crate::geometry::triangle_grid::barycentric;
 use crate::sketch::Side;
 use glam::DVec2;
 
@@ -40,10 +41,10 @@ impl LayerRow {
     }
 }
 
-/// Reusable state for the search: the triangle grid is rebuilt in place every frame.
+/// Reusable state for the search: the face grid, updated (not rebuilt) from frame to frame.
 #[derive(Debug, Default)]
 pub struct LayerSearch {
-    grid: TriangleGrid,
+    grid: FaceGrid,
     cell: f64,
 }
 
@@ -59,17 +60,23 @@ impl LayerSearch {
         }
         let mean = total / m.faces.len().max(1) as f64;
         LayerSearch {
-            grid: TriangleGrid::default(),
+            grid: FaceGrid::default(),
             cell: (2.0 * mean).max(1.0),
         }
     }
 
+    /// Full rebuilds of the face grid so far (the rest are updates).
+    pub fn grid_rebuilds(&self) -> usize {
+        self.grid.rebuilds
+    }
+
     /// Finds the rows for positions `xy` (px) and depths `z` (used only to pick the most
-    /// restrictive of several overlapping triangles of one surface).
+    /// restrictive of several overlapping triangles of one surface; equal depths go to the
+    /// lower face index, so the rows do not depend on the grid's candidate order).
     pub fn rows(&mut self, rest: &RestModel, xy: &[DVec2], z: &[f64], out: &mut Vec<LayerRow>) {
         out.clear();
         let m = &rest.model;
-        self.grid.rebuild(xy, &m.faces, self.cell);
+        self.grid.update(xy, &m.faces, self.cell);
         let margin = rest.params.margin;
         for &(v, part) in &rest.contour {
             let p = xy[v as usize];
@@ -107,7 +114,9 @@ impl LayerSearch {
                 if q < part {
                     let better = match behind {
                         None => true,
-                        Some((bq, _, _, bz)) => q > bq || (q == bq && depth < bz),
+                        Some((bq, bf, _, bz)) => {
+                            q > bq || (q == bq && (depth < bz || (depth == bz && f < bf)))
+                        }
                     };
                     if better {
                         behind = Some((q, f, w, depth));
@@ -115,7 +124,9 @@ impl LayerSearch {
                 } else {
                     let better = match front {
                         None => true,
-                        Some((fq, _, _, fz)) => q < fq || (q == fq && depth > fz),
+                        Some((fq, ff, _, fz)) => {
+                            q < fq || (q == fq && (depth > fz || (depth == fz && f < ff)))
+                        }
                     };
                     if better {
                         front = Some((q, f, w, depth));

@@ -8,6 +8,7 @@
 //! `Instant::now()` here: it panics on wasm32). Positions are model-space px.
 
 pub mod depth_qp;
+pub mod face_grid;
 pub mod layering;
 pub mod pin_set;
 pub mod pinned;
