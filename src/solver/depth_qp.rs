@@ -302,7 +302,7 @@ impl DepthQp {
         let mut lambda = vec![0.0; rows.len()];
         let mut z = vec![0.0; n];
         let mut w = vec![0.0; n];
-        // z₀ at each slot, computed once per frame when first needed.
+        // z₀ at each slot, computed once per frame when first needed (NaN until then).
         let mut z0_slot: Vec<f64> = Vec::new();
         let mut mu: Vec<f64> = Vec::new();
         let mut have_z = false;
@@ -360,15 +360,19 @@ impl DepthQp {
             lambda.iter_mut().for_each(|l| *l = 0.0);
             let m = order.len();
             if m > 0 {
-                if z0_slot.len() < self.vertex_of.len() {
-                    let from = z0_slot.len();
-                    z0_slot.extend((from..self.vertex_of.len()).map(|s| {
-                        self.path_nodes[s]
-                            .iter()
-                            .zip(&self.path_values[s])
-                            .map(|(&i, &y)| y * w0[i as usize])
-                            .sum::<f64>()
-                    }));
+                // z₀ only at the slots the active rows use (NaN: not computed yet this
+                // frame); most cached vertices belong to rows that are not active now.
+                z0_slot.resize(self.vertex_of.len(), f64::NAN);
+                for s in &slots {
+                    for &t in s {
+                        if z0_slot[t].is_nan() {
+                            z0_slot[t] = self.path_nodes[t]
+                                .iter()
+                                .zip(&self.path_values[t])
+                                .map(|(&i, &y)| y * w0[i as usize])
+                                .sum::<f64>();
+                        }
+                    }
                 }
                 let mut rhs: Vec<f64> = order
                     .iter()
