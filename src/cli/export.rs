@@ -6,19 +6,64 @@ use super::Args;
 use crate::bake::{BakeParams, BakedClip, Baker, Progress};
 use crate::clock::{Clock, SystemClock};
 use crate::formats::animated_glb::{write_animated_glb, write_pose_glb, AnimatedGlbOptions};
-use crate::formats::obj::write_obj_in;
-use crate::formats::project::{Project, Rotations};
+use crate::formats::obj::{write_mtl, write_obj_with, ObjTexture};
+use crate::formats::project::{self, Project, Rotations};
 use crate::formats::space::{space_from_model, Space};
+use crate::formats::texture::Texture;
 use serde_json::json;
 use std::path::Path;
 
-/// The one place where `mm export` opens what the app saves. Today that is the sketch
-/// interchange format (with the pins' recorded motions); project files (`.mmproj`,
-/// `formats::project`) are to be opened here too once they have a reader, by extension or by
-/// their format field.
-pub fn open_project(path: &str) -> Result<Project, String> {
-    let sketch = super::load_sketch(path)?;
-    Ok(Project::from_sketch(sketch))
+/// The one place where `mm export` opens what the app saves: a project file (`.mmproj`, with
+/// its tracing image and settings), a sketch interchange file (with the pins' recorded motions)
+/// or the reference app's `.zip`, told apart by content (`formats::project::open`). The notes
+/// say what was mended or left out.
+pub fn open_project(path: &str) -> Result<(Project, Vec<String>), String> {
+    let size = std::fs::metadata(path)
+        .map_err(|e| format!("cannot read {path}: {e}"))?
+        .len();
+    if size > project::MAX_FILE_BYTES as u64 {
+        return Err(format!(
+            "{path}: the file is {size} bytes; projects of more than {} bytes are not read",
+            project::MAX_FILE_BYTES
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    project::open(&bytes).map_err(|e| format!("{path}: {e}"))
+}
+
+/// Where a textured OBJ's material and image go: `STEM.mtl` and `STEM.png|jpg` in `dir`.
+struct ObjFiles {
+    texture: Texture,
+    mtl_name: String,
+    image_name: String,
+}
+
+impl ObjFiles {
+    fn new(texture: Texture, stem: &str) -> ObjFiles {
+        ObjFiles {
+            mtl_name: format!("{stem}.mtl"),
+            image_name: format!("{stem}.{}", texture.extension()),
+            texture,
+        }
+    }
+
+    /// Writes the material and the image into `dir`; their bytes.
+    fn write(&self, dir: &Path) -> Result<usize, String> {
+        let mtl = write_mtl(&self.image_name);
+        let put = |name: &str, bytes: &[u8]| {
+            let p = dir.join(name);
+            std::fs::write(&p, bytes).map_err(|e| format!("cannot write {}: {e}", p.display()))
+        };
+        put(&self.mtl_name, mtl.as_bytes())?;
+        put(&self.image_name, &self.texture.image.bytes)?;
+        Ok(mtl.len() + self.texture.image.bytes.len())
+    }
+
+    fn uvs(&self, rest: &[glam::DVec3]) -> Vec<[f32; 2]> {
+        rest.iter()
+            .map(|p| self.texture.placement.obj_uv(p.truncate()))
+            .collect()
+    }
 }
 
 /// What `--out` names.
@@ -88,7 +133,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             "rotations",
             "tolerance",
         ],
-        &["float"],
+        &["float", "texture"],
     )?;
     let [input] = a.positional.as_slice() else {
         return Err(format!("export needs one project file\n{}", super::USAGE));
@@ -111,7 +156,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let target = output(out, time_s.is_some())?;
     let clock = SystemClock::default();
     let t0 = clock.now_ms();
-    let project = open_project(input)?;
+    let (project, notes) = open_project(input)?;
+    let texture = if a.has("texture") {
+        Some(Texture::of_project(&project).map_err(|e| format!("--texture: {input}: {e}"))?)
+    } else {
+        None
+    };
     let mut params = BakeParams {
         reconstruct: a.reconstruct_params()?,
         ..Default::default()
@@ -139,6 +189,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let mut glb_options = AnimatedGlbOptions {
         space,
         quantize: !a.has("float"),
+        texture: texture.clone(),
         ..Default::default()
     };
     if let Some(t) = a.number("tolerance")? {
@@ -148,10 +199,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let mut reporter = Reporter { last_tenth: 0 };
     let mut on_progress = |p: Progress| reporter.report(p);
     let mut stats = json!({});
-    let mut warnings: Vec<String> = Vec::new();
+    let mut warnings: Vec<String> = notes;
     let bake_ms;
     let setup_ms;
     let mut files = 1usize;
+    let mut files_extra = 0usize;
     let bytes: usize;
     match &target {
         Output::PoseObj(path) | Output::PoseGlb(path) => {
@@ -165,12 +217,31 @@ pub fn run(args: &[String]) -> Result<(), String> {
             let mut rest = pose.model.clone();
             rest.positions = pose.rest_positions.clone();
             let m = space_from_model(&rest, space);
+            let mut extra = 0;
             let data = if matches!(target, Output::PoseGlb(_)) {
-                write_pose_glb(&pose.model, m)?
+                write_pose_glb(
+                    &pose.model,
+                    m,
+                    texture
+                        .as_ref()
+                        .map(|t| (t, pose.rest_positions.as_slice())),
+                )?
+            } else if let Some(t) = &texture {
+                let p = Path::new(path);
+                let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("pose");
+                let files = ObjFiles::new(t.clone(), stem);
+                let uvs = files.uvs(&pose.rest_positions);
+                let obj = ObjTexture {
+                    uvs: &uvs,
+                    mtl_file: &files.mtl_name,
+                };
+                extra = files.write(p.parent().unwrap_or(Path::new(".")))?;
+                files_extra = 2;
+                write_obj_with(&pose.model, m, space, Some(obj)).into_bytes()
             } else {
-                write_obj_in(&pose.model, m, space).into_bytes()
+                write_obj_with(&pose.model, m, space, None).into_bytes()
             };
-            bytes = data.len();
+            bytes = data.len() + extra;
             std::fs::write(path, &data).map_err(|e| format!("cannot write {path}: {e}"))?;
             warnings.extend(pose.warnings);
             stats["frames"] = json!(1);
@@ -199,14 +270,18 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 stats["max_error_px"] = json!(glb.max_error_px);
                 stats["max_normal_error_deg"] = json!(glb.max_normal_error_deg);
             } else {
-                let (n, total) = write_sequence(&clip, path, space, &mut warnings)?;
+                let obj_files = texture.clone().map(|t| ObjFiles::new(t, "texture"));
+                let (n, total) =
+                    write_sequence(&clip, path, space, obj_files.as_ref(), &mut warnings)?;
                 files = n;
+                files_extra = if obj_files.is_some() { 2 } else { 0 };
                 bytes = total;
             }
         }
     }
     stats["out"] = json!(out);
-    stats["files"] = json!(files);
+    stats["files"] = json!(files + files_extra);
+    stats["textured"] = json!(texture.is_some());
     stats["bytes"] = json!(bytes);
     // setup: reading, modeling, settling and binding; bake: that and the solver frames.
     stats["ms"] = json!({
@@ -244,11 +319,13 @@ fn clip_stats(clip: &BakedClip, stats: &mut serde_json::Value) {
 
 /// One OBJ per frame in `dir`: `frame-0000.obj`…, the clip's frames without the closing copy
 /// (the sequence loops: the frame after the last is the first). All share the rest pose's
-/// transform, so the same vertices come in the same order at consistent places.
+/// transform, so the same vertices come in the same order at consistent places. Textured, they
+/// share one material file and image (`texture.mtl`, `texture.png|jpg`) and one set of `vt`s.
 fn write_sequence(
     clip: &BakedClip,
     dir: &str,
     space: Space,
+    texture: Option<&ObjFiles>,
     warnings: &mut Vec<String>,
 ) -> Result<(usize, usize), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {dir}: {e}"))?;
@@ -256,9 +333,17 @@ fn write_sequence(
     let digits = n.saturating_sub(1).to_string().len().max(4);
     let m = space_from_model(&clip.model, space);
     let mut total = 0;
+    let uvs = texture.map(|t| t.uvs(&clip.model.positions));
+    if let Some(t) = texture {
+        total += t.write(Path::new(dir))?;
+    }
     for k in 0..n {
         let name = Path::new(dir).join(format!("frame-{k:0digits$}.obj"));
-        let text = write_obj_in(&clip.frame_model(k), m, space);
+        let obj = texture.zip(uvs.as_ref()).map(|(t, uvs)| ObjTexture {
+            uvs,
+            mtl_file: &t.mtl_name,
+        });
+        let text = write_obj_with(&clip.frame_model(k), m, space, obj);
         total += text.len();
         std::fs::write(&name, text).map_err(|e| format!("cannot write {}: {e}", name.display()))?;
     }

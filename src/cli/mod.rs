@@ -44,7 +44,7 @@ pub const USAGE: &str = "usage:
           [--rotations planar|full] [--frames N] [--density PX] [--budget-ms MS]
   mm export PROJECT --out ANIM.glb|FRAMES/|POSE.obj|POSE.glb [--fps N] [--cycles K]
             [--space export|canvas] [--time S] [--density PX] [--rotations planar|full]
-            [--tolerance PX] [--float]
+            [--tolerance PX] [--float] [--texture]
   mm bench [--json] [--runs N] [--only modeling|solver] [--big] [SKETCH.json]
   mm fuzz [--count N] [--seed S] [--density PX] [--hostile N] [--jobs J] [--dump DIR]";
 

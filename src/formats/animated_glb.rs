@@ -11,6 +11,9 @@
 //!   listed as required) unless floats are asked for, densely or as sparse accessors over the
 //!   vertices that move, whichever is smaller, and as accessors without data where a part side
 //!   does not move in a target at all;
+//! - with a texture ([`AnimatedGlbOptions::texture`]: the tracing image, the paper's x-ray
+//!   projection, [`super::texture`]), every side has `TEXCOORD_0` from its rest xy and every
+//!   material the image (embedded as given, PNG or JPEG) as `baseColorTexture`;
 //! - each part side has its own vertices (the vertices it shares with another side are
 //!   repeated; all sides use the same basis rows for them, so the mesh stays closed in every
 //!   frame) and indices of 16 bits where it has fewer than 65,535 vertices, else 32.
@@ -20,6 +23,7 @@
 
 use super::morph_basis::{fit, BasisOptions, Encoding, MorphBasis};
 use super::space::{space_from_model, vertex_normals, Space};
+use super::texture::Texture;
 use crate::bake::BakedClip;
 use crate::mesh::Model;
 use glam::{DMat4, DVec3};
@@ -35,7 +39,7 @@ pub const MAX_TARGETS: usize = 32;
 /// from a more tightly converged one (~0.5 px), and 10 instead of 17 targets on the quadruped.
 pub const DEFAULT_TOLERANCE_PX: f64 = 0.25;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct AnimatedGlbOptions {
     pub space: Space,
     /// Largest position error allowed (model px).
@@ -44,6 +48,9 @@ pub struct AnimatedGlbOptions {
     /// int16/int8 targets (`KHR_mesh_quantization`); `false` writes floats (about twice the
     /// size, for readers without the extension).
     pub quantize: bool,
+    /// The tracing image as the model's texture (UVs from the rest pose's xy); `None` writes
+    /// the part colours alone.
+    pub texture: Option<Texture>,
 }
 
 impl Default for AnimatedGlbOptions {
@@ -53,6 +60,7 @@ impl Default for AnimatedGlbOptions {
             tolerance_px: DEFAULT_TOLERANCE_PX,
             max_targets: MAX_TARGETS,
             quantize: true,
+            texture: None,
         }
     }
 }
@@ -117,7 +125,18 @@ pub fn write_animated_glb(
         ));
     }
     let times: Vec<f32> = clip.times_s.iter().map(|&t| t as f32).collect();
-    let bytes = encode(&clip.model, &frames[0], &normals[0], &basis, &times)?;
+    let uvs = options
+        .texture
+        .as_ref()
+        .map(|t| (t, t.placement.uvs(&clip.model.positions)));
+    let bytes = encode(
+        &clip.model,
+        &frames[0],
+        &normals[0],
+        &basis,
+        &times,
+        uvs.as_ref().map(|(t, uv)| (*t, uv.as_slice())),
+    )?;
     Ok(AnimatedGlb {
         bytes,
         targets: basis.target_count(),
@@ -134,7 +153,13 @@ pub fn write_animated_glb(
 
 /// Writes one pose (no animation) with the same nodes and materials, in the space of
 /// `space_from_model` (e.g. centred on the rest pose, so it lands where the clip has it).
-pub fn write_pose_glb(model: &Model, out_from_model: DMat4) -> Result<Vec<u8>, String> {
+/// `texture`: the texture and the rest positions (model px) its UVs are projected from (the
+/// pose's own positions would make the image slide over the surface).
+pub fn write_pose_glb(
+    model: &Model,
+    out_from_model: DMat4,
+    texture: Option<(&Texture, &[DVec3])>,
+) -> Result<Vec<u8>, String> {
     let positions: Vec<DVec3> = model
         .positions
         .iter()
@@ -151,7 +176,18 @@ pub fn write_pose_glb(model: &Model, out_from_model: DMat4) -> Result<Vec<u8>, S
         max_normal_error_deg: 0.0,
         capped: false,
     };
-    encode(model, &positions, &normals, &basis, &[])
+    if texture.is_some_and(|(_, rest)| rest.len() != model.vertex_count()) {
+        return Err("the rest positions do not match the posed model".into());
+    }
+    let uvs = texture.map(|(t, rest)| (t, t.placement.uvs(rest)));
+    encode(
+        model,
+        &positions,
+        &normals,
+        &basis,
+        &[],
+        uvs.as_ref().map(|(t, uv)| (*t, uv.as_slice())),
+    )
 }
 
 /// Model px → output units.
@@ -177,9 +213,13 @@ enum Kind {
     Sparse = 4,
     /// Animation times and weights.
     Animation = 5,
+    /// f32 VEC2 texture coordinates.
+    Uv = 6,
+    /// The embedded image's bytes.
+    Image = 7,
 }
 
-const KINDS: usize = 6;
+const KINDS: usize = 8;
 
 impl Kind {
     fn of(e: Encoding) -> Kind {
@@ -366,13 +406,14 @@ fn target_accessor(
 }
 
 /// The whole file: base frame `base`/`base_normals` (output space), `basis` targets, and
-/// keyframes at `times` (s) when there are targets.
+/// keyframes at `times` (s) when there are targets; `texture` with a uv per model vertex.
 fn encode(
     model: &Model,
     base: &[DVec3],
     base_normals: &[DVec3],
     basis: &MorphBasis,
     times: &[f32],
+    texture: Option<(&Texture, &[[f32; 2]])>,
 ) -> Result<Vec<u8>, String> {
     use json::accessor::ComponentType as C;
     use json::accessor::Type as T;
@@ -392,15 +433,58 @@ fn encode(
     };
     let k_targets = basis.target_count();
     let animated = k_targets > 0 && times.len() >= 2;
-    // A material per part that has faces.
+    if texture.is_some_and(|(_, uv)| uv.len() != base.len()) {
+        return Err("the texture coordinates do not match the model".into());
+    }
+    // The image, embedded as given, sampled linearly and clamped at its edges (the canvas
+    // around a fitted image takes the colour of its border, not a repeat of it).
+    let texture_info = texture.map(|(t, _)| {
+        // The image is the only thing in its view.
+        buffers.put(Kind::Image, &t.image.bytes);
+        let image = root.push(json::Image {
+            buffer_view: Some(view_index(Kind::Image)),
+            mime_type: Some(json::image::MimeType(t.image.mime.clone())),
+            name: Some("tracing image".into()),
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        let sampler = root.push(json::texture::Sampler {
+            mag_filter: Some(Checked::Valid(json::texture::MagFilter::Linear)),
+            min_filter: Some(Checked::Valid(json::texture::MinFilter::Linear)),
+            name: None,
+            wrap_s: Checked::Valid(json::texture::WrappingMode::ClampToEdge),
+            wrap_t: Checked::Valid(json::texture::WrappingMode::ClampToEdge),
+            extensions: None,
+            extras: Default::default(),
+        });
+        let texture = root.push(json::Texture {
+            name: None,
+            sampler: Some(sampler),
+            source: image,
+            extensions: None,
+            extras: Default::default(),
+        });
+        json::texture::Info {
+            index: texture,
+            tex_coord: 0,
+            extensions: None,
+            extras: Default::default(),
+        }
+    });
+    // A material per part that has faces: its colour, or white under the texture.
     let mut material_of = vec![None; model.parts.len()];
     for s in &model.surfaces {
         if material_of[s.part].is_none() {
-            let [r, g, b] = super::palette::part_color(s.part);
+            let [r, g, b] = match texture_info {
+                Some(_) => [1.0; 3],
+                None => super::palette::part_color(s.part),
+            };
             material_of[s.part] = Some(root.push(json::Material {
                 name: Some(model.parts[s.part].name.clone()),
                 pbr_metallic_roughness: json::material::PbrMetallicRoughness {
                     base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),
+                    base_color_texture: texture_info.clone(),
                     metallic_factor: json::material::StrengthFactor(0.0),
                     roughness_factor: json::material::StrengthFactor(0.6),
                     ..Default::default()
@@ -466,6 +550,19 @@ fn encode(
         na.buffer_view = Some(view_index(Kind::Stride12));
         na.byte_offset = Some(USize64(at as u64));
         let na = root.push(na);
+        let ta = texture.map(|(_, uv)| {
+            let mut data = Vec::with_capacity(n * 8);
+            for &v in &verts {
+                for c in uv[v] {
+                    data.extend_from_slice(&c.to_le_bytes());
+                }
+            }
+            let at = buffers.put(Kind::Uv, &data);
+            let mut ta = accessor(n, C::F32, T::Vec2);
+            ta.buffer_view = Some(view_index(Kind::Uv));
+            ta.byte_offset = Some(USize64(at as u64));
+            root.push(ta)
+        });
         let wide = n > u16::MAX as usize;
         let mut data = Vec::with_capacity(faces.len() * 3 * if wide { 4 } else { 2 });
         for &v in faces.iter().flatten() {
@@ -520,6 +617,9 @@ fn encode(
         let mut attributes = std::collections::BTreeMap::new();
         attributes.insert(Checked::Valid(json::mesh::Semantic::Positions), pa);
         attributes.insert(Checked::Valid(json::mesh::Semantic::Normals), na);
+        if let Some(ta) = ta {
+            attributes.insert(Checked::Valid(json::mesh::Semantic::TexCoords(0)), ta);
+        }
         let mesh = root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
@@ -613,13 +713,15 @@ fn encode(
     // Lay the views out in one buffer and point the accessors at their real indices.
     let mut bin = Vec::new();
     let mut real = [None; KINDS];
-    let strides = [Some(12), Some(8), Some(4), None, None, None];
+    let strides = [Some(12), Some(8), Some(4), None, None, None, Some(8), None];
     let view_targets = [
         Some(json::buffer::Target::ArrayBuffer),
         Some(json::buffer::Target::ArrayBuffer),
         Some(json::buffer::Target::ArrayBuffer),
         Some(json::buffer::Target::ElementArrayBuffer),
         None,
+        None,
+        Some(json::buffer::Target::ArrayBuffer),
         None,
     ];
     for k in 0..KINDS {
@@ -656,6 +758,11 @@ fn encode(
         if let Some(s) = &mut a.sparse {
             s.indices.buffer_view = remap(s.indices.buffer_view)?;
             s.values.buffer_view = remap(s.values.buffer_view)?;
+        }
+    }
+    for i in &mut root.images {
+        if let Some(v) = i.buffer_view {
+            i.buffer_view = Some(remap(v)?);
         }
     }
     while !bin.len().is_multiple_of(4) {

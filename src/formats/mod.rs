@@ -14,4 +14,5 @@ pub mod reference_project;
 pub mod region_trace;
 pub mod share_link;
 pub mod space;
+pub mod texture;
 pub mod zip_archive;

@@ -59,6 +59,14 @@ pub struct Settings {
     pub rotations: Rotations,
     /// How the work was last looked at; `None` fits the canvas to the window.
     pub view: Option<View>,
+    /// The model is textured with the tracing image (x-ray projection) in Inflate and Animate.
+    pub texture: bool,
+    /// The model is lit; off, it shows its flat colour or texture (the reference's "Enable
+    /// shading").
+    pub shading: bool,
+    /// The tracing image is shown over the canvas while drawing (the reference's "Show
+    /// template image").
+    pub show_template: bool,
 }
 
 /// The view the user last had: the 2D fit of the canvas in the page and the turn of the 3D view.
@@ -99,6 +107,9 @@ impl Default for Settings {
             show_pins: true,
             rotations: Rotations::Planar,
             view: None,
+            texture: false,
+            shading: true,
+            show_template: true,
         }
     }
 }
@@ -363,6 +374,9 @@ struct FileSettings {
     rotations: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     view: Option<FileView>,
+    texture: bool,
+    shading: bool,
+    show_template: bool,
 }
 
 #[derive(Serialize)]
@@ -425,6 +439,9 @@ pub fn save(project: &Project) -> Result<Vec<u8>, ProjectError> {
                 yaw: v.yaw,
                 pitch: v.pitch,
             }),
+            texture: s.texture,
+            shading: s.shading,
+            show_template: s.show_template,
         },
         sketch: format::to_value(&project.sketch),
         tracing_image: file_image(&project.tracing_image),
@@ -534,6 +551,9 @@ fn read_settings(m: &Map<String, Value>, notes: &mut Vec<String>) -> Settings {
     };
     s.metronome = flag("metronome", s.metronome, &mut unreadable);
     s.show_pins = flag("show_pins", s.show_pins, &mut unreadable);
+    s.texture = flag("texture", s.texture, &mut unreadable);
+    s.shading = flag("shading", s.shading, &mut unreadable);
+    s.show_template = flag("show_template", s.show_template, &mut unreadable);
     match m.get("tempo_bpm").map(Value::as_f64) {
         None => {}
         Some(Some(bpm)) => s.tempo_bpm = s.clamp_tempo(bpm),

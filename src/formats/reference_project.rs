@@ -502,6 +502,12 @@ fn read_settings(text: &str, settings: &mut Settings) {
             ("animRecMode", "timescaled") => settings.record_mode = RecordMode::TimeScaled,
             ("animRecMode", "overwrite") => settings.record_mode = RecordMode::Overwrite,
             ("showControlPoints", v) => settings.show_pins = v != "0",
+            // The reference turns texturing on with the template's visibility.
+            ("showTemplateImg", v) => {
+                settings.show_template = v != "0";
+                settings.texture = v != "0";
+            }
+            ("showTextureUseMatcapShading", v) => settings.shading = v != "0",
             _ => {}
         }
     }

@@ -778,6 +778,8 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
             Rotations::Planar
         },
         view,
+        // Looks the link does not carry (it holds no images by default).
+        ..Settings::default()
     };
 
     // A part takes at least 4 bytes (name length, inflation, count, flags); a point 2.

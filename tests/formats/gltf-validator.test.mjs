@@ -3,10 +3,10 @@
 // and its first and last keyframes are equal.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { validateBytes } from 'gltf-validator';
-import { WALK, floats, mm, readGlb, tempDir } from './mm.mjs';
+import { ROOT, WALK, floats, mm, readGlb, tempDir } from './mm.mjs';
 
 const dir = tempDir();
 
@@ -53,4 +53,34 @@ test('a still pose and canvas space pass the validator too', async () => {
   const canvas = join(dir, 'canvas.glb');
   mm(['export', WALK, '--out', canvas, '--space', 'canvas', '--fps', '12']);
   await validate(canvas);
+});
+
+test('a textured loop and pose (the tracing image, x-ray projected) pass the validator too', async () => {
+  // A project file holding the walk and a two-colour tracing image (left red, right blue).
+  const png = readFileSync(join(ROOT, 'tests/fixtures/two-colour.png'));
+  const project = join(dir, 'walk.mmproj');
+  writeFileSync(project, JSON.stringify({
+    format: 'monster-mash-project', version: 1, title: 'walk',
+    settings: { texture: true },
+    sketch: JSON.parse(readFileSync(WALK, 'utf8')),
+    tracing_image: { mime: 'image/png', data: png.toString('base64') },
+  }));
+  for (const [name, extra] of [['anim-textured.glb', []], ['pose-textured.glb', ['--time', '0.5']]]) {
+    const out = join(dir, name);
+    const stats = mm(['export', project, '--out', out, '--texture', ...extra]);
+    assert.equal(stats.textured, true);
+    const { bytes, report } = await validate(out);
+    assert.equal(report.info.animationCount, extra.length ? 0 : 1);
+    const glb = readGlb(bytes);
+    assert.equal(glb.json.images.length, 1);
+    assert.equal(glb.json.images[0].mimeType, 'image/png');
+    const view = glb.json.bufferViews[glb.json.images[0].bufferView];
+    assert.deepEqual(Buffer.from(glb.bin.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength)), png);
+    for (const mesh of glb.json.meshes) {
+      const a = mesh.primitives[0].attributes;
+      assert.equal(glb.json.accessors[a.TEXCOORD_0].count, glb.json.accessors[a.POSITION].count, mesh.name);
+      assert.equal(glb.json.materials[mesh.primitives[0].material].pbrMetallicRoughness.baseColorTexture.index, 0);
+    }
+    if (!extra.length) console.log(`textured quadruped walk GLB: ${bytes.byteLength} bytes (${stats.frames} frames, ${stats.targets} targets)`);
+  }
 });
