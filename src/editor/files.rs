@@ -95,6 +95,33 @@ impl Editor {
         }
     }
 
+    /// An image to show behind the model and the sketch: kept in the project like the
+    /// tracing image (an edit: undo takes it back).
+    pub(super) fn set_background_image(&mut self, name: &str, bytes: &[u8]) {
+        if self.refuse_in_viewer() {
+            return;
+        }
+        match Image::from_bytes(bytes) {
+            Ok(img) => {
+                self.begin_edit(false);
+                self.doc.project.background_image = Some(img);
+                self.after_edit();
+            }
+            Err(e) => self.fail(format!("Could not use {name} as an image: {e}.")),
+        }
+    }
+
+    /// Takes the background image out of the project (undoable).
+    pub(super) fn remove_background(&mut self) {
+        if self.doc.project.background_image.is_none() {
+            self.message("There is no background image to remove.".into(), 3000);
+            return;
+        }
+        self.begin_edit(false);
+        self.doc.project.background_image = None;
+        self.after_edit();
+    }
+
     pub(super) fn set_title(&mut self, title: String) {
         let t: String = title
             .chars()
@@ -128,6 +155,26 @@ impl Editor {
             self.image_shown = now;
             self.effects.push(Effect::TracingImage);
         }
+        let now = self
+            .doc
+            .project
+            .background_image
+            .as_ref()
+            .map(|i| i.bytes.clone());
+        let same = match (&now, &self.background_shown) {
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        if !same {
+            self.background_shown = now;
+            self.effects.push(Effect::BackgroundImage);
+        }
+    }
+
+    /// The background image the host should draw (PNG or JPEG bytes, and their type).
+    pub fn background_image(&self) -> Option<&Image> {
+        self.doc.project.background_image.as_ref()
     }
 
     /// The tracing image the host should draw (PNG or JPEG bytes, and their type).
@@ -295,5 +342,6 @@ impl Editor {
             && p.sketch.pins.is_empty()
             && p.title.is_empty()
             && p.tracing_image.is_none()
+            && p.background_image.is_none()
     }
 }

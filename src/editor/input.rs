@@ -116,6 +116,12 @@ pub enum Input {
         name: String,
         bytes: Vec<u8>,
     },
+    /// An image file to show behind the model and the sketch (PNG or JPEG bytes): kept in the
+    /// project.
+    BackgroundImage {
+        name: String,
+        bytes: Vec<u8>,
+    },
     /// The host could not decode the project's image for drawing.
     ImageUnreadable {
         name: String,
@@ -208,6 +214,8 @@ pub enum Effect {
     },
     /// The tracing image changed: draw `Editor::tracing_image` (or none).
     TracingImage,
+    /// The background image changed: draw `Editor::background_image` (or none).
+    BackgroundImage,
     /// A share link was made: `fragment` goes after `#` in the page's address.
     Share {
         fragment: String,
@@ -221,6 +229,7 @@ pub enum Effect {
     Toolbar,
     OpenFileDialog,
     OpenImageDialog,
+    OpenBackgroundDialog,
     /// Offer a file to download.
     Download {
         name: String,

@@ -156,6 +156,8 @@ pub struct Editor {
     scrub_was_playing: Option<bool>,
     /// The tracing image the host was last told to draw (compared by identity).
     image_shown: Option<std::sync::Arc<[u8]>>,
+    /// The background image the host was last told to draw (compared by identity).
+    background_shown: Option<std::sync::Arc<[u8]>>,
     /// A shared animation is being viewed: it plays, and nothing is changed until the user
     /// edits a copy.
     viewer: bool,
@@ -213,6 +215,7 @@ impl Editor {
             space_used: false,
             scrub_was_playing: None,
             image_shown: None,
+            background_shown: None,
             viewer: false,
             now_ms: 0.0,
             // The first wake-up builds what the editor starts with.
@@ -280,6 +283,7 @@ impl Editor {
             }
             Input::Open { name, bytes } => self.open(&name, &bytes),
             Input::TracingImage { name, bytes } => self.set_tracing_image(&name, &bytes),
+            Input::BackgroundImage { name, bytes } => self.set_background_image(&name, &bytes),
             Input::ImageUnreadable { name } => self.fail(format!(
                 "{name} could not be read as an image (PNG or JPEG). Nothing was changed."
             )),
@@ -722,6 +726,9 @@ impl Editor {
                 | Export
                 | Metronome
                 | PinsVisible
+                | Texture
+                | Shading
+                | Template
                 | Save
                 | SaveSketch
                 | Projects
@@ -836,6 +843,29 @@ impl Editor {
             EditCopy => self.edit_copy(),
             Projects => self.effects.push(Effect::ShowProjects),
             Image => self.effects.push(Effect::OpenImageDialog),
+            Background => self.effects.push(Effect::OpenBackgroundDialog),
+            RemoveBackground => self.remove_background(),
+            Texture => {
+                let s = &self.doc.project.settings;
+                if !s.texture && self.doc.project.tracing_image.is_none() {
+                    self.message(
+                        "Add a tracing image (Image…) to texture the model with it.".into(),
+                        HINT_MS,
+                    );
+                    return;
+                }
+                self.toggle_look(|s| &mut s.texture);
+                if self.mode == Mode::Draw {
+                    let on = self.doc.project.settings.texture;
+                    let text = format!(
+                        "Texture {}: it shows in Inflate (2) and Animate (3).",
+                        if on { "on" } else { "off" }
+                    );
+                    self.message(text, HINT_MS);
+                }
+            }
+            Shading => self.toggle_look(|s| &mut s.shading),
+            Template => self.toggle_look(|s| &mut s.show_template),
             Help => self.effects.push(Effect::ToggleHelp),
             Record => {
                 if self.mode != Mode::Animate {
@@ -892,6 +922,19 @@ impl Editor {
             CopyMotion => self.copy_motion(),
             PasteMotion => self.paste_motion(),
         }
+    }
+
+    /// A look (texture, shading, template): a choice, not an edit — no undo step, but kept
+    /// with the work.
+    fn toggle_look(
+        &mut self,
+        flag: impl FnOnce(&mut crate::formats::project::Settings) -> &mut bool,
+    ) {
+        let f = flag(&mut self.doc.project.settings);
+        *f = !*f;
+        self.effects.push(Effect::Toolbar);
+        self.effects.push(Effect::Redraw);
+        self.autosave();
     }
 
     fn layer_or_motion(&mut self, step: layers::LayerStep) {
@@ -1014,8 +1057,28 @@ impl Editor {
         self.doc.project.tracing_image.as_ref()?;
         let a = self.view.clip_from_canvas(DVec2::ZERO);
         let b = self.view.clip_from_canvas(self.doc.project.sketch.canvas);
-        let opacity = if self.mode == Mode::Draw { 0.45 } else { 0.0 };
+        let shown = self.mode == Mode::Draw && self.doc.project.settings.show_template;
+        let opacity = if shown { 0.45 } else { 0.0 };
         Some(([a.x as f32, a.y as f32, b.x as f32, b.y as f32], opacity))
+    }
+
+    /// Where the background image goes (clip-space rectangle of the drawing area, like the
+    /// tracing image), if there is one: behind the model and the sketch in every mode.
+    pub fn background_placement(&self) -> Option<[f32; 4]> {
+        self.doc.project.background_image.as_ref()?;
+        let a = self.view.clip_from_canvas(DVec2::ZERO);
+        let b = self.view.clip_from_canvas(self.doc.project.sketch.canvas);
+        Some([a.x as f32, a.y as f32, b.x as f32, b.y as f32])
+    }
+
+    /// How the model's surface is drawn: textured with the tracing image (only when there is
+    /// one; its uv is the rest xy over the canvas, see [`crate::formats::texture`]) and lit.
+    pub fn surface_style(&self) -> SurfaceStyle {
+        let s = &self.doc.project.settings;
+        SurfaceStyle {
+            texture: s.texture && self.doc.project.tracing_image.is_some(),
+            shading: s.shading,
+        }
     }
 
     pub fn toolbar(&self) -> Toolbar {
@@ -1036,6 +1099,11 @@ impl Editor {
             metronome: s.metronome,
             bpm: s.tempo_bpm,
             show_pins: s.show_pins,
+            texture: s.texture,
+            shading: s.shading,
+            show_template: s.show_template,
+            has_image: self.doc.project.tracing_image.is_some(),
+            has_background: self.doc.project.background_image.is_some(),
             can_undo: self.history.can_undo(),
             can_redo: self.history.can_redo(),
             viewer: self.viewer,
@@ -1144,11 +1212,25 @@ pub struct Toolbar {
     pub metronome: bool,
     pub bpm: f64,
     pub show_pins: bool,
+    pub texture: bool,
+    pub shading: bool,
+    pub show_template: bool,
+    /// The project has a tracing image (texture can be on) / a background image (it can be
+    /// removed).
+    pub has_image: bool,
+    pub has_background: bool,
     pub can_undo: bool,
     pub can_redo: bool,
     /// A shared animation is being viewed (the page shows "Edit a copy").
     pub viewer: bool,
     pub title: String,
+}
+
+/// How the renderer draws the model's surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct SurfaceStyle {
+    pub texture: bool,
+    pub shading: bool,
 }
 
 /// The loop's state.
