@@ -51,6 +51,7 @@ export class ExportDialog {
         <label data-for="webm gif">Loops <input name="loops" type="number" min="1" max="16" step="1" value="1"></label>
         <label data-for="obj-pose">Time (s) <input name="time" type="number" min="0" step="0.01" value="0"></label>
         <label data-for="png webm gif">Size <select name="scale"><option value="0.5">½ of the view</option><option value="1" selected>the view</option><option value="2">2 × the view</option></select> <output name="size"></output></label>
+        <label data-for="glb obj-sequence obj-pose"><input name="texture" type="checkbox"> Texture: the tracing image, projected front and back</label>
         <label data-for="png"><input name="transparent" type="checkbox"> Transparent background</label>
         <label data-for="webm"><input name="click" type="checkbox"> Metronome click in the sound track</label>
         <progress value="0" max="1" hidden></progress>
@@ -80,6 +81,10 @@ export class ExportDialog {
     // The pose shown now: its place in the master cycle (s).
     const t = motion.cycleMs ? (motion.phase * motion.cycleMs) / 1000 : 0;
     this.form.time.value = Number.isFinite(t) ? t.toFixed(2) : '0';
+    // Texture needs a tracing image; it starts as the model is shown (the texture toggle).
+    const bar = JSON.parse(this.app.editor().toolbarJson());
+    this.form.texture.disabled = !bar.hasImage;
+    if (!this.job) this.form.texture.checked = bar.hasImage && bar.texture;
     this.sync();
     if (!this.job) this.explain();
     if (!this.el.open) this.el.showModal();
@@ -132,6 +137,7 @@ export class ExportDialog {
       time: Math.max(0, n('time', 0)),
       size: this.size(),
       transparent: this.form.transparent.checked,
+      texture: this.form.texture.checked && !this.form.texture.disabled,
       click: this.form.click.checked,
       bpm: Number(JSON.parse(this.app.editor().toolbarJson()).bpm) || 120,
     };
@@ -213,7 +219,7 @@ export class ExportDialog {
       worker.onerror = (e) => end(() => reject(new Error(e.message || 'the export worker failed to load')));
       worker.postMessage({
         type: 'export', project: this.app.editor().projectBytes(), format,
-        fps: o.fps, cycles: format === 'frames' ? 0 : o.cycles, time: o.time,
+        fps: o.fps, cycles: format === 'frames' ? 0 : o.cycles, time: o.time, texture: format !== 'frames' && o.texture,
       });
     });
   }

@@ -5,7 +5,7 @@
 import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
-import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showProjects, linkUrl, decodedImage, whenStored, storedProjects } from './work.js';
+import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showBackground, showProjects, linkUrl, decodedImage, decodedBackground, whenStored, storedProjects } from './work.js';
 import { ExportDialog } from './export.js';
 
 const params = new URLSearchParams(location.search);
@@ -39,11 +39,13 @@ function run(json) {
       case 'status': $('status').textContent = e.text; break;
       case 'autosave': autosave(e.fresh); break;
       case 'tracingImage': showImage(); break;
+      case 'backgroundImage': showBackground(); break;
       case 'share': share(e.fragment, e.notes); break;
       case 'showProjects': showProjects(); break;
       case 'toolbar': syncToolbar(); break;
       case 'openFileDialog': $('openfile').click(); break;
       case 'openImageDialog': $('imagefile').click(); break;
+      case 'openBackgroundDialog': $('bgfile').click(); break;
       case 'download': download(e.name, e.text, e.mime); break;
       case 'exportDialog': exportDialog.open(); break;
       case 'toggleHelp': $('sheet').hidden = !$('sheet').hidden; break;
@@ -82,6 +84,10 @@ function syncToolbar() {
   document.querySelectorAll('[data-mode]').forEach((b) => b.classList.toggle('active', b.dataset.mode === t.mode));
   press('behind', t.behind); press('backpin', t.backPins); press('rotate', t.rotate);
   press('record', t.record); press('play', t.playing); press('metronome', t.metronome); press('pins', t.showPins);
+  press('texture', t.texture && t.hasImage); press('shading', t.shading); press('template', t.showTemplate);
+  $('texture').disabled = !t.hasImage;
+  $('template').disabled = !t.hasImage;
+  $('removebg').hidden = !t.hasBackground;
   $('play').textContent = t.playing ? 'Pause' : 'Play';
   $('recmode').textContent = { overwrite: 'Overwrite', average: 'Average', 'time-scaled': 'Scaled' }[t.recordMode];
   $('recmode').title = `${t.recordModeHint} (T changes)`;
@@ -276,6 +282,8 @@ async function recoverFromDeviceLoss() {
   try { old?.free(); } catch (_) { /* already gone */ }
   const image = decodedImage();
   if (image) scene.setImage(image.w, image.h, image.rgba);
+  const bg = decodedBackground();
+  if (bg) scene.setBackground(bg.w, bg.h, bg.rgba);
   resize();
   showMessage('The graphics device was reset; drawing continues with WebGL2.');
   recovering = false;
@@ -369,6 +377,8 @@ function installTestHook() {
       get viewer() { return editor.viewer; },
       get title() { return editor.projectTitle(); },
       get hasImage() { return decodedImage() !== null; },
+      get hasBackground() { return decodedBackground() !== null; },
+      toolbar: () => JSON.parse(editor.toolbarJson()),
       /** Resolves when every autosave so far is stored. */
       stored: whenStored,
       storedProjects,

@@ -12,6 +12,7 @@ let ctx = null; // { editor, run, showMessage, requestDraw, syncToolbar, scene()
 let store = null; // IndexedDB, else localStorage
 let projects = null; // the open screen
 let image = null; // the tracing image as decoded ({w, h, rgba}), kept to restore a lost device
+let background = null; // the background image, likewise
 let storageFailed = false;
 
 /** Opens the store; what was last edited (`saved`) or an autosave from before projects
@@ -50,7 +51,12 @@ export function attachWork(c) {
   $('imagefile').addEventListener('change', (e) => {
     const f = e.target.files[0];
     e.target.value = '';
-    if (f) chooseImage(f);
+    if (f) chooseImage(f, 'tracingImage');
+  });
+  $('bgfile').addEventListener('change', (e) => {
+    const f = e.target.files[0];
+    e.target.value = '';
+    if (f) chooseImage(f, 'backgroundImage');
   });
   window.addEventListener('hashchange', openLinkInHash);
 }
@@ -127,14 +133,28 @@ function openLinkInHash() {
   if (fragment && ctx) ctx.run(ctx.editor.openLink(fragment, now()));
 }
 
-// ---------------------------------------------------------------- the tracing image
-let imageGeneration = 0;
+// ---------------------------------------------------------------- the tracing and background images
+const generations = { tracing: 0, background: 0 };
 export const decodedImage = () => image;
+export const decodedBackground = () => background;
 
-/** Decodes the project's image and hands it to the renderer, fitted to the drawing area. */
+/** Decodes `bytes` fitted into a canvas-sized picture: as large as fits, centred, the rest
+ *  transparent (the placement `formats::texture::Placement::contain` gives exports). */
+async function decodeFitted(bytes, type) {
+  const bitmap = await createImageBitmap(new Blob([bytes], { type }));
+  const [w, h] = ctx.editor.canvasSize();
+  const s = Math.min(w / bitmap.width, h / bitmap.height);
+  const c = new OffscreenCanvas(w, h);
+  const g = c.getContext('2d');
+  g.drawImage(bitmap, (w - bitmap.width * s) / 2, (h - bitmap.height * s) / 2, bitmap.width * s, bitmap.height * s);
+  return { w, h, rgba: new Uint8Array(g.getImageData(0, 0, w, h).data.buffer) };
+}
+
+/** Decodes the project's tracing image and hands it to the renderer (to trace over and as the
+ *  model's texture), fitted to the drawing area. */
 export async function showImage() {
   const { editor } = ctx;
-  const generation = ++imageGeneration;
+  const generation = ++generations.tracing;
   const bytes = editor.tracingImageBytes();
   if (!bytes) {
     image = null;
@@ -143,24 +163,42 @@ export async function showImage() {
     return;
   }
   try {
-    const bitmap = await createImageBitmap(new Blob([bytes], { type: editor.tracingImageType() }));
-    if (generation !== imageGeneration) return;
-    const [w, h] = editor.canvasSize();
-    const s = Math.min(w / bitmap.width, h / bitmap.height);
-    const c = new OffscreenCanvas(w, h);
-    const g = c.getContext('2d');
-    g.drawImage(bitmap, (w - bitmap.width * s) / 2, (h - bitmap.height * s) / 2, bitmap.width * s, bitmap.height * s);
-    image = { w, h, rgba: new Uint8Array(g.getImageData(0, 0, w, h).data.buffer) };
+    const decoded = await decodeFitted(bytes, editor.tracingImageType());
+    if (generation !== generations.tracing) return;
+    image = decoded;
     ctx.scene()?.setImage(image.w, image.h, image.rgba);
     ctx.requestDraw();
   } catch (_) {
-    if (generation === imageGeneration) ctx.showMessage('The project’s image could not be decoded by this browser; it is kept in the project.', 8000, 'error');
+    if (generation === generations.tracing) ctx.showMessage('The project’s image could not be decoded by this browser; it is kept in the project.', 8000, 'error');
   }
 }
 
-/** An image file the user chose: PNG and JPEG go in as they are; anything else the browser can
- *  decode (WebP, GIF, …) is converted to PNG first. */
-async function chooseImage(f) {
+/** The same for the background image, drawn behind the model and the sketch. */
+export async function showBackground() {
+  const { editor } = ctx;
+  const generation = ++generations.background;
+  const bytes = editor.backgroundImageBytes();
+  if (!bytes) {
+    background = null;
+    ctx.scene()?.setBackground(0, 0, new Uint8Array());
+    ctx.requestDraw();
+    return;
+  }
+  try {
+    const decoded = await decodeFitted(bytes, editor.backgroundImageType());
+    if (generation !== generations.background) return;
+    background = decoded;
+    ctx.scene()?.setBackground(background.w, background.h, background.rgba);
+    ctx.requestDraw();
+  } catch (_) {
+    if (generation === generations.background) ctx.showMessage('The project’s background image could not be decoded by this browser; it is kept in the project.', 8000, 'error');
+  }
+}
+
+/** An image file the user chose (`input`: the editor's `tracingImage` or `backgroundImage`):
+ *  PNG and JPEG go in as they are; anything else the browser can decode (WebP, GIF, …) is
+ *  converted to PNG first. */
+async function chooseImage(f, input) {
   const { editor, run } = ctx;
   let bitmap;
   try { bitmap = await createImageBitmap(f); } catch (_) { run(editor.imageUnreadable(f.name, now())); return; }
@@ -172,5 +210,5 @@ async function chooseImage(f) {
     c.getContext('2d').drawImage(bitmap, 0, 0);
     bytes = new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
   }
-  run(editor.tracingImage(f.name, bytes, now()));
+  run(editor[input](f.name, bytes, now()));
 }

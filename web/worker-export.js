@@ -18,7 +18,7 @@ async function run(m) {
   let baker = null;
   try {
     self.postMessage({ type: 'progress', stage: 'model', done: 0, total: 1 });
-    baker = new ExportBaker(m.project, m.format, m.fps ?? 30, m.cycles ?? 0, m.time ?? 0);
+    baker = new ExportBaker(m.project, m.format, m.fps ?? 30, m.cycles ?? 0, m.time ?? 0, Boolean(m.texture));
     const setupMs = performance.now() - t0;
     for (;;) {
       await yieldToQueue();

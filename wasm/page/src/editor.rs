@@ -210,6 +210,18 @@ impl WebEditor {
         )
     }
 
+    /// An image file to show behind the model and the sketch: its name and bytes (PNG or JPEG).
+    #[wasm_bindgen(js_name = backgroundImage)]
+    pub fn set_background_image(&mut self, name: &str, bytes: Vec<u8>, now: f64) -> String {
+        self.handle(
+            Input::BackgroundImage {
+                name: name.into(),
+                bytes,
+            },
+            now,
+        )
+    }
+
     /// The browser could not decode the project's image.
     #[wasm_bindgen(js_name = imageUnreadable)]
     pub fn image_unreadable(&mut self, name: &str, now: f64) -> String {
@@ -274,6 +286,18 @@ impl WebEditor {
     #[wasm_bindgen(js_name = tracingImageType)]
     pub fn tracing_image_type(&self) -> Option<String> {
         self.core.tracing_image().map(|i| i.mime.clone())
+    }
+
+    /// The background image's bytes, to decode and draw (`undefined` when there is none).
+    #[wasm_bindgen(js_name = backgroundImageBytes)]
+    pub fn background_image_bytes(&self) -> Option<Vec<u8>> {
+        self.core.background_image().map(|i| i.bytes.to_vec())
+    }
+
+    /// The background image's MIME type ("image/png" or "image/jpeg").
+    #[wasm_bindgen(js_name = backgroundImageType)]
+    pub fn background_image_type(&self) -> Option<String> {
+        self.core.background_image().map(|i| i.mime.clone())
     }
 
     pub fn tempo(&mut self, bpm: f64, now: f64) -> String {

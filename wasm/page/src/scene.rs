@@ -1,10 +1,12 @@
-//! The page's renderer object: draws what the editor shows — its model at the newest solved
-//! positions, the tracing image and the overlay — with its view's transforms.
+//! The page's renderer object: draws what the editor shows — the background image, its model
+//! at the newest solved positions (textured with the tracing image when asked), the tracing
+//! image and the overlay — with its view's transforms.
 
 use crate::editor::WebEditor;
 use crate::render::{overlay, Renderer, MESH_FLOATS};
-use glam::{DVec3, Mat4};
+use glam::{DVec2, DVec3, Mat4};
 use monster_mash::editor::ModelView;
+use monster_mash::formats::texture::Placement;
 use wasm_bindgen::prelude::*;
 
 const BACKGROUND: [f64; 3] = [0.94, 0.94, 0.95];
@@ -17,6 +19,8 @@ pub struct Scene {
     positions: Vec<DVec3>,
     faces: Vec<[u32; 3]>,
     colors: Vec<[f32; 3]>,
+    /// Per vertex: the tracing image's uv of its rest xy (the x-ray projection).
+    uvs: Vec<[f32; 2]>,
     vertex_buffer: Vec<f32>,
     overlay_buffer: Vec<f32>,
     /// `renderPixels` clears to a transparent background (PNG exports).
@@ -40,6 +44,7 @@ impl Scene {
             positions: Vec::new(),
             faces: Vec::new(),
             colors: Vec::new(),
+            uvs: Vec::new(),
             vertex_buffer: Vec::new(),
             overlay_buffer: Vec::new(),
             transparent: false,
@@ -76,10 +81,24 @@ impl Scene {
             .set_image((!rgba.is_empty()).then_some((w, h, rgba)));
     }
 
+    /// The image behind the model and the sketch (RGBA8, `w × h`, fitted to the canvas like
+    /// the tracing image); an empty array clears it.
+    #[wasm_bindgen(js_name = setBackground)]
+    pub fn set_background(&mut self, w: u32, h: u32, rgba: &[u8]) {
+        self.renderer
+            .set_background((!rgba.is_empty()).then_some((w, h, rgba)));
+    }
+
     /// Draws a frame of what `editor` shows.
     pub fn draw(&mut self, editor: &mut WebEditor) -> Result<(), JsValue> {
         let e = editor.core_mut();
-        self.sync(e.model());
+        let canvas = e.canvas_size();
+        self.sync(e.model(), canvas);
+        let style = e.surface_style();
+        self.renderer.texture = style.texture;
+        self.renderer.shading = style.shading;
+        self.renderer
+            .place_background(e.background_placement().unwrap_or([0.0; 4]));
         overlay::tessellate(&e.overlay(), e.view(), &mut self.overlay_buffer);
         self.renderer.set_overlay(&self.overlay_buffer);
         match e.image_placement() {
@@ -109,9 +128,15 @@ impl Scene {
     /// `draw` puts them back.
     #[wasm_bindgen(js_name = prepareSnapshot)]
     pub fn prepare_snapshot(&mut self, editor: &mut WebEditor) {
-        self.sync(editor.core_mut().model());
+        let e = editor.core_mut();
+        let canvas = e.canvas_size();
+        self.sync(e.model(), canvas);
+        let style = e.surface_style();
+        self.renderer.texture = style.texture;
+        self.renderer.shading = style.shading;
         self.renderer.set_overlay(&[]);
         self.renderer.place_image([0.0; 4], 0.0);
+        self.renderer.place_background([0.0; 4]);
     }
 
     /// Sets a model directly: rest positions (xyz px), indices, per-face part (for tests of the
@@ -127,6 +152,7 @@ impl Scene {
             .map(|c| [c[0], c[1], c[2]])
             .collect();
         self.colors = colors(self.positions.len(), &self.faces, face_part);
+        self.uvs = vec![[0.0; 2]; self.positions.len()];
         self.fill_vertices();
         self.renderer.set_mesh(&self.vertex_buffer, indices);
         self.synced = None;
@@ -165,7 +191,7 @@ impl Scene {
 impl Scene {
     /// Uploads the editor's model when it changed: the whole mesh for a new build, the
     /// vertices (positions, normals) for new solved positions.
-    fn sync(&mut self, model: Option<&ModelView>) {
+    fn sync(&mut self, model: Option<&ModelView>, canvas: DVec2) {
         let Some(m) = model else {
             if self.synced.is_some() || !self.faces.is_empty() {
                 self.positions.clear();
@@ -186,6 +212,12 @@ impl Scene {
         if new_mesh {
             self.faces = m.faces.clone();
             self.colors = colors(self.positions.len(), &self.faces, &m.face_part);
+            // The page fits the image into a canvas-sized texture, so the placement here is
+            // the canvas itself.
+            self.uvs = match Placement::contain(canvas, canvas) {
+                Some(p) => p.uvs(&m.rest),
+                None => vec![[0.0; 2]; m.rest.len()],
+            };
             self.fill_vertices();
             let indices: Vec<u32> = self.faces.iter().flatten().copied().collect();
             self.renderer.set_mesh(&self.vertex_buffer, &indices);
@@ -201,11 +233,18 @@ impl Scene {
         self.vertex_buffer.clear();
         self.vertex_buffer
             .reserve(self.positions.len() * MESH_FLOATS);
-        for ((p, n), c) in self.positions.iter().zip(&normals).zip(&self.colors) {
+        for (((p, n), c), uv) in self
+            .positions
+            .iter()
+            .zip(&normals)
+            .zip(&self.colors)
+            .zip(&self.uvs)
+        {
             self.vertex_buffer.extend_from_slice(&[
                 p.x as f32, p.y as f32, p.z as f32, n.x as f32, n.y as f32, n.z as f32,
             ]);
             self.vertex_buffer.extend_from_slice(c);
+            self.vertex_buffer.extend_from_slice(uv);
         }
     }
 }

@@ -7,14 +7,16 @@
 //! time of motion time) and `frames` (the baked positions themselves, model px, for the page to
 //! render the video and GIF frames with its own renderer). Times are seconds of motion time,
 //! positions model px (canvas px, z into the screen), files in export space (metres, +Y up, +Z
-//! toward the viewer) like `mm export`'s default.
+//! toward the viewer) like `mm export`'s default. With `texture`, the GLB carries the tracing
+//! image and UVs, and the OBJs `vt`s, a material file and the image beside them.
 
 use monster_mash::bake::{BakeParams, BakedClip, Baker};
 use monster_mash::editor::BuiltModel;
 use monster_mash::formats::animated_glb::{write_animated_glb, AnimatedGlbOptions};
-use monster_mash::formats::obj::write_obj_in;
+use monster_mash::formats::obj::{write_mtl, write_obj_with, ObjTexture};
 use monster_mash::formats::project::{self, Rotations};
 use monster_mash::formats::space::{space_from_model, Space};
+use monster_mash::formats::texture::Texture;
 use wasm_bindgen::prelude::*;
 
 fn set(o: &js_sys::Object, k: &str, v: impl Into<JsValue>) {
@@ -56,6 +58,7 @@ pub struct ExportBaker {
     format: Format,
     title: String,
     notes: Vec<String>,
+    texture: Option<Texture>,
 }
 
 #[wasm_bindgen]
@@ -63,7 +66,8 @@ impl ExportBaker {
     /// Reads the project (`WebEditor.projectBytes()`, or any file the app opens) and prepares the
     /// bake: builds the model, settles it and binds the pins (the slow first part, one call).
     /// `fps`: frames per second of motion time; `cycles`: master cycles (0: one whole loop of
-    /// every motion); `time_s`: the pose's motion time (`obj-pose` only).
+    /// every motion); `time_s`: the pose's motion time (`obj-pose` only); `texture`: the
+    /// tracing image as the model's texture (refused when the project has none).
     #[wasm_bindgen(constructor)]
     pub fn new(
         project_bytes: &[u8],
@@ -71,6 +75,7 @@ impl ExportBaker {
         fps: f64,
         cycles: f64,
         time_s: f64,
+        texture: bool,
     ) -> Result<ExportBaker, JsValue> {
         mm_bridge::install();
         let format = Format::parse(format).ok_or_else(|| {
@@ -79,6 +84,11 @@ impl ExportBaker {
             ))
         })?;
         let (project, notes) = project::open(project_bytes).map_err(mm_bridge::err)?;
+        let texture = if texture && format != Format::Frames {
+            Some(Texture::of_project(&project).map_err(mm_bridge::err)?)
+        } else {
+            None
+        };
         let mut params = BakeParams::default();
         params.solver.full_rotations = project.settings.rotations == Rotations::Full;
         if fps.is_finite() && fps > 0.0 {
@@ -109,6 +119,7 @@ impl ExportBaker {
             format,
             title,
             notes,
+            texture,
         })
     }
 
@@ -164,9 +175,14 @@ impl ExportBaker {
             let mut rest = pose.model.clone();
             rest.positions = pose.rest_positions.clone();
             let m = space_from_model(&rest, Space::Export);
-            let text = write_obj_in(&pose.model, m, Space::Export);
+            let uvs = self.obj_uvs(&pose.rest_positions);
+            let obj = uvs
+                .as_ref()
+                .map(|(uvs, mtl)| ObjTexture { uvs, mtl_file: mtl });
+            let text = write_obj_with(&pose.model, m, Space::Export, obj);
             let name = format!("{}-{:.2}s.obj", self.title, pose.time_s);
             files.push(&file(name, "model/obj", text.as_bytes()));
+            self.push_material(&files, &file);
             set(&stats, "timeS", pose.time_s);
             set(&stats, "frames", 1);
             set(&stats, "vertices", pose.model.vertex_count() as u32);
@@ -177,8 +193,12 @@ impl ExportBaker {
             warnings.extend(clip.warnings.iter().cloned());
             match self.format {
                 Format::Glb => {
-                    let glb = write_animated_glb(&clip, &AnimatedGlbOptions::default())
-                        .map_err(|e| JsValue::from_str(&e))?;
+                    let options = AnimatedGlbOptions {
+                        texture: self.texture.clone(),
+                        ..Default::default()
+                    };
+                    let glb =
+                        write_animated_glb(&clip, &options).map_err(|e| JsValue::from_str(&e))?;
                     set(&stats, "targets", glb.targets as u32);
                     set(&stats, "maxErrorPx", glb.max_error_px);
                     warnings.extend(glb.warnings);
@@ -192,14 +212,19 @@ impl ExportBaker {
                     let n = clip.frame_count();
                     let digits = n.saturating_sub(1).to_string().len().max(4);
                     let m = space_from_model(&clip.model, Space::Export);
+                    let uvs = self.obj_uvs(&clip.model.positions);
                     for k in 0..n {
-                        let text = write_obj_in(&clip.frame_model(k), m, Space::Export);
+                        let obj = uvs
+                            .as_ref()
+                            .map(|(uvs, mtl)| ObjTexture { uvs, mtl_file: mtl });
+                        let text = write_obj_with(&clip.frame_model(k), m, Space::Export, obj);
                         files.push(&file(
                             format!("{}-{k:0digits$}.obj", self.title),
                             "model/obj",
                             text.as_bytes(),
                         ));
                     }
+                    self.push_material(&files, &file);
                 }
                 Format::Frames => frames_object(&clip, &out),
                 Format::ObjPose => {}
@@ -209,6 +234,36 @@ impl ExportBaker {
         set(&out, "warnings", strings(&warnings));
         set(&out, "stats", stats);
         Ok(out.into())
+    }
+}
+
+impl ExportBaker {
+    /// With a texture: OBJ uvs of `rest` (model px) and the material file's name.
+    fn obj_uvs(&self, rest: &[glam::DVec3]) -> Option<(Vec<[f32; 2]>, String)> {
+        let t = self.texture.as_ref()?;
+        let uvs = rest
+            .iter()
+            .map(|p| t.placement.obj_uv(p.truncate()))
+            .collect();
+        Some((uvs, format!("{}.mtl", self.title)))
+    }
+
+    /// With a texture: the material file and the image, named after the project.
+    fn push_material(
+        &self,
+        files: &js_sys::Array,
+        file: &dyn Fn(String, &str, &[u8]) -> js_sys::Object,
+    ) {
+        if let Some(t) = &self.texture {
+            let image = format!("{}.{}", self.title, t.extension());
+            let mtl = write_mtl(&image);
+            files.push(&file(
+                format!("{}.mtl", self.title),
+                "model/mtl",
+                mtl.as_bytes(),
+            ));
+            files.push(&file(image, &t.image.mime, &t.image.bytes));
+        }
     }
 }
 

@@ -1,14 +1,16 @@
 //! Rendering with wgpu: WebGPU where the browser offers an adapter, WebGL2 otherwise (decided
-//! once per page, before the canvas hands out a context). Two pipelines: the model surface
-//! (`shaders/mesh.wgsl`) and a 2D overlay (`shaders/overlay.wgsl`) for strokes, pins and
-//! trajectories, all on the GPU.
+//! once per page, before the canvas hands out a context). Three pipelines: the model surface
+//! (`shaders/mesh.wgsl`: lit or flat, part colours or the tracing image as its texture), a 2D
+//! overlay (`shaders/overlay.wgsl`) for strokes, pins and trajectories, and flat images
+//! (`shaders/image.wgsl`: the background image and the tracing image), all on the GPU.
 
 pub mod overlay;
 
 use glam::Mat4;
 
-/// One model vertex: position (model px), outward normal, colour.
-pub const MESH_FLOATS: usize = 9;
+/// One model vertex: position (model px), outward normal, colour, texture uv (the tracing
+/// image's top-left origin, v down).
+pub const MESH_FLOATS: usize = 11;
 /// One overlay vertex: clip-space xy and RGBA.
 pub const OVERLAY_FLOATS: usize = 6;
 
@@ -90,7 +92,15 @@ pub struct Renderer {
     mesh_pipeline: wgpu::RenderPipeline,
     overlay_pipeline: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
+    /// The mesh's: uniforms, the texture it samples (the tracing image, or a white texel when
+    /// there is none) and its sampler; remade when the image changes.
     bind_group: wgpu::BindGroup,
+    mesh_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    white: wgpu::TextureView,
+    /// Draw the model textured (when an image is set) and lit.
+    pub texture: bool,
+    pub shading: bool,
     depth: wgpu::TextureView,
     mesh_vertices: Option<wgpu::Buffer>,
     mesh_indices: Option<wgpu::Buffer>,
@@ -98,6 +108,7 @@ pub struct Renderer {
     overlay: Option<wgpu::Buffer>,
     overlay_count: u32,
     image: Option<ImageLayer>,
+    background: Option<ImageLayer>,
     image_pipeline: wgpu::RenderPipeline,
     image_layout: wgpu::BindGroupLayout,
     /// "webgpu" or "webgl2".
@@ -110,6 +121,7 @@ pub struct Renderer {
 struct ImageLayer {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    view: wgpu::TextureView,
     rect: [f32; 4],
     opacity: f32,
 }
@@ -218,26 +230,16 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("uniforms"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            label: Some("mesh"),
+            entries: &image_layout_entries(),
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("uniforms"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
         });
+        let white = texture_view(&device, &queue, 1, 1, &[255; 4]);
+        let bind_group = mesh_bind_group(&device, &layout, &uniforms, &white, &sampler);
         let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../../../../shaders/mesh.wgsl").into()),
@@ -253,7 +255,7 @@ impl Renderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
+        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2];
         let mesh_pipeline = pipeline(
             &device,
             "mesh",
@@ -290,34 +292,7 @@ impl Renderer {
         );
         let image_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("image"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+            entries: &image_layout_entries(),
         });
         let image_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("image"),
@@ -342,6 +317,12 @@ impl Renderer {
         let depth = depth_view(&device, w, h);
         Ok(Renderer {
             image: None,
+            background: None,
+            mesh_layout: layout,
+            sampler,
+            white,
+            texture: false,
+            shading: true,
             image_pipeline,
             image_layout,
             device,
@@ -422,63 +403,49 @@ impl Renderer {
         }
     }
 
-    /// Sets (or with `None`, clears) the image to trace over: RGBA8 pixels, `w × h`.
+    /// Sets (or with `None`, clears) the image to trace over: RGBA8 pixels, `w × h`. It is
+    /// also the model's texture.
     pub fn set_image(&mut self, image: Option<(u32, u32, &[u8])>) {
-        let Some((w, h, rgba)) = image else {
-            self.image = None;
-            return;
-        };
+        self.image = image.and_then(|(w, h, rgba)| self.layer(w, h, rgba));
+        let view = self.image.as_ref().map_or(&self.white, |i| &i.view);
+        self.bind_group = mesh_bind_group(
+            &self.device,
+            &self.mesh_layout,
+            &self.uniforms,
+            view,
+            &self.sampler,
+        );
+    }
+
+    /// Sets (or with `None`, clears) the background image: RGBA8 pixels, `w × h`.
+    pub fn set_background(&mut self, image: Option<(u32, u32, &[u8])>) {
+        self.background = image.and_then(|(w, h, rgba)| self.layer(w, h, rgba));
+    }
+
+    /// Where the background goes (clip rect x0, y0, x1, y1); an empty rect hides it.
+    pub fn place_background(&mut self, rect: [f32; 4]) {
+        if let Some(bg) = &mut self.background {
+            bg.rect = rect;
+            bg.opacity = if rect[0] == rect[2] { 0.0 } else { 1.0 };
+        }
+    }
+
+    /// A flat image layer of RGBA8 pixels (`None` for a wrong size or one over the limit).
+    fn layer(&self, w: u32, h: u32, rgba: &[u8]) -> Option<ImageLayer> {
         if w == 0 || h == 0 || rgba.len() != (4 * w * h) as usize {
-            self.image = None;
-            return;
+            return None;
         }
         let max = self.device.limits().max_texture_dimension_2d;
         if w > max || h > max {
-            self.image = None;
-            return;
+            return None;
         }
-        let size = wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        };
-        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("trace image"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
-        self.queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            rgba,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(4 * w),
-                rows_per_image: Some(h),
-            },
-            size,
-        );
+        let view = texture_view(&self.device, &self.queue, w, h, rgba);
         let uniforms = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("image uniforms"),
             size: 32,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let sampler = self.device.create_sampler(&wgpu::SamplerDescriptor {
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("image"),
             layout: &self.image_layout,
@@ -493,16 +460,17 @@ impl Renderer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&sampler),
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
                 },
             ],
         });
-        self.image = Some(ImageLayer {
+        Some(ImageLayer {
             uniforms,
             bind_group,
+            view,
             rect: [-1.0, 1.0, 1.0, -1.0],
             opacity: 0.5,
-        });
+        })
     }
 
     /// Where the image goes (clip rect x0, y0, x1, y1) and how opaque it is (0 hides it).
@@ -684,7 +652,13 @@ impl Renderer {
         let mut u = Vec::with_capacity(36);
         u.extend_from_slice(&clip_from_model.to_cols_array());
         u.extend_from_slice(&eye_from_model.to_cols_array());
-        u.extend_from_slice(&[0.55, mesh_alpha, 0.0, 0.0]);
+        let textured = self.texture && self.image.is_some();
+        u.extend_from_slice(&[
+            0.55,
+            mesh_alpha,
+            if textured { 1.0 } else { 0.0 },
+            if self.shading { 1.0 } else { 0.0 },
+        ]);
         self.queue.write_buffer(&self.uniforms, 0, &bytes(&u));
         let mut encoder = self
             .device
@@ -720,7 +694,13 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            if let Some(img) = self.image.as_ref().filter(|i| i.opacity > 0.0) {
+            // Back to front: the background, the tracing image (drawing only), the model, the
+            // overlay.
+            for img in [&self.background, &self.image]
+                .into_iter()
+                .flatten()
+                .filter(|i| i.opacity > 0.0)
+            {
                 let mut u = img.rect.to_vec();
                 u.extend_from_slice(&[img.opacity, 0.0, 0.0, 0.0]);
                 self.queue.write_buffer(&img.uniforms, 0, &bytes(&u));
@@ -745,4 +725,104 @@ impl Renderer {
         }
         encoder
     }
+}
+
+/// Uniforms, a filterable 2D texture and its sampler: the layout of the mesh and of the images.
+fn image_layout_entries() -> [wgpu::BindGroupLayoutEntry; 3] {
+    [
+        wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        },
+        wgpu::BindGroupLayoutEntry {
+            binding: 1,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        },
+        wgpu::BindGroupLayoutEntry {
+            binding: 2,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            count: None,
+        },
+    ]
+}
+
+fn mesh_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniforms: &wgpu::Buffer,
+    texture: &wgpu::TextureView,
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("mesh"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(texture),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
+        ],
+    })
+}
+
+/// An RGBA8 texture of `w × h` pixels (rows top to bottom) holding `rgba`.
+fn texture_view(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    w: u32,
+    h: u32,
+    rgba: &[u8],
+) -> wgpu::TextureView {
+    let size = wgpu::Extent3d {
+        width: w,
+        height: h,
+        depth_or_array_layers: 1,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("image"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        rgba,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(4 * w),
+            rows_per_image: Some(h),
+        },
+        size,
+    );
+    texture.create_view(&wgpu::TextureViewDescriptor::default())
 }
