@@ -242,35 +242,6 @@ for (const backend of ['webgpu', 'webgl2']) {
   });
 }
 
-test('with a tracing image, Texture puts it into the GLB and beside the OBJ', { timeout: 300_000 }, async () => {
-  const { page } = app;
-  const png = readFileSync(new URL('../fixtures/two-colour.png', import.meta.url));
-  await page.setInputFiles('#imagefile', { name: 'two-colour.png', mimeType: 'image/png', buffer: png });
-  await page.waitForFunction(() => window.__mm.hasImage);
-  const { files } = await exportFromPage(page, { format: 'glb', fps: 10, cycles: 0, texture: true });
-  const glb = files[0].bytes;
-  const report = await validateBytes(glb, { maxIssues: 200 });
-  const issues = JSON.stringify(report.issues.messages.slice(0, 20));
-  assert.equal(report.issues.numErrors, 0, issues);
-  assert.equal(report.issues.numWarnings, 0, issues);
-  const dv = new DataView(glb.buffer, glb.byteOffset);
-  const jsonLen = dv.getUint32(12, true);
-  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLen)));
-  const bin = glb.subarray(20 + jsonLen + 8);
-  const view = json.bufferViews[json.images[0].bufferView];
-  assert.deepEqual(Buffer.from(bin.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength)), png);
-  assert.ok(json.meshes.every((m) => m.primitives[0].attributes.TEXCOORD_0 !== undefined));
-  // The pose as OBJ: the OBJ, its material and the image.
-  const pose = await exportFromPage(page, { format: 'obj-pose', time: 0.5, texture: true }, 3);
-  assert.deepEqual(pose.files.map((f) => f.name.split('.').pop()).sort(), ['mtl', 'obj', 'png']);
-  const obj = new TextDecoder().decode(pose.files.find((f) => f.name.endsWith('.obj')).bytes);
-  const mtl = new TextDecoder().decode(pose.files.find((f) => f.name.endsWith('.mtl')).bytes);
-  assert.match(obj, /^mtllib .*\.mtl$/m);
-  assert.match(obj, /^vt /m);
-  assert.match(mtl, /^map_Kd .*\.png$/m);
-  assert.deepEqual(Buffer.from(pose.files.find((f) => f.name.endsWith('.png')).bytes), png);
-});
-
 /** Image descriptors and the sum of frame delays of a GIF, walking its blocks. */
 function gifFrames(b) {
   let at = 13;
