@@ -1,21 +1,12 @@
 //! The `mm` command line, run as a process: outputs, statistics line, exit codes.
 
+mod common;
+
+use common::mm;
 use monster_mash::formats::obj::read_obj;
 use monster_mash::mesh::topology::analyze;
 use std::path::PathBuf;
 use std::process::Command;
-
-fn mm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mm"))
-        .args(args)
-        .output()
-        .expect("mm runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mm-cli-{}", std::process::id()));

@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::mm;
 use glam::{DVec2, DVec3};
 use monster_mash::bake::{bake_loop, bake_pose, BakeError, BakeParams, BakedClip};
 use monster_mash::formats::animated_glb::{write_animated_glb, AnimatedGlbOptions};
@@ -13,7 +14,6 @@ use monster_mash::reconstruct::ReconstructParams;
 use monster_mash::sketch::{format, Sketch};
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::Command;
 use std::sync::OnceLock;
 
 const WALK: &str = include_str!("fixtures/quadruped-walk.json");
@@ -41,18 +41,6 @@ fn params(fps: f64) -> BakeParams {
 fn clip() -> &'static BakedClip {
     static CLIP: OnceLock<BakedClip> = OnceLock::new();
     CLIP.get_or_init(|| bake_loop(&walk(), &params(30.0), &mut |_| true).expect("bakes"))
-}
-
-fn mm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mm"))
-        .args(args)
-        .output()
-        .expect("mm runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 fn tmp(name: &str) -> PathBuf {

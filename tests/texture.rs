@@ -5,6 +5,8 @@
 
 mod common;
 
+use common::mm;
+
 use glam::DVec2;
 use monster_mash::bake::{bake_loop, BakeParams};
 use monster_mash::formats::animated_glb::{write_animated_glb, write_pose_glb, AnimatedGlbOptions};
@@ -15,7 +17,6 @@ use monster_mash::formats::texture::{Placement, Texture, TextureError};
 use monster_mash::reconstruct::ReconstructParams;
 use monster_mash::sketch::{format, Side};
 use serde_json::Value;
-use std::process::Command;
 
 const WALK: &str = include_str!("fixtures/quadruped-walk.json");
 /// 100 × 80 px: the left half red, the right half blue (the canvas is 1000 × 800, so it fills
@@ -293,17 +294,6 @@ fn mm_export_texture_writes_the_material_and_image_beside_the_objs_and_needs_an_
     std::fs::create_dir_all(&dir).unwrap();
     let proj = dir.join("walk.mmproj");
     std::fs::write(&proj, project::save(&walk_project()).unwrap()).unwrap();
-    let mm = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_mm"))
-            .args(args)
-            .output()
-            .expect("mm runs");
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
-    };
     let p = proj.to_str().unwrap();
     let pose = dir.join("pose.obj");
     let (code, stdout, stderr) = mm(&[

@@ -9,6 +9,7 @@ use monster_mash::mesh::Model;
 use monster_mash::reconstruct::{reconstruct, ReconstructParams, Reconstruction};
 use monster_mash::sketch::{format, PartStroke, Sketch};
 use std::f64::consts::TAU;
+use std::process::Command;
 
 pub const QUADRUPED: &str = include_str!("../fixtures/quadruped.json");
 pub const QUADRUPED_WALK: &str = include_str!("../fixtures/quadruped-walk.json");
@@ -204,4 +205,17 @@ impl Rng {
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
+}
+
+/// The `mm` binary run with `args`: its exit code (-1 when killed), stdout and stderr.
+pub fn mm(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mm"))
+        .args(args)
+        .output()
+        .expect("mm runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }

@@ -9,63 +9,36 @@ import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 import { FLAGS, startServer } from './browser.mjs';
 import { ROOT, WALK, mm, readObj, tempDir } from '../formats/mm.mjs';
+import { count, maskFromString as fromString, mismatches as mismatchesAt, rasterise as rasteriseAt } from './silhouette.mjs';
 
 const W = 400;
 const H = 300;
 const TOLERANCE_PX = 2;
 
-/** Rasterises triangles of `obj` (export space) at pixel centres through the view. */
-function rasterise(obj, view) {
-  const mask = new Uint8Array(W * H);
-  const sx = (x) => ((x - view.left) / (view.right - view.left)) * W;
-  const sy = (y) => ((view.top - y) / (view.top - view.bottom)) * H;
-  const p = obj.v.map(([x, y]) => [sx(x), sy(y)]);
-  for (const [a, b, c] of obj.f) {
-    const [A, B, C] = [p[a], p[b], p[c]];
-    const d = (B[0] - A[0]) * (C[1] - A[1]) - (B[1] - A[1]) * (C[0] - A[0]);
-    if (Math.abs(d) < 1e-12) continue;
-    const x0 = Math.max(0, Math.floor(Math.min(A[0], B[0], C[0])));
-    const x1 = Math.min(W - 1, Math.ceil(Math.max(A[0], B[0], C[0])));
-    const y0 = Math.max(0, Math.floor(Math.min(A[1], B[1], C[1])));
-    const y1 = Math.min(H - 1, Math.ceil(Math.max(A[1], B[1], C[1])));
-    for (let y = y0; y <= y1; y++) {
-      for (let x = x0; x <= x1; x++) {
-        const px = x + 0.5;
-        const py = y + 0.5;
-        const u = ((B[0] - px) * (C[1] - py) - (B[1] - py) * (C[0] - px)) / d;
-        const v = ((C[0] - px) * (A[1] - py) - (C[1] - py) * (A[0] - px)) / d;
-        if (u >= 0 && v >= 0 && u + v <= 1) mask[y * W + x] = 1;
-      }
-    }
-  }
-  return mask;
-}
+// The silhouette checks the page's export test uses, at this test's image size.
+const rasterise = (obj, view) => rasteriseAt(obj, view, W, H);
+const mismatches = (a, b, r) => mismatchesAt(a, b, r, W, H);
 
-/** Pixels of `a` with no pixel of `b` within `r` (a square window), and the other way round. */
-function mismatches(a, b, r) {
-  let n = 0;
-  const near = (m, x, y) => {
-    for (let dy = -r; dy <= r; dy++) {
-      for (let dx = -r; dx <= r; dx++) {
-        const xx = x + dx;
-        const yy = y + dy;
-        if (xx >= 0 && yy >= 0 && xx < W && yy < H && m[yy * W + xx]) return true;
-      }
-    }
-    return false;
-  };
-  for (let y = 0; y < H; y++) {
-    for (let x = 0; x < W; x++) {
-      const i = y * W + x;
-      if (a[i] && !b[i] && !near(b, x, y)) n++;
-      if (b[i] && !a[i] && !near(a, x, y)) n++;
-    }
+/** `glb` (a path) loaded in the three.js player page of a fresh browser, fitted to `view`;
+ *  `check(page, info, errors)` runs on it (errors: the page's errors so far). */
+async function inPlayer(glb, view, check) {
+  const { server, base } = await startServer();
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const page = await browser.newPage({ viewport: { width: 500, height: 400 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    await page.route('**/__export/model.glb', (route) => route.fulfill({ body: readFileSync(glb), contentType: 'model/gltf-binary' }));
+    await page.goto(`${base}/tests/e2e/gltf-player.html`);
+    await page.waitForFunction(() => window.playerReady, null, { timeout: 60_000 });
+    const info = await page.evaluate((v) => window.player.load('/__export/model.glb', v), view);
+    await check(page, info, errors);
+  } finally {
+    await browser.close();
+    server.close();
   }
-  return n;
 }
-
-const fromString = (s) => Uint8Array.from(s, (c) => (c === '1' ? 1 : 0));
-const count = (m) => m.reduce((s, x) => s + x, 0);
 
 test('three.js plays the exported loop where the bake has it', { timeout: 240_000 }, async () => {
   const dir = tempDir();
@@ -84,17 +57,7 @@ test('three.js plays the exported loop where the bake has it', { timeout: 240_00
   const half = Math.max(Math.max(...xs) - Math.min(...xs), ((Math.max(...ys) - Math.min(...ys)) * W) / H) * 0.6;
   const view = { left: cx - half, right: cx + half, top: cy + (half * H) / W, bottom: cy - (half * H) / W };
 
-  const { server, base } = await startServer();
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
-  try {
-    const page = await browser.newPage({ viewport: { width: 500, height: 400 } });
-    const errors = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    await page.route('**/__export/anim.glb', (route) => route.fulfill({ body: readFileSync(glb), contentType: 'model/gltf-binary' }));
-    await page.goto(`${base}/tests/e2e/gltf-player.html`);
-    await page.waitForFunction(() => window.playerReady, null, { timeout: 60_000 });
-    const info = await page.evaluate((v) => window.player.load('/__export/anim.glb', v), view);
+  await inPlayer(glb, view, async (page, info, errors) => {
     assert.deepEqual(errors, []);
     assert.ok(Math.abs(info.duration - stats.cycle_s) < 1 / 30, `clip lasts ${info.duration} s`);
     assert.ok(info.meshes.length >= 12, `${info.meshes.length} meshes`);
@@ -119,10 +82,7 @@ test('three.js plays the exported loop where the bake has it', { timeout: 240_00
     // Just before the loop wraps it is back at the first frame (no jump when it loops).
     assert.equal(mismatches(renderEnd, baked0, TOLERANCE_PX), 0, 'the end meets the start');
     assert.deepEqual(errors, []);
-  } finally {
-    await browser.close();
-    server.close();
-  }
+  });
 });
 
 test('three.js shows the tracing image on the textured export where the rest pose lies over it', { timeout: 240_000 }, async () => {
@@ -160,17 +120,7 @@ test('three.js shows the tracing image on the textured export where the rest pos
   const blues = pick('blue');
   assert.ok(reds.length >= 10 && blues.length >= 10, `${reds.length} red and ${blues.length} blue points`);
 
-  const { server, base } = await startServer();
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
-  try {
-    const page = await browser.newPage({ viewport: { width: 500, height: 400 } });
-    const errors = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    await page.route('**/__export/textured.glb', (route) => route.fulfill({ body: readFileSync(glb), contentType: 'model/gltf-binary' }));
-    await page.goto(`${base}/tests/e2e/gltf-player.html`);
-    await page.waitForFunction(() => window.playerReady, null, { timeout: 60_000 });
-    await page.evaluate((vw) => window.player.load('/__export/textured.glb', vw), view);
+  await inPlayer(glb, view, async (page, info, errors) => {
     const colours = await page.evaluate((px) => window.player.colorsAt(0, px), [...reds, ...blues]);
     const isRed = ([r, g, b]) => r > 150 && g < 80 && b < 80;
     const isBlue = ([r, g, b]) => b > 150 && r < 80 && g < 80;
@@ -180,8 +130,5 @@ test('three.js shows the tracing image on the textured export where the rest pos
     assert.ok(redOk >= 0.8 * reds.length, `${redOk}/${reds.length} red: ${JSON.stringify(colours.slice(0, reds.length))}`);
     assert.ok(blueOk >= 0.8 * blues.length, `${blueOk}/${blues.length} blue: ${JSON.stringify(colours.slice(reds.length))}`);
     assert.deepEqual(errors, []);
-  } finally {
-    await browser.close();
-    server.close();
-  }
+  });
 });
