@@ -138,36 +138,17 @@ impl Editor {
         self.effects.push(Effect::Toolbar);
     }
 
-    /// Tells the host to draw the project's tracing image when it is not the one drawn.
+    /// Tells the host to draw the project's tracing and background images when they are not the
+    /// ones drawn.
     pub(super) fn sync_image(&mut self) {
-        let now = self
-            .doc
-            .project
-            .tracing_image
-            .as_ref()
-            .map(|i| i.bytes.clone());
-        let same = match (&now, &self.image_shown) {
-            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
-            (None, None) => true,
-            _ => false,
-        };
-        if !same {
-            self.image_shown = now;
+        let project = &self.doc.project;
+        if newly_shown(project.tracing_image.as_ref(), &mut self.image_shown) {
             self.effects.push(Effect::TracingImage);
         }
-        let now = self
-            .doc
-            .project
-            .background_image
-            .as_ref()
-            .map(|i| i.bytes.clone());
-        let same = match (&now, &self.background_shown) {
-            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
-            (None, None) => true,
-            _ => false,
-        };
-        if !same {
-            self.background_shown = now;
+        if newly_shown(
+            project.background_image.as_ref(),
+            &mut self.background_shown,
+        ) {
             self.effects.push(Effect::BackgroundImage);
         }
     }
@@ -344,4 +325,19 @@ impl Editor {
             && p.tracing_image.is_none()
             && p.background_image.is_none()
     }
+}
+
+/// Whether `image` is not the one the host was last told to draw (`shown`, which it becomes):
+/// the same bytes are the same allocation, so a pointer comparison suffices.
+fn newly_shown(image: Option<&Image>, shown: &mut Option<std::sync::Arc<[u8]>>) -> bool {
+    let now = image.map(|i| i.bytes.clone());
+    let same = match (&now, &*shown) {
+        (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+        (None, None) => true,
+        _ => false,
+    };
+    if !same {
+        *shown = now;
+    }
+    !same
 }

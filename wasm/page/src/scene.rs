@@ -5,7 +5,7 @@
 use crate::editor::WebEditor;
 use crate::render::{overlay, Renderer, MESH_FLOATS};
 use glam::{DVec2, DVec3, Mat4};
-use monster_mash::editor::ModelView;
+use monster_mash::editor::{Editor, ModelView};
 use monster_mash::formats::texture::Placement;
 use wasm_bindgen::prelude::*;
 
@@ -92,11 +92,7 @@ impl Scene {
     /// Draws a frame of what `editor` shows.
     pub fn draw(&mut self, editor: &mut WebEditor) -> Result<(), JsValue> {
         let e = editor.core_mut();
-        let canvas = e.canvas_size();
-        self.sync(e.model(), canvas);
-        let style = e.surface_style();
-        self.renderer.texture = style.texture;
-        self.renderer.shading = style.shading;
+        self.sync_surface(e);
         self.renderer
             .place_background(e.background_placement().unwrap_or([0.0; 4]));
         overlay::tessellate(&e.overlay(), e.view(), &mut self.overlay_buffer);
@@ -129,11 +125,7 @@ impl Scene {
     #[wasm_bindgen(js_name = prepareSnapshot)]
     pub fn prepare_snapshot(&mut self, editor: &mut WebEditor) {
         let e = editor.core_mut();
-        let canvas = e.canvas_size();
-        self.sync(e.model(), canvas);
-        let style = e.surface_style();
-        self.renderer.texture = style.texture;
-        self.renderer.shading = style.shading;
+        self.sync_surface(e);
         self.renderer.set_overlay(&[]);
         self.renderer.place_image([0.0; 4], 0.0);
         self.renderer.place_background([0.0; 4]);
@@ -189,6 +181,16 @@ impl Scene {
 }
 
 impl Scene {
+    /// The model at its newest positions and the surface style (texture, shading) the editor
+    /// asks for: what both a frame and a snapshot draw.
+    fn sync_surface(&mut self, e: &mut Editor) {
+        let canvas = e.canvas_size();
+        self.sync(e.model(), canvas);
+        let style = e.surface_style();
+        self.renderer.texture = style.texture;
+        self.renderer.shading = style.shading;
+    }
+
     /// Uploads the editor's model when it changed: the whole mesh for a new build, the
     /// vertices (positions, normals) for new solved positions.
     fn sync(&mut self, model: Option<&ModelView>, canvas: DVec2) {
