@@ -46,6 +46,9 @@ test('a share link opens playing in a fresh browser, as a viewer that keeps the 
     const fragment = new URL(url).hash.slice(1);
     assert.ok(fragment.length <= 4096, `fragment ${fragment.length} chars`);
     const sent = await page.evaluate(() => ({ parts: window.__mm.parts, pins: window.__mm.pins }));
+    // The sender's part is done: its browser leaves the two cores to the recipient's.
+    assert.deepEqual(sender.errors, []);
+    await sender.browser.close();
 
     // The recipient has work of their own, autosaved.
     const r = recipient.page;
@@ -71,9 +74,14 @@ test('a share link opens playing in a fresh browser, as a viewer that keeps the 
     await waitSettled(r);
     const head = sent.pins.find((p) => p.animated);
     const at = () => r.evaluate(([x, y]) => window.__mm.surfacePointNow('head', 'front', x, y), head.at);
+    // Polled rather than sampled once: on a loaded machine the first solved frames after the
+    // pins are bound can take a while, which is not what this checks.
     const p0 = await at();
-    await r.waitForTimeout(400);
-    const p1 = await at();
+    let p1 = p0;
+    for (let i = 0; i < 40 && p0 && p1 && Math.hypot(p1[0] - p0[0], p1[1] - p0[1]) <= 2; i++) {
+      await r.waitForTimeout(250);
+      p1 = await at();
+    }
     assert.ok(p0 && p1 && Math.hypot(p1[0] - p0[0], p1[1] - p0[1]) > 2, `plays: ${p0} → ${p1}`);
     // The viewer shows the viewer bar and hides the editing tools; the title cannot be edited.
     assert.ok(await r.isVisible('#editcopy'));
@@ -112,10 +120,9 @@ test('a share link opens playing in a fresh browser, as a viewer that keeps the 
     await r.click('#projects li:nth-child(2) .open-project');
     await r.waitForFunction(() => window.__mm.parts.length === 1);
     assert.equal(await sketchJson(r), own);
-    assert.deepEqual(sender.errors, []);
     assert.deepEqual(recipient.errors, []);
   } finally {
-    await sender.browser.close();
+    if (sender.browser.isConnected()) await sender.browser.close();
     await recipient.browser.close();
   }
 });
