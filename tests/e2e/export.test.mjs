@@ -3,8 +3,9 @@
 // frame at ¼ cycle differing from frame 0 and matching the app's own pose at that time (the
 // page's OBJ pose export, rasterised) within 2 px; the WebM decodes in a <video> with the
 // expected size and duration (± 1 frame); the GIF has the expected frame count and length; the
-// PNG has the chosen size and a transparent background; Cancel stops a long export while the
-// page keeps taking keys. Every test runs on WebGPU and on the WebGL2 fallback.
+// PNG has the chosen size and a transparent background; with a tracing image, Texture embeds it
+// in the GLB (UVs on every side) and writes it beside the OBJ with its .mtl; Cancel stops a long
+// export while the page keeps taking keys. Every test runs on WebGPU and on the WebGL2 fallback.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -218,6 +219,50 @@ for (const backend of ['webgpu', 'webgl2']) {
       }, Buffer.from(png).toString('base64'));
       assert.deepEqual(alpha.corners, [0, 0, 0, 0]);
       assert.ok(alpha.opaque > 1000, `${alpha.opaque} opaque px: the model is in the picture`);
+    });
+
+    test('with a tracing image, Texture puts it into the GLB and beside the OBJ', { timeout: 300_000 }, async () => {
+      const { page } = app;
+      const png = readFileSync(new URL('../fixtures/two-colour.png', import.meta.url));
+      await page.setInputFiles('#imagefile', { name: 'two-colour.png', mimeType: 'image/png', buffer: png });
+      await page.waitForFunction(() => window.__mm.hasImage);
+      const { files } = await exportFromPage(page, { format: 'glb', fps: 10, cycles: 0, texture: true });
+      const glb = files[0].bytes;
+      const report = await validateBytes(glb, { maxIssues: 200 });
+      const issues = JSON.stringify(report.issues.messages.slice(0, 20));
+      assert.equal(report.issues.numErrors, 0, issues);
+      assert.equal(report.issues.numWarnings, 0, issues);
+      const dv = new DataView(glb.buffer, glb.byteOffset);
+      const jsonLen = dv.getUint32(12, true);
+      const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLen)));
+      const bin = glb.subarray(20 + jsonLen + 8);
+      const view = json.bufferViews[json.images[0].bufferView];
+      assert.deepEqual(Buffer.from(bin.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength)), png);
+      assert.ok(json.meshes.every((m) => m.primitives[0].attributes.TEXCOORD_0 !== undefined));
+      // The pose as OBJ: the OBJ, its material and the image — three files, so they go into
+      // a folder the user picks (one in memory here, keeping bytes, where Chromium's picker
+      // would give a real one).
+      await page.evaluate(() => {
+        window.__pickedFolder = new Map();
+        window.showDirectoryPicker = async () => ({
+          getFileHandle: async (name) => ({
+            createWritable: async () => {
+              const parts = [];
+              return { write: async (b) => parts.push(b), close: async () => window.__pickedFolder.set(name, Array.from(new Uint8Array(await new Blob(parts).arrayBuffer()))) };
+            },
+          }),
+        });
+      });
+      await exportFromPage(page, { format: 'obj-pose', time: 0.5, texture: true }, 0);
+      const pose = new Map((await page.evaluate(() => [...window.__pickedFolder.entries()])).map(([n, b]) => [n, Buffer.from(b)]));
+      const named = (ext) => [...pose.entries()].find(([n]) => n.endsWith(ext))?.[1];
+      assert.deepEqual([...pose.keys()].map((n) => n.split('.').pop()).sort(), ['mtl', 'obj', 'png']);
+      const obj = named('.obj').toString('utf8');
+      const mtl = named('.mtl').toString('utf8');
+      assert.match(obj, /^mtllib .*\.mtl$/m);
+      assert.match(obj, /^vt /m);
+      assert.match(mtl, /^map_Kd .*\.png$/m);
+      assert.deepEqual(named('.png'), png);
     });
 
     test('Cancel stops a long export and the page keeps taking keys meanwhile', { timeout: 120_000 }, async () => {
