@@ -487,10 +487,6 @@ impl Baker {
         let tol = self.params.tolerance_px;
         let full = self.solver.rest.params.full_rotations;
         let with_depth = with_depth || full;
-        let pair = Budget {
-            ms: f64::INFINITY,
-            iterations: Some(XY_CHUNK),
-        };
         // Warm start: the previous two frames extrapolated (frames are evenly spaced), which
         // cuts the iterations a frame needs about threefold on smooth motions.
         if let [.., a, b] = self.history.as_slice() {
@@ -503,10 +499,10 @@ impl Baker {
             let mut xy_ok = false;
             let mut xy_moved = 0.0;
             while xy_iters < cap {
-                let r = self.solver.xy.step(pair, &NoClock)?;
-                xy_iters += r.iterations.max(1);
-                xy_moved += r.displacement;
-                if r.displacement < tol * XY_CHUNK as f64 {
+                let moved = self.solver.xy.iterate_for_displacement(XY_CHUNK)?;
+                xy_iters += XY_CHUNK;
+                xy_moved += moved;
+                if moved < tol * XY_CHUNK as f64 {
                     xy_ok = true;
                     break;
                 }

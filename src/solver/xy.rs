@@ -119,6 +119,20 @@ impl XySolver {
         Ok(report)
     }
 
+    /// `iterations` local/global iterations with no clock and no energy (a bake's convergence
+    /// test needs only how far the vertices moved): the mean displacement (px) over them.
+    pub fn iterate_for_displacement(&mut self, iterations: usize) -> Result<f64, SolveError> {
+        let mut before = std::mem::take(&mut self.before);
+        before.clear();
+        before.extend_from_slice(&self.xy);
+        for _ in 0..iterations {
+            self.local_global(&crate::clock::NoClock)?;
+        }
+        let moved = mean_displacement(&before, &self.xy);
+        self.before = before;
+        Ok(moved)
+    }
+
     /// One local/global iteration; returns the ARAP energy of the new positions under the
     /// rotations they were solved with (non-increasing from iteration to iteration).
     pub fn iterate(&mut self) -> Result<f64, SolveError> {
