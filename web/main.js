@@ -23,7 +23,8 @@ let metronome = null;
 let timelineBar = null;
 let exportDialog = null;
 let lastError = null;
-const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0 };
+let pageWasm = null; // the page module's exports (its memory is in the test hook's memory figures)
+const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0, xyWasmBytes: 0, zWasmBytes: 0 };
 const shown = []; // times of frames drawn in the last second
 let xyToAck = false; // an xy result came in since the last frame: tell worker xy it was drawn
 
@@ -155,12 +156,12 @@ function onWorker(name, m) {
     }
     case 'lost': run(editor.pinsLost(m.generation, Float64Array.from(m.ids), t)); break;
     case 'xy':
-      stats.xyFps = m.stats.fps; stats.xyMs = m.stats.msMedian;
+      stats.xyFps = m.stats.fps; stats.xyMs = m.stats.msMedian; stats.xyWasmBytes = m.stats.wasmBytes;
       xyToAck = true;
       run(editor.xy(m.generation, m.xy, t));
       break;
     case 'z':
-      stats.zFps = m.stats.fps; stats.maxViolation = m.report.maxViolation ?? 0;
+      stats.zFps = m.stats.fps; stats.maxViolation = m.report.maxViolation ?? 0; stats.zWasmBytes = m.stats.wasmBytes;
       // Worker clocks have their own origins: compare absolute times.
       stats.zStaleness = performance.timeOrigin + t - m.xyTime;
       run(editor.z(m.generation, m.z, t));
@@ -314,7 +315,7 @@ window.addEventListener('unhandledrejection', (e) => { lastError = String(e.reas
 window.addEventListener('resize', () => requestDraw());
 
 async function start() {
-  await init();
+  pageWasm = await init();
   performance.mark('mm:module'); // startup phases, for the browser benchmark
   installPanicHook();
   window.__mmPanic = (m) => crashed('page', m);
@@ -369,6 +370,8 @@ function installTestHook() {
       get frameStats() {
         return { solverMsMedian: stats.xyMs, solverFps: stats.xyFps, zFps: stats.zFps, zStalenessMs: stats.zStaleness, maxViolationPx: stats.maxViolation, mainGapP99Ms: gapP99(), framesShown: shown.length };
       },
+      /** wasm memory of the page and of each solver worker (bytes; a module's memory only grows). */
+      get wasmBytes() { return { page: pageWasm?.memory.buffer.byteLength ?? 0, xy: stats.xyWasmBytes, z: stats.zWasmBytes }; },
       get backend() { return scene ? scene.backend : null; },
       get lastError() { return lastError ?? st().lastError; },
       get canUndo() { return st().canUndo; },

@@ -19,7 +19,8 @@ let settledLater = null; // worker z's settled depths for a build this worker ha
 const stepTimes = [];
 const stepMs = [];
 self.__mmPanic = (message) => self.postMessage({ type: 'panic', worker: 'xy', message });
-const ready = init().then(() => installPanicHook());
+let wasm = null; // the module's exports: its memory is reported with the stats (the soak watches it)
+const ready = init().then((w) => { wasm = w; installPanicHook(); });
 
 const loop = new MessageChannel();
 loop.port1.onmessage = tick;
@@ -34,7 +35,7 @@ function kick() {
 function stats(now) {
   while (stepTimes.length && stepTimes[0] < now - 1000) { stepTimes.shift(); stepMs.shift(); }
   const sorted = [...stepMs].sort((a, b) => a - b);
-  return { fps: stepTimes.length, msMedian: sorted.length ? sorted[sorted.length >> 1] : 0 };
+  return { fps: stepTimes.length, msMedian: sorted.length ? sorted[sorted.length >> 1] : 0, wasmBytes: wasm?.memory.buffer.byteLength ?? 0 };
 }
 
 function lost(ids) {

@@ -10,14 +10,15 @@ let pending = null;
 let running = false;
 const stepTimes = [];
 self.__mmPanic = (message) => self.postMessage({ type: 'panic', worker: 'z', message });
-const ready = init().then(() => installPanicHook());
+let wasm = null; // the module's exports: its memory is reported with the stats (the soak watches it)
+const ready = init().then((w) => { wasm = w; installPanicHook(); });
 
 const loop = new MessageChannel();
 loop.port1.onmessage = tick;
 
 function stats(now) {
   while (stepTimes.length && stepTimes[0] < now - 1000) stepTimes.shift();
-  return { fps: stepTimes.length };
+  return { fps: stepTimes.length, wasmBytes: wasm?.memory.buffer.byteLength ?? 0 };
 }
 
 function post(report, xyTime) {
