@@ -35,7 +35,8 @@ export function missingEncoder(format) {
 class Cancelled extends Error {}
 
 export class ExportDialog {
-  /** `app`: {editor(), scene(), canvas(), requestDraw(), message(text, ms, tone), download(name, blob)}. */
+  /** `app`: {editor(), scene(), canvas(), image() (the decoded tracing image or null), requestDraw(),
+   *  message(text, ms, tone), download(name, blob), createScene(canvas)}. */
   constructor(app) {
     this.app = app;
     this.job = null; // {cancel()} while an export runs
@@ -260,10 +261,15 @@ export class ExportDialog {
     // Frame i of the file is frame i mod n of the loop, drawn again on every loop rather than
     // kept (a frame at 2 × a large view is tens of MB).
     const total = (o.format === 'gif' ? 1 : o.loops) * n;
+    // Drawn as the view draws the model: textured when it is, with its shading.
+    scene.setModel(clip.positions.subarray(0, stride), clip.indices, clip.facePart);
+    const image = this.app.image();
+    scene.setImage(image?.w ?? 0, image?.h ?? 0, image?.rgba ?? new Uint8Array());
+    scene.styleLike(this.app.editor(), clip.rest);
     for (let i = 0; i < total; i++) {
       this.job.check();
       const k = i % n;
-      scene.setModel(clip.positions.subarray(k * stride, (k + 1) * stride), clip.indices, clip.facePart);
+      scene.setPositions(clip.positions.subarray(k * stride, (k + 1) * stride));
       const px = await scene.renderPixels(clipFrom, eyeFrom, 1.0, w, h);
       await encoder.add(px, i);
       this.setProgress(0.5 + (0.5 * (i + 1)) / total, `Encoding frame ${i + 1} of ${total}…`);

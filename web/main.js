@@ -325,7 +325,7 @@ async function start() {
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
-  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2') });
+  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, image: decodedImage, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2') });
   if (TEST) installTestHook();
   try {
     if (NO_GRAPHICS) throw new Error('graphics disabled for this test');

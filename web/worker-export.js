@@ -32,7 +32,7 @@ async function run(m) {
     const out = baker.finish();
     const ms = { setup: setupMs, bake: bakeMs, total: performance.now() - t0 };
     const transfer = out.files.map((f) => f.bytes.buffer);
-    if (out.positions) transfer.push(out.positions.buffer, out.indices.buffer, out.facePart.buffer);
+    if (out.positions) transfer.push(out.positions.buffer, out.indices.buffer, out.facePart.buffer, out.rest.buffer);
     self.postMessage({ type: 'done', result: { ...out, ms } }, transfer);
   } catch (err) {
     self.postMessage({ type: 'error', message: String(err?.message ?? err) });

@@ -4,7 +4,8 @@
 // page's OBJ pose export, rasterised) within 2 px; the WebM decodes in a <video> with the
 // expected size and duration (± 1 frame); the GIF has the expected frame count and length; the
 // PNG has the chosen size and a transparent background; with a tracing image, Texture embeds it
-// in the GLB (UVs on every side) and writes it beside the OBJ with its .mtl; Cancel stops a long
+// in the GLB (UVs on every side) and writes it beside the OBJ with its .mtl, and a GIF of the
+// textured view shows it; Cancel stops a long
 // export while the page keeps taking keys. Every test runs on WebGPU and on the WebGL2 fallback.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -65,6 +66,27 @@ async function exportFromPage(page, options, files = 1) {
   }
   const [w, h] = size.split(' × ').map((s) => parseInt(s, 10));
   return { files: out, result, size: [w, h] };
+}
+
+/** Pixels of a decoded image (PNG or the first frame of a GIF) in the image's pure red and pure
+ *  blue — the two halves of tests/fixtures/two-colour.png, shaded or not — which no part's own
+ *  colour comes near. */
+async function pureColours(page, bytes, type) {
+  return page.evaluate(async ([b64, mime]) => {
+    const data = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0)); // no fetch: the CSP's connect-src is 'self'
+    const bmp = await createImageBitmap(new Blob([data], { type: mime }));
+    const c = new OffscreenCanvas(bmp.width, bmp.height);
+    const g = c.getContext('2d');
+    g.drawImage(bmp, 0, 0);
+    const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
+    let red = 0;
+    let blue = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] > 120 && d[i + 1] < 60 && d[i + 2] < 60) red++;
+      if (d[i + 2] > 120 && d[i] < 60 && d[i + 1] < 60) blue++;
+    }
+    return { red, blue };
+  }, [Buffer.from(bytes).toString('base64'), type]);
 }
 
 // Every export on both backends: the page's renderer draws the pictures and the app's pose.
@@ -197,6 +219,8 @@ for (const backend of ['webgpu', 'webgl2']) {
       const cycle = await page.evaluate(() => window.__mm.motion.cycleMs / 1000);
       assert.equal(frames, Math.round(cycle * fps));
       assert.ok(Math.abs(centiseconds / 100 - cycle) <= 0.01, `${centiseconds} cs for a ${cycle} s loop`);
+      const plain = await pureColours(page, gif, 'image/gif');
+      assert.ok(plain.red < 50 && plain.blue < 50, `no tracing image, no texture: ${JSON.stringify(plain)}`);
     });
 
     test('the PNG has the chosen size and a transparent background', { timeout: 120_000 }, async () => {
@@ -263,6 +287,14 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(obj, /^vt /m);
       assert.match(mtl, /^map_Kd .*\.png$/m);
       assert.deepEqual(named('.png'), png);
+      // The view textured (X): a GIF's frames are drawn the same way, red on the left, blue on
+      // the right.
+      await page.keyboard.press('x');
+      assert.equal((await page.evaluate(() => window.__mm.toolbar())).texture, true);
+      const gif = (await exportFromPage(page, { format: 'gif', fps: 5, scale: 0.5 })).files[0].bytes;
+      const textured = await pureColours(page, gif, 'image/gif');
+      assert.ok(textured.red > 500 && textured.blue > 500, `the GIF's first frame: ${JSON.stringify(textured)}`);
+      await page.keyboard.press('x');
     });
 
     test('Cancel stops a long export and the page keeps taking keys meanwhile', { timeout: 120_000 }, async () => {

@@ -150,6 +150,44 @@ impl Scene {
         self.synced = None;
     }
 
+    /// A baked frame of the mesh last given to `setModel`: its positions (xyz model px, as many
+    /// vertices); the normals follow, the colours and uvs stay. Anything else is ignored.
+    #[wasm_bindgen(js_name = setPositions)]
+    pub fn set_positions(&mut self, positions: &[f32]) {
+        if positions.len() != 3 * self.positions.len() {
+            return;
+        }
+        for (p, c) in self.positions.iter_mut().zip(positions.chunks_exact(3)) {
+            *p = DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+        }
+        self.fill_vertices();
+        self.renderer.update_mesh(&self.vertex_buffer);
+    }
+
+    /// Draws the mesh last given to `setModel` the way `editor` draws its own model (a video's
+    /// frames look like the view): the tracing image projected onto it by each vertex's `rest`
+    /// position (xyz model px, the x-ray uvs of the editor's model) when the editor textures,
+    /// and its shading toggle.
+    #[wasm_bindgen(js_name = styleLike)]
+    pub fn style_like(&mut self, editor: &mut WebEditor, rest: &[f32]) {
+        let e = editor.core_mut();
+        let canvas = e.canvas_size();
+        let rest: Vec<DVec3> = rest
+            .chunks_exact(3)
+            .map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
+            .collect();
+        if rest.len() == self.positions.len() {
+            if let Some(p) = Placement::contain(canvas, canvas) {
+                self.uvs = p.uvs(&rest);
+            }
+        }
+        let style = e.surface_style();
+        self.renderer.texture = style.texture;
+        self.renderer.shading = style.shading;
+        self.fill_vertices();
+        self.renderer.update_mesh(&self.vertex_buffer);
+    }
+
     /// Renders offscreen at `w × h` with the given transforms (column-major 4×4) and returns
     /// RGBA8 pixels, rows top to bottom.
     #[wasm_bindgen(js_name = renderPixels)]

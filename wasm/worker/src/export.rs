@@ -152,7 +152,7 @@ impl ExportBaker {
     }
 
     /// Finishes the bake and encodes: `{files: [{name, mime, bytes}], warnings, stats}`, and for
-    /// `frames` also `{indices, facePart, positions (all frames, model px), vertexCount,
+    /// `frames` also `{indices, facePart, positions (all frames, model px), rest (model px), vertexCount,
     /// frameCount, fps, durationS, cycleS}`.
     pub fn finish(&mut self) -> Result<JsValue, JsValue> {
         let b = self
@@ -288,6 +288,8 @@ fn frames_object(clip: &BakedClip, out: &js_sys::Object) {
     set(out, "indices", js_sys::Uint32Array::from(&b.indices[..]));
     set(out, "facePart", js_sys::Uint32Array::from(&b.face_part[..]));
     set(out, "positions", js_sys::Float32Array::from(&positions[..]));
+    // The settled rest pose, whose xy are the texture's uvs (as the page's own model has them).
+    set(out, "rest", js_sys::Float32Array::from(&b.positions[..]));
     set(out, "vertexCount", clip.model.vertex_count() as u32);
     set(out, "frameCount", n as u32);
     set(out, "fps", clip.fps);
