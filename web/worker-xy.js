@@ -3,6 +3,9 @@
 // publishes xy to the page and (over a MessageChannel) to worker z. Paced to the display: it
 // solves again only when the page has drawn what it sent (a credit per frame shown), spending
 // the frame's time on more iterations instead of solutions nobody sees. Sleeps at rest.
+// With full 3D rotations (the project's setting) the halves are coupled: each xy goes to worker z
+// with the rotations fitted for it, and worker z sends each depth back; xy fits on the newest
+// depth it has and never waits for one (a depth that moved wakes it like a pin does).
 import init, { XyWorker, installPanicHook, injectPanic } from '../dist/pkg/worker/mm_worker.js';
 
 let solver = null;
@@ -59,7 +62,10 @@ function tick() {
   dirty = false;
   if (zPort) {
     const copy = xy.slice();
-    zPort.postMessage({ type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs }, [copy.buffer]);
+    const msg = { type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs };
+    const transfer = [copy.buffer];
+    if (solver.fullRotations) { msg.rot = solver.rotations(); transfer.push(msg.rot.buffer); }
+    zPort.postMessage(msg, transfer);
   }
   self.postMessage({ type: 'xy', generation, xy, time: now, report, stats: stats(now), atRest }, [xy.buffer]);
   credits--;
@@ -75,18 +81,33 @@ function settle(m) {
   kick();
 }
 
+// Full rotations: worker z's newest depth, which the next steps fit their rotations on.
+function depth(m) {
+  if (!solver || m.generation !== generation) return;
+  try {
+    solver.setZ(m.z);
+  } catch (err) {
+    self.postMessage({ type: 'solverError', worker: 'xy', message: String(err?.message ?? err) });
+    return;
+  }
+  if (m.moved >= 0.01) { dirty = true; kick(); }
+}
+
 self.onmessage = async (e) => {
   await ready;
   const m = e.data;
   try {
     if (m.type === 'port') {
       zPort = m.port;
-      zPort.onmessage = (p) => { if (p.data.type === 'settled') settle(p.data); };
+      zPort.onmessage = (p) => {
+        if (p.data.type === 'settled') settle(p.data);
+        else if (p.data.type === 'z') depth(p.data);
+      };
     } else if (m.type === 'build') {
       if (solver) solver.free();
       solver = null;
       generation = m.generation;
-      const s = new XyWorker(m.sketch, m.density ?? NaN);
+      const s = new XyWorker(m.sketch, m.density ?? NaN, m.fullRotations === true);
       const mesh = s.mesh();
       solver = s;
       credits = MAX_CREDITS;

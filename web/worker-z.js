@@ -1,6 +1,8 @@
 // Worker z: owns the depth half of ARAP-L (layering constraints, depth QP). Settles the model
 // worker xy built and handed over — and hands the settled depths back, on which xy binds the
-// pins — then re-solves depth whenever worker xy sends new xy; only the newest xy is used.
+// pins — then re-solves depth whenever worker xy sends new xy; only the newest xy is used. With
+// full 3D rotations the xy comes with the rotations fitted for it, and each depth goes back to
+// worker xy too (it fits the next rotations on it).
 import init, { ZWorker, installPanicHook, injectPanic } from '../dist/pkg/worker/mm_worker.js';
 
 let solver = null;
@@ -32,9 +34,15 @@ function tick() {
   pending = null;
   try {
     solver.setXy(m.xy);
+    const full = m.rot !== undefined;
+    if (full) solver.setRotations(m.rot);
     // One depth solve per frame shown (xy is paced to the display): most of a frame's time.
     const report = solver.step(Math.max(12, m.budgetMs ?? 12));
     stepTimes.push(performance.now());
+    if (full) {
+      const back = solver.z();
+      xyPort.postMessage({ type: 'z', generation, z: back, moved: report.displacement }, [back.buffer]);
+    }
     post(report, m.time);
   } catch (err) {
     self.postMessage({ type: 'solverError', worker: 'z', message: String(err?.message ?? err) });

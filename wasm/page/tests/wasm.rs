@@ -38,7 +38,9 @@ fn core_gives_the_native_mesh() {
 
 #[wasm_bindgen_test]
 fn worker_objects_bind_pins_on_the_settled_model_and_round_trip_xy_and_z() {
-    let mut xy = XyWorker::new(QUADRUPED, f64::NAN).unwrap();
+    let mut xy = XyWorker::new(QUADRUPED, f64::NAN, false).unwrap();
+    assert!(!xy.full_rotations());
+    assert_eq!(xy.rotations().length(), 0, "planar: no rotations cross");
     // Worker z settles the model worker xy built, handed over as bytes.
     let mut z = ZWorker::from_packet(&xy.packet().to_vec()).unwrap();
     assert!(ZWorker::from_packet(&[1, 2, 3]).is_err());
@@ -74,6 +76,70 @@ fn worker_objects_bind_pins_on_the_settled_model_and_round_trip_xy_and_z() {
     let violation = get(&report, "maxViolation").as_f64().unwrap();
     assert!(violation < 0.01, "violation {violation}");
     assert!(xy.set_pins("not json").is_err());
+}
+
+#[wasm_bindgen_test]
+fn full_rotation_workers_exchange_rotations_and_depth_and_pose_out_of_the_plane() {
+    let pins = r#"{"pins":[{"id":1,"at":[500,340],"to":[500,340]},{"id":2,"at":[600,590],"to":[600,500]},{"id":3,"at":[400,590],"to":[400,590]}]}"#;
+    // The same drag solved by a planar pair and by a full pair, as the workers run it.
+    let solve = |full: bool| {
+        let mut xy = XyWorker::new(QUADRUPED, 40.0, full).unwrap();
+        assert_eq!(xy.full_rotations(), full);
+        let mut z = ZWorker::from_packet(&xy.packet().to_vec()).unwrap();
+        let rest = z.z().to_vec();
+        xy.settled(&rest).unwrap();
+        xy.set_pins(pins).unwrap();
+        for _ in 0..60 {
+            xy.step(1000.0).unwrap();
+            z.set_xy(&xy.xy().to_vec());
+            let rot = xy.rotations().to_vec();
+            if full {
+                z.set_rotations(&rot);
+            }
+            z.step(1000.0).unwrap();
+            xy.set_z(&z.z().to_vec());
+        }
+        (
+            xy.xy().to_vec(),
+            z.z().to_vec(),
+            xy.rotations().to_vec(),
+            rest,
+        )
+    };
+    let (pxy, pz, prot, prest) = solve(false);
+    let (fxy, fz, frot, frest) = solve(true);
+    let n = pz.len();
+    assert!(prot.is_empty());
+    assert_eq!(frot.len(), 4 * n, "a quaternion per vertex");
+    assert!(fxy.iter().chain(&fz).chain(&frot).all(|v| v.is_finite()));
+    // Unit quaternions, some turning the view axis (planar ones never do).
+    let tilt = frot
+        .chunks_exact(4)
+        .map(|q| {
+            let (x, y) = (q[0] as f64, q[1] as f64);
+            assert!((q.iter().map(|c| (*c as f64).powi(2)).sum::<f64>() - 1.0).abs() < 1e-3);
+            // The angle between R·z and z: 1 − 2(x² + y²) is its cosine.
+            (1.0 - 2.0 * (x * x + y * y)).clamp(-1.0, 1.0).acos()
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        tilt.to_degrees() > 10.0,
+        "largest tilt {}°",
+        tilt.to_degrees()
+    );
+    // The depth answers to those rotations: the two poses differ.
+    let dz = (0..n)
+        .map(|i| ((fz[i] - frest[i]) - (pz[i] - prest[i])).abs())
+        .fold(0.0f32, f32::max);
+    assert!(dz > 0.5, "full and planar depth differ by at most {dz} px");
+    assert_eq!(pxy.len(), fxy.len());
+    // Bad input is ignored, not trusted: a wrong-sized depth or rotation set changes nothing.
+    let mut xy = XyWorker::new(QUADRUPED, 40.0, true).unwrap();
+    xy.set_z(&[1.0, 2.0]);
+    let mut z = ZWorker::from_packet(&xy.packet().to_vec()).unwrap();
+    z.set_rotations(&[f32::NAN; 8]);
+    assert!(z.step(1000.0).is_ok());
+    assert!(z.z().to_vec().iter().all(|v| v.is_finite()));
 }
 
 #[wasm_bindgen_test]

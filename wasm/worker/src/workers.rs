@@ -2,7 +2,15 @@
 //! z as a byte packet (one build per edit); each owns one half of ARAP-L. They exchange plain
 //! position arrays (xy → z over a `MessageChannel`, see `web/worker-*.js`), and z hands xy the
 //! settled depths once, on which xy binds the pins.
+//!
+//! With full 3D rotations (the project's `settings.rotations: "full"`, paper Fig. 7) the halves
+//! are coupled as in [`monster_mash::bake`]: xy fits its rotations on the newest depth it has,
+//! and z solves depth with those rotations. So xy also sends its rotations with each xy
+//! ([`XyWorker::rotations`] → [`ZWorker::set_rotations`]) and z sends each depth back
+//! ([`ZWorker::z`] → [`XyWorker::set_z`]); neither waits for the other. With planar rotations
+//! nothing more crosses: xy does not depend on depth.
 
+use glam::DQuat;
 use glam::DVec2;
 use mm_bridge::{clock, err};
 use monster_mash::mesh::Model;
@@ -91,24 +99,45 @@ pub struct XyWorker {
     pins: Option<PinSet>,
     /// The newest pins message, held until the model is settled.
     pending: PinsMessage,
+    /// Full 3D rotations (xy fits them on the depth worker z sends back).
+    full: bool,
+    /// The settled depths (px), where a reset puts the depth xy fits on back.
+    settled_z: Vec<f64>,
+    /// The depth xy fits full rotations on (px): the newest from worker z.
+    depth: Vec<f64>,
 }
 
 #[wasm_bindgen]
 impl XyWorker {
+    /// Builds the model of `sketch_json` at `density` (px; NaN: the default) and a solver with
+    /// full 3D rotations (`full_rotations`) or rotations about the view axis.
     #[wasm_bindgen(constructor)]
-    pub fn new(sketch_json: &str, density: f64) -> Result<XyWorker, JsValue> {
+    pub fn new(sketch_json: &str, density: f64, full_rotations: bool) -> Result<XyWorker, JsValue> {
         let (model, warnings, build_ms) = build(sketch_json, density)?;
-        let rest = Arc::new(RestModel::new(model.clone(), SolverParams::default()));
+        let params = SolverParams {
+            full_rotations,
+            ..SolverParams::default()
+        };
+        let rest = Arc::new(RestModel::new(model.clone(), params));
         let symbolic = rest.analyse().map_err(err)?;
         let solver = XySolver::new(rest, &symbolic).map_err(err)?;
         Ok(XyWorker {
+            settled_z: model.positions.iter().map(|p| p.z).collect(),
+            depth: model.positions.iter().map(|p| p.z).collect(),
             model,
             warnings,
             build_ms,
             solver,
             pins: None,
             pending: PinsMessage::default(),
+            full: full_rotations,
         })
+    }
+
+    /// Whether this solver uses full 3D rotations.
+    #[wasm_bindgen(getter, js_name = fullRotations)]
+    pub fn full_rotations(&self) -> bool {
+        self.full
     }
 
     /// The rest mesh (see `mesh_object`).
@@ -132,6 +161,11 @@ impl XyWorker {
             if d.is_finite() {
                 p.z = d as f64;
             }
+        }
+        self.settled_z = settled.positions.iter().map(|p| p.z).collect();
+        self.depth.clone_from(&self.settled_z);
+        if self.full {
+            self.solver.set_z(&self.depth);
         }
         self.pins = Some(PinSet::new(settled));
         let pending = std::mem::take(&mut self.pending);
@@ -166,6 +200,42 @@ impl XyWorker {
 
     pub fn reset(&mut self) {
         self.solver.reset();
+        self.depth.clone_from(&self.settled_z);
+        if self.full {
+            self.solver.set_z(&self.depth);
+        }
+    }
+
+    /// The newest depth from worker z (px, into the screen), which full rotations are fitted
+    /// on from the next step; ignored with planar rotations or when it does not fit the model.
+    /// A non-finite depth keeps the vertex's last one.
+    #[wasm_bindgen(js_name = setZ)]
+    pub fn set_z(&mut self, z: &[f32]) {
+        if !self.full || z.len() != self.settled_z.len() {
+            return;
+        }
+        for (d, &v) in self.depth.iter_mut().zip(z) {
+            if v.is_finite() {
+                *d = v as f64;
+            }
+        }
+        self.solver.set_z(&self.depth);
+    }
+
+    /// The rotations of the last step for worker z (`ZWorker::setRotations`): a unit
+    /// quaternion (x, y, z, w) per vertex with full rotations, empty with planar ones (depth
+    /// then keeps the rest's depth differentials and needs none).
+    pub fn rotations(&self) -> js_sys::Float32Array {
+        if !self.full {
+            return js_sys::Float32Array::new_with_length(0);
+        }
+        let v: Vec<f32> = self
+            .solver
+            .full_rotations()
+            .iter()
+            .flat_map(|q| q.to_array().map(|c| c as f32))
+            .collect();
+        js_sys::Float32Array::from(&v[..])
     }
 
     /// Runs as many iterations as fit in `budget_ms` (on `performance.now()`), up to
@@ -231,6 +301,30 @@ impl ZWorker {
             .map(|c| DVec2::new(c[0] as f64, c[1] as f64))
             .collect();
         self.solver.set_xy(&v);
+    }
+
+    /// The rotations worker xy fitted (`XyWorker::rotations`: x, y, z, w per vertex) for the
+    /// next depth solve, with full rotations; empty (or not fitting the model): planar
+    /// rotations, depth keeps the rest's depth differentials. A quaternion that is not finite
+    /// or not near unit length is taken as no rotation.
+    #[wasm_bindgen(js_name = setRotations)]
+    pub fn set_rotations(&mut self, q: &[f32]) {
+        if q.len() != 4 * self.solver.z.len() {
+            self.solver.set_rotations(None);
+            return;
+        }
+        let r: Vec<DQuat> = q
+            .chunks_exact(4)
+            .map(|c| {
+                let q = DQuat::from_xyzw(c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64);
+                if q.is_finite() && (q.length() - 1.0).abs() < 1e-2 {
+                    q.normalize()
+                } else {
+                    DQuat::IDENTITY
+                }
+            })
+            .collect();
+        self.solver.set_rotations(Some(&r));
     }
 
     pub fn reset(&mut self) {
