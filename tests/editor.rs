@@ -85,7 +85,9 @@ impl Harness {
     fn run(&mut self, effects: Vec<Effect>) {
         for e in effects {
             match e {
-                Effect::Build { generation, sketch } => self.build(generation, &sketch),
+                Effect::Build {
+                    generation, sketch, ..
+                } => self.build(generation, &sketch),
                 Effect::ClearModel => self.solver = None,
                 Effect::Pins { generation, pins } => {
                     let msg: PinsMessage = serde_json::from_str(&pins).expect("pins message");

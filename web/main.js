@@ -31,7 +31,7 @@ let xyToAck = false; // an xy result came in since the last frame: tell worker x
 function run(json) {
   for (const e of JSON.parse(json)) {
     switch (e.type) {
-      case 'build': workers.build(e.generation, e.sketch); break;
+      case 'build': workers.build(e.generation, e.sketch, e.fullRotations); break;
       case 'pins': workers.xy?.postMessage({ type: 'pins', generation: e.generation, pins: e.pins }); break;
       case 'resetPose': workers.xy?.postMessage({ type: 'reset' }); break;
       case 'redraw': requestDraw(); break;
@@ -85,6 +85,7 @@ function syncToolbar() {
   press('behind', t.behind); press('backpin', t.backPins); press('rotate', t.rotate);
   press('record', t.record); press('play', t.playing); press('metronome', t.metronome); press('pins', t.showPins);
   press('texture', t.texture && t.hasImage); press('shading', t.shading); press('template', t.showTemplate);
+  press('rotations', t.fullRotations);
   $('texture').disabled = !t.hasImage;
   $('template').disabled = !t.hasImage;
   $('removebg').hidden = !t.hasBackground;
@@ -134,7 +135,7 @@ const workers = {
     }
   },
   // Worker xy builds and hands the model to worker z.
-  build(generation, sketch) { this.xy?.postMessage({ type: 'build', generation, sketch }); },
+  build(generation, sketch, fullRotations) { this.xy?.postMessage({ type: 'build', generation, sketch, fullRotations }); },
 };
 function crashed(name, message) {
   lastError = `${name} worker: ${message}`;
@@ -361,6 +362,9 @@ function installTestHook() {
       get metronome() { const t = JSON.parse(editor.toolbarJson()); return { on: t.metronome, bpm: t.bpm, clicks: metronome.clicks.map((c) => ({ ...c })), audio: metronome.ctx?.state ?? null }; },
       surfacePointNow: (part, side, x, y) => editor.surfacePointNow(part, side, x, y) ?? null,
       get pulls() { return st().pulls; },
+      /** Where each pin is shown (client px): on the turned model when the view is turned. */
+      get pinsShown() { return st().pinsShown.map(([x, y]) => clientFromCanvas(x, y)); },
+      get turn() { const s = st(); return { yaw: s.yaw, pitch: s.pitch }; },
       // Canvas px are called "sketch" px here for the tests written before the rename.
       clientFromSketch: clientFromCanvas, sketchFromClient: canvasFromClient, clientFromCanvas, canvasFromClient,
       get vertexCount() { return st().vertexCount; },

@@ -53,6 +53,8 @@ pub enum Command {
     Metronome,
     CopyMotion,
     PasteMotion,
+    /// Posing with full 3D rotations or rotations about the view axis (the project's setting).
+    Rotations,
 }
 
 const NAMES: &[(Command, &str)] = &[
@@ -106,6 +108,7 @@ const NAMES: &[(Command, &str)] = &[
     (Command::Metronome, "metronome"),
     (Command::CopyMotion, "copyMotion"),
     (Command::PasteMotion, "pasteMotion"),
+    (Command::Rotations, "rotations"),
 ];
 
 impl Command {

@@ -182,10 +182,13 @@ pub enum Tone {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "camelCase")]
 pub enum Effect {
-    /// Build the model of `sketch` (interchange JSON, pins left out) in the workers.
+    /// Build the model of `sketch` (interchange JSON, pins left out) in the workers, posed with
+    /// full 3D rotations or rotations about the view axis (the project's `settings.rotations`).
     Build {
         generation: u64,
         sketch: String,
+        #[serde(rename = "fullRotations")]
+        full_rotations: bool,
     },
     /// There is nothing to model: drop what is shown.
     ClearModel,

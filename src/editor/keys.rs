@@ -73,6 +73,7 @@ pub fn shortcuts() -> Vec<Shortcut> {
         key!(["H"], None, "Show or hide pins and trajectories", PinsVisible, |k, m| plain(k, m, "h")),
         key!(["X"], None, "Texture the model with the tracing image (x-ray projection) or not", Texture, |k, m| plain(k, m, "x")),
         key!(["L"], None, "Shading (lighting) of the model on or off", Shading, |k, m| plain(k, m, "l")),
+        key!(["O"], None, "Out-of-plane posing: full 3D rotations, or rotations in the image plane (the project's setting)", Rotations, |k, m| plain(k, m, "o")),
         key!(["J"], None, "Show or hide the tracing image while drawing", Template, |k, m| plain(k, m, "j")),
         key!(["+"], None, "Shift the selected pins' motion one sample ahead", OffsetLater, |k, m| !m.ctrl && (k == "+" || k == "=")),
         key!(["-"], None, "Shift the selected pins' motion one sample back", OffsetEarlier, |k, m| !m.ctrl && (k == "-" || k == "_")),

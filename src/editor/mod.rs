@@ -25,7 +25,9 @@ pub mod overlay;
 mod pins;
 mod pointer;
 pub mod preview;
+mod rotations;
 mod thumbnail;
+mod turned_pins;
 pub mod view;
 
 pub use command::Command;
@@ -36,7 +38,7 @@ pub use view::View;
 
 use crate::animation::metronome::next_beat;
 use crate::animation::RecordMode;
-use crate::formats::project::Project;
+use crate::formats::project::{Project, Rotations};
 use crate::sketch::format;
 use glam::DVec2;
 use history::History;
@@ -134,8 +136,8 @@ pub struct Editor {
     model: Option<ModelView>,
     /// Bumped for every build asked for; results of older builds are ignored.
     generation: u64,
-    /// The geometry (interchange JSON, no pins) of the last build asked for.
-    built_geometry: Option<String>,
+    /// The geometry (interchange JSON, no pins) and the rotations of the last build asked for.
+    built_geometry: Option<(String, Rotations)>,
     build: Build,
     notice: Option<Notice>,
     stroke: Option<draw::Stroke>,
@@ -463,11 +465,16 @@ impl Editor {
     /// Asks for a build when the geometry changed since the last one; sends the pins otherwise.
     fn rebuild_if_needed(&mut self) {
         let json = format::geometry_json(&self.doc.project.sketch);
-        if self.built_geometry.as_ref() == Some(&json) {
+        let rotations = self.doc.project.settings.rotations;
+        if self
+            .built_geometry
+            .as_ref()
+            .is_some_and(|(g, r)| *g == json && *r == rotations)
+        {
             self.send_pins();
             return;
         }
-        self.built_geometry = Some(json.clone());
+        self.built_geometry = Some((json.clone(), rotations));
         self.generation += 1;
         self.notice = None;
         self.pins_sent.clear();
@@ -486,6 +493,7 @@ impl Editor {
         self.effects.push(Effect::Build {
             generation: self.generation,
             sketch: json,
+            full_rotations: rotations == Rotations::Full,
         });
         self.send_pins();
     }
@@ -921,6 +929,7 @@ impl Editor {
             }
             CopyMotion => self.copy_motion(),
             PasteMotion => self.paste_motion(),
+            Rotations => self.toggle_rotations(),
         }
     }
 
@@ -1102,6 +1111,7 @@ impl Editor {
             texture: s.texture,
             shading: s.shading,
             show_template: s.show_template,
+            full_rotations: s.rotations == Rotations::Full,
             has_image: self.doc.project.tracing_image.is_some(),
             has_background: self.doc.project.background_image.is_some(),
             can_undo: self.history.can_undo(),
@@ -1215,6 +1225,8 @@ pub struct Toolbar {
     pub texture: bool,
     pub shading: bool,
     pub show_template: bool,
+    /// Posing with full 3D rotations (out of the image plane) rather than about the view axis.
+    pub full_rotations: bool,
     /// The project has a tracing image (texture can be on) / a background image (it can be
     /// removed).
     pub has_image: bool,

@@ -198,6 +198,47 @@ impl ModelView {
         self.face_side.get(face as usize).copied()
     }
 
+    /// The current depth (px) of the surface point of `part`'s `side` (any part if `None`) that
+    /// rested at `at` (canvas px): where a pin made there is on the pose now.
+    pub fn depth_at_rest_point(&self, at: DVec2, side: Side, part: Option<&str>) -> Option<f64> {
+        let p = match part {
+            Some(name) => Some(self.part_names.iter().position(|n| n == name)? as u32),
+            None => None,
+        };
+        let mut best: Option<(f64, f64)> = None;
+        for (f, face) in self.faces.iter().enumerate() {
+            if self.face_side[f] != side || p.is_some_and(|p| self.face_part[f] != p) {
+                continue;
+            }
+            let [a, b, c] = face.map(|v| self.rest[v as usize].truncate());
+            let Some(w) = barycentric(at, a, b, c) else {
+                continue;
+            };
+            if w.iter().any(|&x| x < -1e-9) {
+                continue;
+            }
+            let rest_z: f64 = face
+                .iter()
+                .zip(w)
+                .map(|(&v, w)| self.rest[v as usize].z * w)
+                .sum();
+            let now: f64 = face
+                .iter()
+                .zip(w)
+                .map(|(&v, w)| self.z[v as usize] * w)
+                .sum();
+            // Front surfaces face the viewer: the nearest one at rest, the back the farthest.
+            let better = best.is_none_or(|(z, _)| match side {
+                Side::Front => rest_z < z,
+                Side::Back => rest_z > z,
+            });
+            if better {
+                best = Some((rest_z, now));
+            }
+        }
+        best.map(|(_, now)| now)
+    }
+
     /// Where the surface point of `part`'s `side` that rested nearest `near` (canvas px) is now:
     /// tests sample pixels on the posed model instead of assuming where it went.
     pub fn surface_point_now(&self, part: &str, side: Side, near: DVec2) -> Option<DVec2> {

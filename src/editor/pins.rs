@@ -45,7 +45,7 @@ impl Editor {
             .pins()
             .iter()
             .zip(&self.doc.pin_ids)
-            .map(|(p, &id)| (p.to.unwrap_or(p.at).distance(at), id))
+            .map(|(p, &id)| (self.pin_shown(p).distance(at), id))
             .filter(|(d, _)| *d < r)
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, id)| id)
@@ -57,11 +57,26 @@ impl Editor {
             Some(id) => id,
             None => {
                 let back = self.back_pins || d.modifiers.alt || d.button == Button::Secondary;
+                // In a turned view the surface seen under the pointer, held where it is now.
+                let turn = self.pins_turn();
                 let hit = self.model.as_ref().and_then(|m| {
-                    let h = m.pick(at, back)?;
-                    Some((m.rest_point(&h), m.part_of_face(h.face).map(str::to_string)))
+                    let h = match turn {
+                        Some(t) => m.pick_in_view(at, back, t)?,
+                        None => m.pick(at, back)?,
+                    };
+                    // Turned, the surface seen may be a back one (near the outline).
+                    let (to, side) = match turn {
+                        Some(_) => (m.current_point(&h), m.side_of_face(h.face)),
+                        None => (at, None),
+                    };
+                    Some((
+                        m.rest_point(&h),
+                        m.part_of_face(h.face).map(str::to_string),
+                        to,
+                        side,
+                    ))
                 });
-                let Some((rest, part)) = hit else {
+                let Some((rest, part, to, seen_side)) = hit else {
                     // Off the model: a rubber band selects the pins inside it (Shift adds).
                     if !d.modifiers.shift {
                         self.selected_pins.clear();
@@ -79,8 +94,8 @@ impl Editor {
                 let id = self.new_id();
                 let pin = PinSpec {
                     name: Some(self.doc.unique_pin_name()),
-                    to: Some(at),
-                    side: if back { Side::Back } else { Side::Front },
+                    to: Some(to),
+                    side: seen_side.unwrap_or(if back { Side::Back } else { Side::Front }),
                     part,
                     ..PinSpec::at(rest)
                 };
@@ -124,7 +139,7 @@ impl Editor {
         let Some(k) = self.drags.iter().position(|d| d.pointer == pointer) else {
             return;
         };
-        let delta = at - self.drags[k].start;
+        let delta = self.target_delta(at - self.drags[k].start);
         let moving: Vec<Id> = if many {
             vec![self.drags[k].pin]
         } else {
@@ -214,7 +229,7 @@ impl Editor {
             self.selected_pins.clear();
         }
         for (p, &id) in self.doc.pins().iter().zip(&self.doc.pin_ids) {
-            let t = p.to.unwrap_or(p.at);
+            let t = self.pin_shown(p);
             let inside = t.x >= lo.x && t.x <= hi.x && t.y >= lo.y && t.y <= hi.y;
             if inside && !self.selected_pins.contains(&id) {
                 self.selected_pins.push(id);
@@ -373,13 +388,25 @@ impl Editor {
             // first sample; the segment at a recording's write head is left out.
             let master = self.motion.timeline.master();
             let min_step = self.view.canvas_px(1.5);
+            // In a turned view pins and trajectories are shown on the turned model, at the depth
+            // of the surface each pin holds.
+            let turn = self.pins_turn();
+            let depths: Vec<f64> = match turn {
+                Some(_) => self.doc.pins().iter().map(|p| self.pin_depth(p)).collect(),
+                None => vec![0.0; self.doc.pins().len()],
+            };
             for (i, (p, id)) in self.doc.pins().iter().zip(&self.doc.pin_ids).enumerate() {
                 if p.motion.is_none() && !self.motion.recorded.contains(&i) {
                     continue;
                 }
-                let Some((points, gap)) = self.motion.trajectory(i) else {
+                let Some((mut points, gap)) = self.motion.trajectory(i) else {
                     continue;
                 };
+                if turn.is_some() {
+                    for q in &mut points {
+                        *q = Self::shown_at(turn.as_ref(), *q, depths[i]);
+                    }
+                }
                 if points.len() < 2 {
                     continue;
                 }
@@ -396,8 +423,8 @@ impl Editor {
                 o.trajectory(&points, gap, min_step, width, color);
                 o.disc(points[0], 3.5, overlay::PIN_RING);
             }
-            for (p, id) in self.doc.pins().iter().zip(&self.doc.pin_ids) {
-                let at = p.to.unwrap_or(p.at);
+            for ((p, id), &depth) in self.doc.pins().iter().zip(&self.doc.pin_ids).zip(&depths) {
+                let at = Self::shown_at(turn.as_ref(), p.to.unwrap_or(p.at), depth);
                 let selected = self.selected_pins.contains(id);
                 o.disc(at, if selected { 9.0 } else { 8.0 }, overlay::PIN_RING);
                 let fill = if p.side == Side::Back {

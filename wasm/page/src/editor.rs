@@ -484,6 +484,9 @@ impl WebEditor {
             "undoDepth": e.history().depth(),
             "lastError": e.last_error(),
             "redrawTarget": e.redraw_target(),
+            "pinsShown": e.pins_shown().iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
+            "yaw": e.view().yaw,
+            "pitch": e.view().pitch,
         }))
     }
 

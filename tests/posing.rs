@@ -1,0 +1,455 @@
+//! Out-of-plane posing (paper Fig. 7) in the editor: the project's rotations setting switched
+//! by its key, kept with the work (saved, reopened; not an undo step), handed to the workers with
+//! every build; and what it does to a pose: with full 3D rotations a leg pulled shorter turns out
+//! of the image plane, with planar rotations every part keeps its depth differentials (it only
+//! turns about the view axis). The harness plays the page and both workers in one thread, the
+//! workers solving with the rotations each build asks for.
+
+mod common;
+
+use common::{assert_clean, QUADRUPED};
+use glam::{DMat3, DQuat, DVec2, DVec3};
+use monster_mash::clock::NoClock;
+use monster_mash::editor::input::PointerSample;
+use monster_mash::editor::{
+    BuiltModel, Button, Editor, Effect, Input, Mode, Modifiers, PointerDown, PointerKind, Start,
+};
+use monster_mash::formats::project::{self, Rotations};
+use monster_mash::mesh::Model;
+use monster_mash::reconstruct::{reconstruct, ReconstructParams};
+use monster_mash::sketch::format;
+use monster_mash::solver::pin_set::{PinSet, PinsMessage};
+use monster_mash::solver::{ArapL, Budget, SolverParams};
+
+const SCREEN: DVec2 = DVec2::new(1200.0, 900.0);
+
+/// The page and both workers.
+struct Harness {
+    editor: Editor,
+    now: f64,
+    /// The built model (settled rest), its solver and pins, and the rotations it was built with.
+    solver: Option<(u64, Model, ArapL, PinSet)>,
+    builds: Vec<bool>,
+    autosaves: usize,
+    queue: Vec<Input>,
+}
+
+impl Harness {
+    fn new() -> Harness {
+        let mut h = Harness {
+            editor: Editor::new(Start::Empty),
+            now: 1000.0,
+            solver: None,
+            builds: Vec::new(),
+            autosaves: 0,
+            queue: Vec::new(),
+        };
+        h.input(Input::Resize { size: SCREEN });
+        h
+    }
+
+    fn input(&mut self, i: Input) {
+        let effects = self.editor.handle(i, self.now);
+        self.run(effects);
+        while !self.queue.is_empty() {
+            for i in std::mem::take(&mut self.queue) {
+                let effects = self.editor.handle(i, self.now);
+                self.run(effects);
+            }
+        }
+    }
+
+    fn run(&mut self, effects: Vec<Effect>) {
+        for e in effects {
+            match e {
+                Effect::Build {
+                    generation,
+                    sketch,
+                    full_rotations,
+                } => self.build(generation, &sketch, full_rotations),
+                Effect::ClearModel => self.solver = None,
+                Effect::Pins { generation, pins } => {
+                    let msg: PinsMessage = serde_json::from_str(&pins).expect("pins message");
+                    if let Some((g, _, solver, set)) = self.solver.as_mut() {
+                        if *g == generation {
+                            let t = set.targets(&msg);
+                            let v: Vec<_> =
+                                t.targets.iter().map(|&(v, xy)| (v, xy, None)).collect();
+                            solver.set_pins(&v).expect("pins set");
+                        }
+                    }
+                }
+                Effect::Autosave { .. } => self.autosaves += 1,
+                Effect::Wake { .. } => self.queue.push(Input::Wake),
+                _ => {}
+            }
+        }
+    }
+
+    fn build(&mut self, generation: u64, sketch: &str, full_rotations: bool) {
+        self.builds.push(full_rotations);
+        let s = format::parse(sketch).expect("the editor sends a readable sketch");
+        let rec =
+            reconstruct(&s, &ReconstructParams::with_density(20.0), &NoClock).expect("builds");
+        let built = BuiltModel::from_model(generation, &rec.model, Vec::new());
+        let params = SolverParams {
+            full_rotations,
+            ..SolverParams::default()
+        };
+        let mut solver = ArapL::new(rec.model, params).expect("solver");
+        solver.settle(60, 0.01, &NoClock).expect("settles");
+        let settled = solver.posed_model();
+        let z: Vec<f32> = solver.z.z.iter().map(|&z| z as f32).collect();
+        self.solver = Some((generation, settled.clone(), solver, PinSet::new(settled)));
+        self.queue.push(Input::ModelBuilt(built));
+        self.queue.push(Input::Z { generation, z });
+    }
+
+    /// `n` solver frames, their positions sent to the page.
+    fn solve(&mut self, n: usize) {
+        let Some((g, _, solver, _)) = self.solver.as_mut() else {
+            return;
+        };
+        for _ in 0..n {
+            let budget = Budget {
+                ms: f64::INFINITY,
+                iterations: Some(8),
+            };
+            solver.step(budget, &NoClock).expect("step");
+        }
+        let g = *g;
+        let xy = solver
+            .xy
+            .xy
+            .iter()
+            .flat_map(|p| [p.x as f32, p.y as f32])
+            .collect();
+        let z = solver.z.z.iter().map(|&z| z as f32).collect();
+        self.input(Input::Xy { generation: g, xy });
+        self.input(Input::Z { generation: g, z });
+    }
+
+    fn screen(&self, p: DVec2) -> DVec2 {
+        self.editor.view().screen_from_canvas(p)
+    }
+
+    fn key(&mut self, key: &str) {
+        self.input(Input::KeyDown {
+            key: key.into(),
+            modifiers: Modifiers::default(),
+            repeat: false,
+        });
+        self.input(Input::KeyUp { key: key.into() });
+    }
+
+    fn frames(&mut self, ms: f64) {
+        let end = self.now + ms;
+        while self.now < end {
+            self.now += 1000.0 / 60.0;
+            self.input(Input::Frame);
+        }
+    }
+
+    fn down_screen(&mut self, at: DVec2) {
+        self.input(Input::PointerDown(PointerDown {
+            id: 7,
+            at,
+            button: Button::Primary,
+            kind: PointerKind::Mouse,
+            pressure: 0.5,
+            modifiers: Modifiers::default(),
+        }));
+    }
+
+    fn move_screen(&mut self, at: DVec2) {
+        self.input(Input::PointerMove {
+            id: 7,
+            samples: vec![PointerSample { at, pressure: 0.5 }],
+        });
+    }
+
+    fn up(&mut self) {
+        self.input(Input::PointerUp { id: 7 });
+        self.now += 500.0;
+    }
+
+    /// A click at a canvas point (places a pin on the model in Animate).
+    fn tap(&mut self, p: DVec2) {
+        self.down_screen(self.screen(p));
+        self.up();
+    }
+
+    /// Drags from `from` to `to` (screen px) in steps, solving between them.
+    fn drag_screen(&mut self, from: DVec2, to: DVec2, steps: usize) {
+        self.down_screen(from);
+        for k in 1..=steps {
+            self.frames(16.0);
+            self.move_screen(from.lerp(to, k as f64 / steps as f64));
+            self.solve(4);
+        }
+        self.up();
+    }
+
+    fn rotations(&self) -> Rotations {
+        self.editor.project().settings.rotations
+    }
+
+    /// The quadruped without pins, in Animate, pinned at the body and three feet.
+    fn quadruped_pinned() -> Harness {
+        let mut h = Harness::new();
+        let mut s = format::parse(QUADRUPED).expect("fixture");
+        s.pins.clear();
+        h.input(Input::Open {
+            name: "q.json".into(),
+            bytes: format::to_json(&s).into_bytes(),
+        });
+        h.key("3");
+        assert_eq!(h.editor.mode(), Mode::Animate);
+        h.frames(600.0);
+        for p in [
+            DVec2::new(500.0, 340.0),
+            DVec2::new(400.0, 590.0),
+            DVec2::new(360.0, 575.0),
+            DVec2::new(560.0, 575.0),
+        ] {
+            h.tap(p);
+        }
+        assert_eq!(h.editor.document().pins().len(), 4);
+        h
+    }
+
+    /// The posed model now and the settled rest it was posed from.
+    fn pose(&self) -> (Model, Model) {
+        let (_, rest, solver, _) = self.solver.as_ref().expect("a model");
+        (solver.posed_model(), rest.clone())
+    }
+}
+
+/// The front right leg pulled up toward the body, to 50 % of its drawn length below the hip
+/// (canvas px; the pin is placed at the foot first).
+const FOOT: DVec2 = DVec2::new(600.0, 590.0);
+const PULLED: DVec2 = DVec2::new(600.0, 500.0);
+
+/// How far the leg's foot has moved in depth relative to its hip since rest (px): a leg that
+/// only turns about the view axis keeps its depth differentials, one turned out of the image
+/// plane does not. Foot and hip: the leg's vertices resting within 15 px of each.
+fn leg_depth_change(posed: &Model, rest: &Model) -> f64 {
+    let leg = posed
+        .parts
+        .iter()
+        .position(|p| p.name == "frontLegR")
+        .expect("the leg") as u32;
+    let mean_dz = |near: DVec2| {
+        let v: Vec<usize> = (0..rest.vertex_count())
+            .filter(|&i| {
+                rest.vertex_part[i] == leg && rest.positions[i].truncate().distance(near) < 15.0
+            })
+            .collect();
+        assert!(!v.is_empty(), "no leg vertex near {near}");
+        v.iter()
+            .map(|&i| posed.positions[i].z - rest.positions[i].z)
+            .sum::<f64>()
+            / v.len() as f64
+    };
+    (mean_dz(DVec2::new(600.0, 590.0)) - mean_dz(DVec2::new(600.0, 430.0))).abs()
+}
+
+fn pulled_pose(full: bool) -> (Model, Model) {
+    let mut h = Harness::quadruped_pinned();
+    if full {
+        h.key("o");
+        assert_eq!(h.rotations(), Rotations::Full);
+    }
+    h.tap(FOOT);
+    let (from, to) = (h.screen(FOOT), h.screen(PULLED));
+    h.drag_screen(from, to, 10);
+    h.solve(60);
+    h.pose()
+}
+
+#[test]
+fn the_rotations_key_switches_the_setting_rebuilds_with_it_and_keeps_it_with_the_work() {
+    let mut h = Harness::quadruped_pinned();
+    assert_eq!(h.rotations(), Rotations::Planar);
+    assert!(!h.editor.toolbar().full_rotations);
+    assert_eq!(h.builds.last(), Some(&false));
+    let builds = h.builds.len();
+    let saves = h.autosaves;
+    let undo_depth = h.editor.history().depth();
+    h.key("o");
+    assert_eq!(h.rotations(), Rotations::Full);
+    assert!(h.editor.toolbar().full_rotations);
+    // The workers are rebuilt with it, and the pins go on holding the model.
+    assert_eq!(h.builds.len(), builds + 1);
+    assert_eq!(h.builds.last(), Some(&true));
+    assert!(h.editor.model().is_some_and(|m| m.settled));
+    assert!(h.autosaves > saves, "the setting is stored with the work");
+    // A choice, not an edit: no undo step, and undoing an edit leaves it as it is.
+    assert_eq!(h.editor.history().depth(), undo_depth);
+    h.input(Input::KeyDown {
+        key: "z".into(),
+        modifiers: Modifiers {
+            ctrl: true,
+            ..Modifiers::default()
+        },
+        repeat: false,
+    });
+    assert_eq!(h.editor.document().pins().len(), 3, "the last pin undone");
+    assert_eq!(h.rotations(), Rotations::Full);
+    // Saved in the project file, and a reload builds with it.
+    let bytes = h.editor.project_bytes();
+    let (p, _) = project::open(&bytes).expect("the project reads back");
+    assert_eq!(p.settings.rotations, Rotations::Full);
+    let text = String::from_utf8(bytes.clone()).expect("text");
+    assert!(text.contains("\"rotations\":\"full\""), "{text}");
+    let mut again = Harness::new();
+    let effects = again.editor.restore(&bytes);
+    again.run(effects);
+    assert_eq!(again.rotations(), Rotations::Full);
+    again.key("3");
+    assert_eq!(again.builds.last(), Some(&true));
+    // And back: the same key, another build, planar again.
+    h.key("o");
+    assert_eq!(h.rotations(), Rotations::Planar);
+    assert_eq!(h.builds.last(), Some(&false));
+}
+
+#[test]
+fn switching_in_draw_mode_builds_ahead_of_time_with_the_setting() {
+    let mut h = Harness::quadruped_pinned();
+    h.key("1");
+    let builds = h.builds.len();
+    h.key("o");
+    assert_eq!(h.builds.len(), builds + 1, "built again ahead of time");
+    assert_eq!(h.builds.last(), Some(&true));
+    // Animate opens on that build: no other.
+    h.key("3");
+    assert_eq!(h.builds.len(), builds + 1);
+}
+
+#[test]
+fn full_rotations_turn_a_pulled_leg_out_of_the_image_plane_and_planar_ones_never_do() {
+    let (planar, rest_p) = pulled_pose(false);
+    let (full, rest_f) = pulled_pose(true);
+    assert_clean(&planar, "planar pose");
+    assert_clean(&full, "full pose");
+    let (dp, df) = (
+        leg_depth_change(&planar, &rest_p),
+        leg_depth_change(&full, &rest_f),
+    );
+    let max = |t: Vec<f64>| t.into_iter().fold(0.0, f64::max);
+    let (tp, tf) = (
+        max(tilts(&planar, &rest_p, Some("frontLegR"))),
+        max(tilts(&full, &rest_f, Some("frontLegR"))),
+    );
+    // Planar rotations keep the leg's depth differentials (the foot stays level with the hip
+    // in depth, to a fraction of a px); full ones turn it in depth and tilt its surface further
+    // out of the image plane (measured: 0.11 vs 1.25 px, 33° vs 64°).
+    assert!(dp < 0.5, "planar moved the foot {dp} px in depth");
+    assert!(
+        df > 5.0 * dp.max(0.1),
+        "full rotations: {df} px in depth, planar {dp}"
+    );
+    assert!(
+        tf > 1.5 * tp,
+        "largest tilt: planar {tp} rad, full {tf} rad"
+    );
+    assert!(
+        tf.to_degrees() > 45.0,
+        "full rotations tilt the leg by at most {tf} rad"
+    );
+}
+
+/// Per vertex of `part` (all parts if `None`): the tilt (radians) of the rotation that best fits
+/// its rest neighbourhood onto its posed one — how far that rotation turns the view axis. A
+/// rotation about the view axis has none.
+fn tilts(posed: &Model, rest: &Model, part: Option<&str>) -> Vec<f64> {
+    let n = rest.vertex_count();
+    let mut s = vec![DMat3::ZERO; n];
+    for f in &rest.faces {
+        for k in 0..3 {
+            let (i, j) = (f[k] as usize, f[(k + 1) % 3] as usize);
+            let e = rest.positions[i] - rest.positions[j];
+            let e2 = posed.positions[i] - posed.positions[j];
+            let m = DMat3::from_cols(e * e2.x, e * e2.y, e * e2.z);
+            s[i] += m;
+            s[j] += m;
+        }
+    }
+    let want = part.map(|name| {
+        rest.parts
+            .iter()
+            .position(|p| p.name == name)
+            .expect("part") as u32
+    });
+    (0..n)
+        .filter(|&i| want.is_none_or(|p| rest.vertex_part[i] == p))
+        .map(|i| {
+            let q = monster_mash::solver::rotations::full(s[i], DQuat::IDENTITY, 40);
+            (q * DVec3::Z).angle_between(DVec3::Z)
+        })
+        .collect()
+}
+
+#[test]
+fn in_a_turned_view_pins_are_shown_on_the_turned_model_and_a_drag_keeps_the_pin_under_the_pointer()
+{
+    let mut h = Harness::quadruped_pinned();
+    h.key("o");
+    let front = h.editor.pins_shown();
+    // Turn the view 30° about the vertical with the rotate tool (0.5° per px).
+    h.key("v");
+    let empty = h.screen(DVec2::new(900.0, 720.0));
+    h.drag_screen(empty, empty + DVec2::new(60.0, 0.0), 6);
+    h.key("v");
+    assert!((h.editor.view().yaw - 30f64.to_radians()).abs() < 1e-9);
+    assert_eq!(h.editor.document().pins().len(), 4, "turning placed no pin");
+    // The body pin is shown where the turned model has its surface point, not in the front view.
+    let turned = h.editor.pins_shown();
+    assert!(
+        turned[0].distance(front[0]) > 2.0,
+        "{:?} vs {:?}",
+        turned[0],
+        front[0]
+    );
+    // A press on the head as the turned view shows it places a pin on the head, shown there.
+    let press = DVec2::new(330.0, 270.0);
+    h.tap(press);
+    let pins = h.editor.document().pins();
+    assert_eq!(pins.len(), 5);
+    assert_eq!(pins[4].part.as_deref(), Some("head"));
+    let shown = h.editor.pins_shown()[4];
+    assert!(
+        shown.distance(press) < 1.0,
+        "the new pin is shown at {shown}"
+    );
+    // Dragged 60 view px left: the target moves along the pin's depth plane, by 60 / cos 30°
+    // in x, so the pin stays under the pointer.
+    let to0 = h.editor.document().pins()[4].to.expect("a target");
+    let view = h.editor.view().clone();
+    let from = view.screen_from_canvas(shown);
+    let to = view.screen_from_canvas(shown + DVec2::new(-60.0, 0.0));
+    h.down_screen(from);
+    h.move_screen(to);
+    let moved = h.editor.document().pins()[4].to.expect("a target") - to0;
+    assert!(
+        (moved.x + 60.0 / 30f64.to_radians().cos()).abs() < 1e-6,
+        "moved {moved}"
+    );
+    assert!(moved.y.abs() < 1e-6);
+    let under = h.editor.pins_shown()[4];
+    assert!(
+        under.distance(shown + DVec2::new(-60.0, 0.0)) < 1e-6,
+        "{under}"
+    );
+    h.up();
+    h.solve(40);
+    let (posed, _) = h.pose();
+    assert!(posed.positions.iter().all(|p| p.is_finite()));
+    // In the front view again, pins are where their targets are.
+    h.key("0");
+    let pins = h.editor.document().pins();
+    for (p, s) in pins.iter().zip(h.editor.pins_shown()) {
+        assert_eq!(p.to, Some(s));
+    }
+}
