@@ -223,6 +223,20 @@ fn reconstruct_with(
             k
         })
         .collect();
+    for (i, p) in sketch.parts.iter().enumerate() {
+        let k = stiffness_of(p.stiffness);
+        if outlines[i].is_some() && k != p.stiffness {
+            let (lo, hi) = limits::STIFFNESS_RANGE;
+            warn(
+                &mut warnings,
+                i,
+                format!(
+                    "its stiffness {} was brought to {k} (allowed: {lo}–{hi})",
+                    p.stiffness
+                ),
+            );
+        }
+    }
     let mut plan = classify(&mut outlines, &params.merge);
     for (i, n) in plan.notes.drain(..) {
         warn(&mut warnings, i, n);
@@ -562,6 +576,7 @@ fn build_model(
             name: p.name.clone(),
             sketch_index: i,
             inflation: inflation[i],
+            stiffness: stiffness_of(p.stiffness),
         })
         .collect();
     let mut model = Model {
@@ -738,5 +753,16 @@ mod tests {
                 other.map(|r| r.warnings)
             ),
         }
+    }
+}
+
+/// A part's stiffness as the solver uses it: within [`limits::STIFFNESS_RANGE`], 1 for a
+/// value that is not a number.
+pub fn stiffness_of(k: f64) -> f64 {
+    let (lo, hi) = limits::STIFFNESS_RANGE;
+    if k.is_nan() {
+        1.0
+    } else {
+        k.clamp(lo, hi)
     }
 }

@@ -1663,3 +1663,79 @@ fn a_broken_share_link_changes_nothing_and_says_so() {
         assert_eq!(h.json(), before);
     }
 }
+
+// ---------------------------------------------------------------------------------- part panel
+
+#[test]
+fn the_part_panel_sets_thickness_and_stiffness_in_one_undo_step_per_drag() {
+    use monster_mash::editor::PartProperty;
+    let mut h = Harness::empty();
+    h.draw(&circle((500.0, 400.0), 150.0));
+    h.draw(&circle((520.0, 400.0), 60.0));
+    assert!(h.editor.toolbar().part.is_none(), "nothing selected");
+    h.tap(p(520.0, 400.0));
+    let panel = h
+        .editor
+        .toolbar()
+        .part
+        .expect("a selected part shows the panel");
+    assert_eq!(
+        (panel.thickness, panel.stiffness, panel.count),
+        (1.0, 1.0, 1)
+    );
+    assert!(panel.color.starts_with('#') && panel.color.len() == 7);
+    let depth = h.editor.history().depth();
+    let builds = h.builds;
+    // A drag through many values, let go at 6: one undo step.
+    for (k, end) in [(1.5, false), (3.0, false), (6.0, false), (6.0, true)] {
+        h.input(Input::PartProperty {
+            property: PartProperty::Stiffness,
+            value: k,
+            end,
+        });
+    }
+    assert_eq!(h.editor.history().depth(), depth + 1);
+    assert_eq!(h.editor.document().parts()[1].stiffness, 6.0);
+    assert_eq!(h.editor.document().parts()[0].stiffness, 1.0);
+    assert_eq!(h.editor.toolbar().part.unwrap().stiffness, 6.0);
+    // Out of range is brought in; not a number changes nothing.
+    for (k, end) in [(0.5, false), (1e9, true)] {
+        h.input(Input::PartProperty {
+            property: PartProperty::Thickness,
+            value: k,
+            end,
+        });
+    }
+    h.input(Input::PartProperty {
+        property: PartProperty::Thickness,
+        value: f64::NAN,
+        end: true,
+    });
+    assert_eq!(h.editor.history().depth(), depth + 2);
+    assert_eq!(h.editor.document().parts()[1].inflation, 4.0);
+    // Saved, and the model is rebuilt from it (Draw builds ahead after a short wait).
+    let saved = format::parse(&h.json()).unwrap();
+    assert_eq!(
+        (saved.parts[1].inflation, saved.parts[1].stiffness),
+        (4.0, 6.0)
+    );
+    h.now += 400.0;
+    h.input(Input::Wake);
+    assert!(h.builds > builds, "the edit rebuilds the model");
+    h.undo();
+    assert_eq!(h.editor.document().parts()[1].inflation, 1.0);
+    assert_eq!(h.editor.document().parts()[1].stiffness, 6.0);
+    h.undo();
+    assert_eq!(h.editor.document().parts()[1].stiffness, 1.0);
+    h.redo();
+    assert_eq!(h.editor.document().parts()[1].stiffness, 6.0);
+    // No selection, or another mode: no panel, and a slider does nothing.
+    h.tap(p(900.0, 100.0));
+    assert!(h.editor.toolbar().part.is_none());
+    h.input(Input::PartProperty {
+        property: PartProperty::Stiffness,
+        value: 2.0,
+        end: true,
+    });
+    assert_eq!(h.editor.document().parts()[1].stiffness, 6.0);
+}

@@ -448,6 +448,7 @@ fn a_mesh_with_no_interior_vertices_does_not_break_the_solver() {
             name: "t".into(),
             sketch_index: 0,
             inflation: 1.0,
+            stiffness: 1.0,
         }],
         vertex_part: vec![0; 4],
         vertex_role: vec![monster_mash::mesh::VertexRole::Contour; 4],

@@ -7,6 +7,7 @@ import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
 import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showBackground, showProjects, linkUrl, decodedImage, decodedBackground, whenStored, storedProjects } from './work.js';
 import { ExportDialog } from './export.js';
+import { attachPartPanel, syncPartPanel } from './part-panel.js';
 
 const params = new URLSearchParams(location.search);
 const TEST = params.has('test');
@@ -100,6 +101,7 @@ function syncToolbar() {
   $('title').readOnly = t.viewer;
   if (document.activeElement !== $('title')) $('title').value = t.title;
   document.title = t.title ? `${t.title} — Monster Mash` : 'Monster Mash';
+  syncPartPanel(t);
 }
 function buildSheet() {
   const table = $('sheet').querySelector('table');
@@ -213,6 +215,7 @@ window.addEventListener('keyup', (e) => { if (editor && !(e.target instanceof HT
 document.querySelectorAll('[data-command]').forEach((b) => b.addEventListener('click', () => { if (editor) run(editor.command(b.dataset.command, now())); }));
 $('recovery-reload').addEventListener('click', () => location.reload());
 $('recovery-save').addEventListener('click', () => editor && run(editor.command('save', now())));
+attachPartPanel(() => editor, run, now);
 $('bpm').addEventListener('change', (e) => editor && run(editor.tempo(Number(e.target.value), now())));
 // Enter or Esc hands the keyboard back to the shortcuts.
 $('bpm').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') e.target.blur(); });
@@ -364,6 +367,7 @@ function installTestHook() {
       // Canvas px are called "sketch" px here for the tests written before the rename.
       clientFromSketch: clientFromCanvas, sketchFromClient: canvasFromClient, clientFromCanvas, canvasFromClient,
       get vertexCount() { return st().vertexCount; },
+      get generation() { return st().generation; },
       get settled() { return st().settled; },
       get viewAnimating() { return st().viewAnimating; },
       get frameStats() {

@@ -132,6 +132,13 @@ pub enum Input {
     OpenLink(String),
     /// The metronome's tempo field changed (bpm).
     Tempo(f64),
+    /// A part panel slider moved the selected parts' thickness or stiffness to `value`;
+    /// `end` when the slider is let go (one undo step per gesture).
+    PartProperty {
+        property: super::PartProperty,
+        value: f64,
+        end: bool,
+    },
     /// The loop bar was pressed or dragged to this phase (0–1); `end` when released.
     Scrub {
         phase: f64,

@@ -22,6 +22,7 @@ pub mod layers;
 pub mod model_view;
 mod motion;
 pub mod overlay;
+pub mod part_panel;
 mod pins;
 mod pointer;
 pub mod preview;
@@ -32,6 +33,7 @@ pub use command::Command;
 pub use document::{Document, Id};
 pub use input::{BuiltModel, Button, Effect, Input, Modifiers, PointerDown, PointerKind, Tone};
 pub use model_view::ModelView;
+pub use part_panel::{PartPanel, PartProperty};
 pub use view::View;
 
 use crate::animation::metronome::next_beat;
@@ -173,6 +175,10 @@ pub struct Editor {
     /// Whether the last frame moved pins (playing or recording): frames go on.
     playing_frame: bool,
     last_error: Option<String>,
+    /// A part panel slider is being dragged: its undo step is recorded.
+    part_gesture: bool,
+    /// The part panel last published (a change is told with [`Effect::Toolbar`]).
+    panel_sent: Option<PartPanel>,
     effects: Vec<Effect>,
 }
 
@@ -226,6 +232,8 @@ impl Editor {
             metronome_origin_ms: 0.0,
             playing_frame: false,
             last_error: None,
+            part_gesture: false,
+            panel_sent: None,
             effects: Vec::new(),
         };
         e.load_motions();
@@ -331,6 +339,16 @@ impl Editor {
             }
             Input::PinsLost { generation, ids } => self.pins_lost(generation, &ids),
             Input::Frame => self.frame(),
+            Input::PartProperty {
+                property,
+                value,
+                end,
+            } => self.set_part_property(property, value, end),
+        }
+        let panel = self.part_panel();
+        if panel != self.panel_sent {
+            self.panel_sent = panel;
+            self.effects.push(Effect::Toolbar);
         }
         std::mem::take(&mut self.effects)
     }
@@ -340,6 +358,7 @@ impl Editor {
     /// Starts an edit: ends drags in progress (kept — with `appends_pins`, only takes end, as
     /// the other fingers' drags go on) and records the document for undo.
     fn begin_edit(&mut self, appends_pins: bool) {
+        self.part_gesture = false;
         if !self.drags.is_empty() {
             self.finish_drags(true, appends_pins);
         }
@@ -404,6 +423,7 @@ impl Editor {
         if !self.drags.is_empty() {
             self.finish_drags(forward, false);
         }
+        self.part_gesture = false;
         let settings = self.doc.project.settings.clone();
         let now = self.doc.clone();
         let step = if forward {
@@ -1108,6 +1128,7 @@ impl Editor {
             can_redo: self.history.can_redo(),
             viewer: self.viewer,
             title: self.doc.project.title.clone(),
+            part: self.part_panel(),
         }
     }
 
@@ -1224,6 +1245,8 @@ pub struct Toolbar {
     /// A shared animation is being viewed (the page shows "Edit a copy").
     pub viewer: bool,
     pub title: String,
+    /// The part panel (Draw mode, parts selected).
+    pub part: Option<PartPanel>,
 }
 
 /// How the renderer draws the model's surface.

@@ -179,6 +179,9 @@ impl Project {
             if !p.inflation.is_finite() {
                 return Some(format!("parts[{i}].inflation"));
             }
+            if !p.stiffness.is_finite() {
+                return Some(format!("parts[{i}].stiffness"));
+            }
             if let Some(k) = p
                 .pressures
                 .as_ref()

@@ -9,7 +9,7 @@
 //! change everything behind it.
 //!
 //! Quantisation: points, pin positions and motion samples to 1/8 canvas px (error ≤ 1/16 px),
-//! inflation to 1/1000, pen pressure to 1/255, tempo to 1/100 bpm; the view as 32-bit floats.
+//! inflation and stiffness to 1/1000, pen pressure to 1/255, tempo to 1/100 bpm; the view as 32-bit floats.
 //! Decoding then re-encoding gives the same link.
 //!
 //! A link is data from a stranger. Decoding checks everything before using it: the length of the
@@ -24,6 +24,7 @@ use super::project::{Image, Project, Rotations, Settings, View, RECORD_MODES};
 use crate::animation::metronome::BPM_RANGE;
 use crate::animation::track::{MAX_ORDER, MAX_SAMPLES, SPEED_LOG2_RANGE};
 use crate::animation::Track;
+use crate::sketch::limits::STIFFNESS_RANGE;
 use crate::sketch::{PartStroke, PinSpec, Side, Sketch};
 use base64::Engine;
 use glam::DVec2;
@@ -71,6 +72,8 @@ const FLAG_VIEW: u8 = 2;
 const FLAG_TRACING: u8 = 4;
 const FLAG_BACKGROUND: u8 = 8;
 const PART_PRESSURES: u8 = 1;
+/// The part's stiffness follows its flags (a varint of thousandths); without it, 1.
+const PART_STIFFNESS: u8 = 2;
 const PIN_NAME: u8 = 1;
 const PIN_TO: u8 = 2;
 const PIN_BACK: u8 = 4;
@@ -458,11 +461,24 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
             .pressures
             .as_ref()
             .filter(|v| v.len() == p.points.len() && v.iter().all(|x| x.is_finite()));
-        w.0.push(if pressures.is_some() {
-            PART_PRESSURES
-        } else {
-            0
-        });
+        if !p.stiffness.is_finite() {
+            return Err(ShareLinkError::NonFinite(format!(
+                "the stiffness of part {i}"
+            )));
+        }
+        let (lo, hi) = STIFFNESS_RANGE;
+        let stiffness = (p.stiffness.clamp(lo, hi) * 1000.0).round() as u64;
+        let mut part_flags = 0;
+        if pressures.is_some() {
+            part_flags |= PART_PRESSURES;
+        }
+        if stiffness != 1000 {
+            part_flags |= PART_STIFFNESS;
+        }
+        w.0.push(part_flags);
+        if stiffness != 1000 {
+            w.varint(stiffness);
+        }
         let q = p
             .points
             .iter()
@@ -799,11 +815,23 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         let n = r.count("points", MAX_POINTS - total_points, 2)?;
         total_points += n;
         let part_flags = r.u8("a part")?;
-        if part_flags & !PART_PRESSURES != 0 {
+        if part_flags & !(PART_PRESSURES | PART_STIFFNESS) != 0 {
             return Err(ShareLinkError::Invalid(format!(
                 "part {i} has unknown flags {part_flags:#04x}"
             )));
         }
+        let stiffness = if part_flags & PART_STIFFNESS != 0 {
+            let k = r.varint("a part's stiffness")? as f64 / 1000.0;
+            let (lo, hi) = STIFFNESS_RANGE;
+            if !(lo..=hi).contains(&k) {
+                return Err(ShareLinkError::Invalid(format!(
+                    "part {i}'s stiffness {k} is outside {lo} to {hi}"
+                )));
+            }
+            k
+        } else {
+            1.0
+        };
         let q = read_curve(&mut r, [0, 0], n, "points", || {
             format!("a point of part {i}")
         })?;
@@ -817,6 +845,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
             name,
             points: q.into_iter().map(px).collect(),
             inflation,
+            stiffness,
             pressures,
         });
     }

@@ -50,6 +50,8 @@ pub struct ModelPart {
     /// Index of the part in the sketch.
     pub sketch_index: usize,
     pub inflation: f64,
+    /// Factor on the part's ARAP energy (see [`crate::sketch::PartStroke::stiffness`]).
+    pub stiffness: f64,
 }
 
 /// A seam where `child` joins `host`'s surface on `side`, as merged vertex ids along the run

@@ -7,7 +7,7 @@ use crate::sketch::Side;
 use glam::DVec3;
 use std::fmt;
 
-const MAGIC: &[u8; 8] = b"MMMODEL1";
+const MAGIC: &[u8; 8] = b"MMMODEL2";
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct PacketError(String);
@@ -122,6 +122,7 @@ pub fn encode(m: &Model) -> Vec<u8> {
         w.str(&p.name);
         w.u32(p.sketch_index);
         w.f64(p.inflation);
+        w.f64(p.stiffness);
     }
     w.u32(m.surfaces.len());
     for s in &m.surfaces {
@@ -189,13 +190,14 @@ pub fn decode(bytes: &[u8]) -> Result<Model, PacketError> {
             v => return Err(PacketError(format!("{v} is not a vertex role"))),
         });
     }
-    let np = r.count(16)?;
+    let np = r.count(24)?;
     let mut parts = Vec::with_capacity(np);
     for _ in 0..np {
         parts.push(ModelPart {
             name: r.str()?,
             sketch_index: r.u32()? as usize,
             inflation: r.f64()?,
+            stiffness: r.f64()?,
         });
     }
     if raw_parts.iter().any(|&p| p as usize >= np.max(1)) {

@@ -62,6 +62,9 @@ struct FilePart {
     points: Vec<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     inflation: Option<f64>,
+    /// This app's addition: how rigid the part is when posed (default 1). Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    stiffness: Option<f64>,
     /// This app's addition: pen pressure per point (0–1). Other readers ignore it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pressures: Option<Vec<f64>>,
@@ -182,6 +185,22 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
         if !inflation.is_finite() {
             return Err(FormatError::NonFinite(format!("parts[{i}].inflation")));
         }
+        let stiffness = match p.stiffness {
+            None => 1.0,
+            Some(k) if !k.is_finite() => {
+                return Err(FormatError::NonFinite(format!("parts[{i}].stiffness")))
+            }
+            Some(k) => {
+                let (lo, hi) = super::limits::STIFFNESS_RANGE;
+                let kept = k.clamp(lo, hi);
+                if kept != k {
+                    notes.push(format!(
+                        "the stiffness {k} of part {i} (\"{name}\") was brought to {kept} (allowed: {lo}–{hi})"
+                    ));
+                }
+                kept
+            }
+        };
         let pressures = match p.pressures {
             Some(v)
                 if v.len() == points.len()
@@ -201,6 +220,7 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
             name,
             points,
             inflation,
+            stiffness,
             pressures,
         });
     }
@@ -253,6 +273,7 @@ fn file_of(sketch: &Sketch) -> FileSketch {
                 name: Some(p.name.clone()),
                 points: p.points.iter().map(|q| [q.x, q.y]).collect(),
                 inflation: (p.inflation != 1.0).then_some(p.inflation),
+                stiffness: (p.stiffness != 1.0).then_some(p.stiffness),
                 pressures: p.pressures.clone(),
             })
             .collect(),

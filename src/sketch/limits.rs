@@ -30,6 +30,10 @@ pub const MAX_COORDINATE: f64 = 1.0e6;
 /// Inflation factors are brought into this range, with a warning (the app offers about
 /// 0.1–4; beyond it depths lose all meaning).
 pub const INFLATION_RANGE: (f64, f64) = (1.0e-3, 1.0e3);
+/// Stiffness factors are brought into this range, with a note: from a soft part (0.1) to a
+/// nearly rigid one (10). Beyond it the solver's weights span more than the pose needs and
+/// a stiff part only slows the others' convergence.
+pub const STIFFNESS_RANGE: (f64, f64) = (0.1, 10.0);
 /// Largest sketch file read (bytes): more than a million points with their pressures.
 pub const MAX_FILE_BYTES: usize = 64 << 20;
 /// Most vertices a model may have. The quadruped at the default density has ~6,400, a

@@ -43,17 +43,22 @@ pub struct PartStroke {
     pub points: Vec<DVec2>,
     /// Thickness factor (1 = the default inflation).
     pub inflation: f64,
+    /// How strongly the part keeps its shape when posed (1 = the default; 10 nearly rigid,
+    /// 0.1 soft): its ARAP energy is multiplied by this. Kept within
+    /// [`limits::STIFFNESS_RANGE`].
+    pub stiffness: f64,
     /// Pen pressure (0–1) per point, for strokes drawn with a pen; the modeling ignores it.
     pub pressures: Option<Vec<f64>>,
 }
 
 impl PartStroke {
-    /// A part with the default inflation and no pressures.
+    /// A part with the default inflation and stiffness and no pressures.
     pub fn new(name: impl Into<String>, points: Vec<DVec2>) -> Self {
         PartStroke {
             name: name.into(),
             points,
             inflation: 1.0,
+            stiffness: 1.0,
             pressures: None,
         }
     }

@@ -102,34 +102,56 @@ impl RestModel {
         let n = model.vertex_count();
         let rest = model.positions.clone();
         let half = half_cot_weights(&rest, &model.faces);
+        // Per-part stiffness: each face's ARAP energy Σ w_ij ‖(p_i − p_j) − R_i e_ij‖² is
+        // multiplied by its part's factor. An edge along a seam between parts of different
+        // stiffness gets the sum of its two faces' scaled halves — the mean of the two factors
+        // — as the energy on each side counts by its own part's factor.
+        let face_stiffness: Vec<f64> = model
+            .face_surface
+            .iter()
+            .map(|&s| {
+                model
+                    .surfaces
+                    .get(s as usize)
+                    .and_then(|surface| model.parts.get(surface.part))
+                    .map_or(1.0, |p| crate::reconstruct::stiffness_of(p.stiffness))
+            })
+            .collect();
         let corner = voronoi_corner_areas(&rest, &model.faces);
         let area = vertex_areas(n, &model.faces, &corner);
         // Symmetric weights, clamped at 0: obtuse 3D triangles near the contour would otherwise
         // make the system indefinite.
-        let mut pairs: Vec<(u32, u32, f64)> = Vec::with_capacity(model.faces.len() * 6);
-        for (f, w) in model.faces.iter().zip(&half) {
+        let mut pairs: Vec<(u32, u32, f64, f64)> = Vec::with_capacity(model.faces.len() * 6);
+        for ((f, w), &s) in model.faces.iter().zip(&half).zip(&face_stiffness) {
             for k in 0..3 {
                 let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
-                pairs.push((i, j, w[k]));
-                pairs.push((j, i, w[k]));
+                pairs.push((i, j, w[k], s * w[k]));
+                pairs.push((j, i, w[k], s * w[k]));
             }
         }
         pairs.sort_unstable_by_key(|p| (p.0, p.1));
         let mut adj_ptr = vec![0u32; n + 1];
         let mut adj = Vec::new();
         let mut adj_w = Vec::new();
+        // The regulariser and the attachments scale with the mean diagonal of the Laplacian at
+        // stiffness 1, so that a stiff part changes its own energy and nothing else.
+        let mut unit_diag = 0.0;
         let mut k = 0;
         for v in 0..n as u32 {
+            let mut row = 0.0;
             while k < pairs.len() && pairs[k].0 == v {
                 let j = pairs[k].1;
-                let mut w = 0.0;
+                let (mut w, mut unit) = (0.0, 0.0);
                 while k < pairs.len() && pairs[k].0 == v && pairs[k].1 == j {
-                    w += pairs[k].2;
+                    unit += pairs[k].2;
+                    w += pairs[k].3;
                     k += 1;
                 }
+                row += unit.max(0.0);
                 adj.push(j);
                 adj_w.push(w.max(0.0));
             }
+            unit_diag += row;
             adj_ptr[v as usize + 1] = adj.len() as u32;
         }
         let mut attach_rows = Vec::new();
@@ -171,7 +193,7 @@ impl RestModel {
                 }
             }
         }
-        let mean_diag = (0..n).map(|v| values[pattern.diagonal(v)]).sum::<f64>() / n.max(1) as f64;
+        let mean_diag = unit_diag / n.max(1) as f64;
         let mean_area = area.iter().sum::<f64>() / n.max(1) as f64;
         let mean_diag = if mean_diag > 0.0 { mean_diag } else { 1.0 };
         let scaled = |eps: f64| -> Vec<f64> {

@@ -304,6 +304,22 @@ impl WebEditor {
         self.handle(Input::Tempo(bpm), now)
     }
 
+    /// A part panel slider ("thickness" or "stiffness") moved to `value`; `end` when let go.
+    #[wasm_bindgen(js_name = partProperty)]
+    pub fn part_property(&mut self, property: &str, value: f64, end: bool, now: f64) -> String {
+        match monster_mash::editor::PartProperty::from_name(property) {
+            Some(property) => self.handle(
+                Input::PartProperty {
+                    property,
+                    value,
+                    end,
+                },
+                now,
+            ),
+            None => "[]".into(),
+        }
+    }
+
     pub fn scrub(&mut self, phase: f64, end: bool, now: f64) -> String {
         self.handle(Input::Scrub { phase, end }, now)
     }
@@ -449,7 +465,14 @@ impl WebEditor {
             .parts()
             .iter()
             .enumerate()
-            .map(|(i, p)| serde_json::json!({ "name": p.name, "depth": i }))
+            .map(|(i, p)| {
+                serde_json::json!({
+                    "name": p.name,
+                    "depth": i,
+                    "inflation": p.inflation,
+                    "stiffness": p.stiffness,
+                })
+            })
             .collect();
         let pins: Vec<_> = d
             .pins()
@@ -478,6 +501,7 @@ impl WebEditor {
             "motion": e.motion_state(),
             "pulls": e.pull_parts(),
             "vertexCount": m.map_or(0, |m| m.vertex_count()),
+            "generation": e.generation(),
             "settled": m.is_some_and(|m| m.settled),
             "viewAnimating": e.view().is_turning(),
             "canUndo": e.history().can_undo(),

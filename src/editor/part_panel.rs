@@ -1,0 +1,122 @@
+//! The part panel: the selected parts' thickness and stiffness, set by a slider. The editor
+//! decides what it shows (published with the toolbar's state) and makes each slider gesture
+//! one undo step, however many values it passes through.
+
+use super::{Editor, Effect, Mode};
+use crate::formats::palette::part_color;
+use crate::sketch::limits::{INFLATION_RANGE, STIFFNESS_RANGE};
+use serde::Serialize;
+
+/// Which of a part's properties a panel slider sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PartProperty {
+    /// `parts[].inflation`: the thickness factor.
+    Thickness,
+    /// `parts[].stiffness`: the factor on the part's ARAP energy.
+    Stiffness,
+}
+
+impl PartProperty {
+    /// By the page's name (`"thickness"`, `"stiffness"`).
+    pub fn from_name(name: &str) -> Option<PartProperty> {
+        match name {
+            "thickness" => Some(PartProperty::Thickness),
+            "stiffness" => Some(PartProperty::Stiffness),
+            _ => None,
+        }
+    }
+}
+
+/// Thickness the panel offers (a part's inflation factor; files may hold more, see
+/// [`INFLATION_RANGE`]).
+pub const THICKNESS_RANGE: (f64, f64) = (0.1, 4.0);
+
+/// What the part panel shows: the first selected part's values; an edit sets every selected
+/// part.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PartPanel {
+    pub name: String,
+    /// How many parts are selected (the sliders set all of them).
+    pub count: usize,
+    pub thickness: f64,
+    pub stiffness: f64,
+    pub thickness_range: (f64, f64),
+    pub stiffness_range: (f64, f64),
+    /// The part's colour as drawn and exported (`#rrggbb`). It follows the part's place in
+    /// depth order; the file format has no colour of its own, so the panel only shows it.
+    pub color: String,
+}
+
+impl Editor {
+    /// The panel for the selected parts (Draw mode, editing), if any is selected.
+    pub fn part_panel(&self) -> Option<PartPanel> {
+        if self.mode != Mode::Draw || self.viewer {
+            return None;
+        }
+        let first = *self.selected_parts.first()?;
+        let index = self.doc.part_index(first)?;
+        let p = &self.doc.parts()[index];
+        let c = part_color(index).map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+        Some(PartPanel {
+            name: p.name.clone(),
+            count: self.selected_parts.len(),
+            thickness: p.inflation,
+            stiffness: p.stiffness,
+            thickness_range: THICKNESS_RANGE,
+            stiffness_range: STIFFNESS_RANGE,
+            color: format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]),
+        })
+    }
+
+    /// A panel slider moved to `value`; `end` when it is let go (or a value was typed). The
+    /// first move of a gesture records the document for undo, the later ones change it in
+    /// place, and the end stores it: one gesture is one undo step.
+    pub(super) fn set_part_property(&mut self, property: PartProperty, value: f64, end: bool) {
+        if self.part_panel().is_none() || !value.is_finite() {
+            self.part_gesture = false;
+            return;
+        }
+        let (lo, hi) = match property {
+            PartProperty::Thickness => (
+                THICKNESS_RANGE.0.max(INFLATION_RANGE.0),
+                THICKNESS_RANGE.1.min(INFLATION_RANGE.1),
+            ),
+            PartProperty::Stiffness => STIFFNESS_RANGE,
+        };
+        let value = value.clamp(lo, hi);
+        let indices = self.selected_parts();
+        let changes = indices.iter().any(|&i| {
+            let p = &self.doc.parts()[i];
+            let now = match property {
+                PartProperty::Thickness => p.inflation,
+                PartProperty::Stiffness => p.stiffness,
+            };
+            now != value
+        });
+        if changes {
+            if !self.part_gesture {
+                self.begin_edit(false);
+                self.part_gesture = true;
+            }
+            for &i in &indices {
+                let p = &mut self.doc.project.sketch.parts[i];
+                match property {
+                    PartProperty::Thickness => p.inflation = value,
+                    PartProperty::Stiffness => p.stiffness = value,
+                }
+            }
+        }
+        if end {
+            let edited = self.part_gesture;
+            self.part_gesture = false;
+            if edited {
+                self.after_edit();
+            }
+        } else if changes {
+            // Shown and built while dragging; stored when let go.
+            self.after_load();
+        }
+        self.effects.push(Effect::Toolbar);
+    }
+}

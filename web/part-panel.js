@@ -1,0 +1,38 @@
+// The part panel: thickness and stiffness of the selected parts. The editor decides what it
+// shows (the toolbar state's `part`) and makes one undo step of each slider gesture; the page
+// only shows it and hands the slider's values over (`input` while dragging, `change` at the end).
+
+const $ = (id) => document.getElementById(id);
+
+/** Stiffness slider position (log10, −1 … 1) from a stiffness (0.1 … 10), and back. */
+const stiffnessFromSlider = (x) => Math.round(10 ** x * 1000) / 1000;
+const sliderFromStiffness = (k) => Math.log10(k);
+
+export function attachPartPanel(editor, run, now) {
+  const send = (property, value, end) => { const e = editor(); if (e) run(e.partProperty(property, value, end, now())); };
+  const thickness = $('part-thickness');
+  const stiffness = $('part-stiffness');
+  thickness.addEventListener('input', () => send('thickness', Number(thickness.value), false));
+  thickness.addEventListener('change', () => send('thickness', Number(thickness.value), true));
+  stiffness.addEventListener('input', () => send('stiffness', stiffnessFromSlider(Number(stiffness.value)), false));
+  stiffness.addEventListener('change', () => send('stiffness', stiffnessFromSlider(Number(stiffness.value)), true));
+}
+
+/** Shows the toolbar state's part panel (`t.part`), or hides it. */
+export function syncPartPanel(t) {
+  const panel = $('part-panel');
+  const p = t.part;
+  panel.hidden = !p;
+  if (!p) return;
+  $('part-name').textContent = p.count > 1 ? `${p.name} and ${p.count - 1} more` : p.name;
+  $('part-color').style.background = p.color;
+  const thickness = $('part-thickness');
+  const stiffness = $('part-stiffness');
+  [thickness.min, thickness.max] = p.thicknessRange.map(String);
+  [stiffness.min, stiffness.max] = p.stiffnessRange.map((k) => String(sliderFromStiffness(k)));
+  // A slider being dragged keeps its own position (the editor may have brought it in range).
+  if (document.activeElement !== thickness) thickness.value = String(p.thickness);
+  if (document.activeElement !== stiffness) stiffness.value = String(sliderFromStiffness(p.stiffness));
+  $('part-thickness-value').textContent = p.thickness.toFixed(2);
+  $('part-stiffness-value').textContent = p.stiffness < 1 ? p.stiffness.toFixed(2) : p.stiffness.toFixed(1);
+}
