@@ -633,6 +633,17 @@ fn attachments(model: &Model, outlines: &[Option<Outline>], plan: &MergePlan) ->
     out
 }
 
+/// A part's stiffness as the solver uses it: within [`limits::STIFFNESS_RANGE`], 1 for a
+/// value that is not a number.
+pub fn stiffness_of(k: f64) -> f64 {
+    let (lo, hi) = limits::STIFFNESS_RANGE;
+    if k.is_nan() {
+        1.0
+    } else {
+        k.clamp(lo, hi)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -753,16 +764,5 @@ mod tests {
                 other.map(|r| r.warnings)
             ),
         }
-    }
-}
-
-/// A part's stiffness as the solver uses it: within [`limits::STIFFNESS_RANGE`], 1 for a
-/// value that is not a number.
-pub fn stiffness_of(k: f64) -> f64 {
-    let (lo, hi) = limits::STIFFNESS_RANGE;
-    if k.is_nan() {
-        1.0
-    } else {
-        k.clamp(lo, hi)
     }
 }
