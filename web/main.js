@@ -374,6 +374,8 @@ function installTestHook() {
       get vertexCount() { return st().vertexCount; },
       get generation() { return st().generation; },
       get settled() { return st().settled; },
+      /** Settled, and the model shown is from the newest build asked for (not one before a rebuild). */
+      get settledNewest() { const s = st(); return s.settled && s.modelGeneration === s.generation; },
       get viewAnimating() { return st().viewAnimating; },
       get frameStats() {
         return { solverMsMedian: stats.xyMs, solverFps: stats.xyFps, zFps: stats.zFps, zStalenessMs: stats.zStaleness, maxViolationPx: stats.maxViolation, mainGapP99Ms: gapP99(), framesShown: shown.length };

@@ -42,6 +42,7 @@ const changed = (a, b) => a.filter((c, i) => c.some((v, k) => Math.abs(v - b[i][
 async function rebuiltAfter(page, generation) {
   await page.waitForFunction((g) => window.__mm.generation > g, generation, { timeout: 60_000 });
   await waitSettled(page);
+  await page.waitForFunction(() => window.__mm.settledNewest, null, { timeout: 120_000 });
   return page.evaluate(() => window.__mm.generation);
 }
 

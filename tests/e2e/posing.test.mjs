@@ -13,14 +13,19 @@ after(() => server.close());
 
 const frames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 
-/** Waits for a rebuild to be settled and the solver to come to rest (no pose change for 600 ms). */
+/** Waits for the newest build to be settled (not a model from before a rebuild) and the solver
+ *  to come to rest: no pose change over two 300 ms intervals running (full rotations couple xy
+ *  and depth, so xy can pause while depth still moves). */
 async function waitRest(page) {
-  await page.waitForTimeout(500);
   await waitSettled(page, 1000);
+  await page.waitForFunction(() => window.__mm.settledNewest, null, { timeout: 120_000 });
+  await page.waitForTimeout(500);
   let last = null;
-  for (let k = 0; k < 40; k++) {
+  let still = 0;
+  for (let k = 0; k < 60; k++) {
     const now = await page.evaluate(() => window.__mm.surfacePointNow('head', 'front', 280, 230));
-    if (last && now && Math.hypot(now[0] - last[0], now[1] - last[1]) < 0.05) return now;
+    still = last && now && Math.hypot(now[0] - last[0], now[1] - last[1]) < 0.05 ? still + 1 : 0;
+    if (still >= 2) return now;
     last = now;
     await page.waitForTimeout(300);
   }
@@ -97,7 +102,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.equal(pins.length, pinsBefore + 1, 'a pin placed on the turned model');
       assert.equal(pins[pinsBefore].part, 'head');
       const shown = (await page.evaluate(() => window.__mm.pinsShown))[pinsBefore];
-      assert.ok(Math.hypot(shown.x - press.x, shown.y - press.y) < 3, `the new pin is shown where it was pressed: ${JSON.stringify(shown)} vs ${JSON.stringify(press)}`);
+      // Shown at its surface's depth now: in a view turned about the vertical, depth the solver
+      // is still settling moves a pin sideways on screen (sin 30° per px) but never up or down.
+      assert.ok(Math.abs(shown.y - press.y) < 3 && Math.abs(shown.x - press.x) < 8, `the new pin is shown where it was pressed: ${JSON.stringify(shown)} vs ${JSON.stringify(press)}`);
       await page.mouse.move(shown.x, shown.y);
       await page.mouse.down();
       for (let k = 1; k <= 15; k++) {
@@ -111,7 +118,8 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.ok(moved.to[0] < moved.at[0] - 40, `the pin moved left: ${JSON.stringify(moved)}`);
       // The pin stays under the pointer in the turned view (the drag follows its depth plane).
       const after = (await page.evaluate(() => window.__mm.pinsShown))[pinsBefore];
-      assert.ok(Math.hypot(after.x - (shown.x - 75), after.y - (shown.y - 45)) < 6, `pin under the pointer: ${JSON.stringify(after)}`);
+      // (Exactly, in tests/posing.rs; here the depth still settling shifts it sideways, as above.)
+      assert.ok(Math.abs(after.y - (shown.y - 45)) < 6 && Math.abs(after.x - (shown.x - 75)) < 12, `pin under the pointer: ${JSON.stringify(after)} vs ${JSON.stringify({ x: shown.x - 75, y: shown.y - 45 })}`);
       const fullPoint = await waitRest(page);
       assert.ok(fullPoint.every(Number.isFinite), 'a finite pose');
       await frames(page);

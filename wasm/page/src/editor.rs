@@ -503,6 +503,9 @@ impl WebEditor {
             "vertexCount": m.map_or(0, |m| m.vertex_count()),
             "generation": e.generation(),
             "settled": m.is_some_and(|m| m.settled),
+            // The build the model on screen came from: `generation` counts builds asked for, so
+            // a test waiting for a rebuild waits for the two to be equal.
+            "modelGeneration": m.map(|m| m.generation),
             "viewAnimating": e.view().is_turning(),
             "canUndo": e.history().can_undo(),
             "undoDepth": e.history().depth(),
