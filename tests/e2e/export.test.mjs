@@ -68,6 +68,23 @@ async function exportFromPage(page, options, files = 1) {
   return { files: out, result, size: [w, h] };
 }
 
+/** Replaces Chromium's folder picker with a folder in memory (`window.__pickedFolder`: name →
+ *  text, or → byte array with `bytes`), where the real picker would give a folder on disk. */
+async function fakeFolder(page, bytes = false) {
+  await page.evaluate((keepBytes) => {
+    window.__pickedFolder = new Map();
+    window.showDirectoryPicker = async () => ({
+      getFileHandle: async (name) => ({
+        createWritable: async () => {
+          const parts = [];
+          const content = async () => (keepBytes ? Array.from(new Uint8Array(await new Blob(parts).arrayBuffer())) : new Blob(parts).text());
+          return { write: async (b) => parts.push(b), close: async () => window.__pickedFolder.set(name, await content()) };
+        },
+      }),
+    });
+  }, bytes);
+}
+
 /** Pixels of a decoded image (PNG or the first frame of a GIF) in the image's pure red and pure
  *  blue — the two halves of tests/fixtures/two-colour.png, shaded or not — which no part's own
  *  colour comes near. */
@@ -149,18 +166,7 @@ for (const backend of ['webgpu', 'webgl2']) {
 
     test('the OBJ sequence goes into the folder picked, one file per frame, the same vertices in each', { timeout: 180_000 }, async () => {
       const { page } = app;
-      // A folder in memory where Chromium's picker would give a real one.
-      await page.evaluate(() => {
-        window.__pickedFolder = new Map();
-        window.showDirectoryPicker = async () => ({
-          getFileHandle: async (name) => ({
-            createWritable: async () => {
-              const parts = [];
-              return { write: async (b) => parts.push(b), close: async () => window.__pickedFolder.set(name, await new Blob(parts).text()) };
-            },
-          }),
-        });
-      });
+      await fakeFolder(page);
       const cycle = await page.evaluate(() => window.__mm.motion.cycleMs / 1000);
       const frames = Math.round(cycle * 10);
       await exportFromPage(page, { format: 'obj-sequence', fps: 10, cycles: 0 }, 0);
@@ -264,19 +270,8 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.deepEqual(Buffer.from(bin.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength)), png);
       assert.ok(json.meshes.every((m) => m.primitives[0].attributes.TEXCOORD_0 !== undefined));
       // The pose as OBJ: the OBJ, its material and the image — three files, so they go into
-      // a folder the user picks (one in memory here, keeping bytes, where Chromium's picker
-      // would give a real one).
-      await page.evaluate(() => {
-        window.__pickedFolder = new Map();
-        window.showDirectoryPicker = async () => ({
-          getFileHandle: async (name) => ({
-            createWritable: async () => {
-              const parts = [];
-              return { write: async (b) => parts.push(b), close: async () => window.__pickedFolder.set(name, Array.from(new Uint8Array(await new Blob(parts).arrayBuffer()))) };
-            },
-          }),
-        });
-      });
+      // the folder the user picks.
+      await fakeFolder(page, true);
       await exportFromPage(page, { format: 'obj-pose', time: 0.5, texture: true }, 0);
       const pose = new Map((await page.evaluate(() => [...window.__pickedFolder.entries()])).map(([n, b]) => [n, Buffer.from(b)]));
       const named = (ext) => [...pose.entries()].find(([n]) => n.endsWith(ext))?.[1];
