@@ -18,13 +18,13 @@
 //! Spaces and units: positions are **model space px** (canvas px, z into the screen); times
 //! are **seconds of motion time** (the master clock's, 60 samples per second of recording).
 
-use crate::animation::{Timeline, Track, TrackError};
+use crate::animation::{played, Played, Timeline, Track, TrackError};
 use crate::clock::NoClock;
 use crate::geometry::triangle_grid::TriangleGrid;
 use crate::linalg::sparse_spd::SolveError;
 use crate::mesh::Model;
 use crate::reconstruct::{reconstruct, ReconstructError, ReconstructParams};
-use crate::sketch::Sketch;
+use crate::sketch::{PinSpec, Sketch};
 use crate::solver::pins::{bind, pick_grid, targets, PinBinding};
 use crate::solver::{ArapL, Budget, SolverParams};
 use glam::{DVec2, DVec3};
@@ -254,6 +254,10 @@ pub struct Baker {
     cycles: u32,
     /// xy of the last two frames, for the warm start.
     history: Vec<Vec<DVec2>>,
+    /// Every pin of the sketch and its recorded motion: bound or not, a pin's motion may carry
+    /// the pins riding on it.
+    all_pins: Vec<PinSpec>,
+    tracks: Vec<Option<Track>>,
 }
 
 /// xy iterations between convergence checks.
@@ -274,9 +278,9 @@ impl Baker {
         // One loop of every motion: a motion slowed to 1/2^k of normal speed comes round every
         // 2^k cycles.
         let slowest = b
-            .pins
+            .tracks
             .iter()
-            .filter_map(|p| p.motion.as_ref())
+            .flatten()
             .map(|t| t.speed_log2.min(0).unsigned_abs())
             .max()
             .unwrap_or(0);
@@ -359,11 +363,12 @@ impl Baker {
             }
         }
         timeline
-            .set_tracks(tracks)
+            .set_tracks(tracks.clone())
             .map_err(|error| BakeError::BadMotion {
                 pin: "?".into(),
                 error,
             })?;
+        timeline.set_keyed_cycle(played::keyed_loop_s(&sketch.pins, sketch.loop_s));
         let cycle_s = timeline.cycle_s().unwrap_or(0.0);
         let rec =
             reconstruct(sketch, &params.reconstruct, &NoClock).map_err(BakeError::Reconstruct)?;
@@ -398,7 +403,13 @@ impl Baker {
             return Err(BakeError::NoPinBound(unbound));
         }
         // The cycle counts only motions of pins that hold the surface.
-        let cycle_s = if pins.iter().any(|p| p.motion.is_some()) {
+        let play = Played {
+            pins: &sketch.pins,
+            tracks: &tracks,
+            cycle_s,
+            recording: &[],
+        };
+        let cycle_s = if pins.iter().any(|p| play.is_animated(p.index)) {
             cycle_s
         } else {
             0.0
@@ -420,6 +431,8 @@ impl Baker {
             duration_s: 0.0,
             cycles: 0,
             history: Vec::new(),
+            all_pins: sketch.pins.clone(),
+            tracks,
         })
     }
 
@@ -441,14 +454,19 @@ impl Baker {
         } else {
             0.0
         };
+        let play = Played {
+            pins: &self.all_pins,
+            tracks: &self.tracks,
+            cycle_s: self.cycle_s,
+            recording: &[],
+        };
         self.pins
             .iter()
             .map(|p| {
-                let to = match &p.motion {
-                    Some(t) => t.at_cycles(cycles),
-                    None => p.held_at,
-                };
-                (p.binding, Some(to))
+                (
+                    p.binding,
+                    Some(play.at(p.index, cycles).unwrap_or(p.held_at)),
+                )
             })
             .collect()
     }

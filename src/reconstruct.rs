@@ -683,6 +683,7 @@ mod tests {
                 ),
             ],
             pins: Vec::new(),
+            loop_s: None,
         }
     }
 

@@ -1205,6 +1205,201 @@ fn motion_keys_edit_the_selected_motion_as_undoable_steps() {
 }
 
 #[test]
+fn k_keys_a_pin_dragging_it_poses_the_key_and_the_keys_play_in_a_loop() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(500.0, 340.0));
+    h.tap(p(300.0, 250.0));
+    // K with the head selected: a key at 0 s where it is; a loop of keys appears (2 s).
+    h.key("k");
+    let head = &h.editor.document().pins()[1];
+    assert_eq!(head.keys.len(), 1);
+    assert_eq!(head.keys[0].t, 0.0);
+    let m = h.editor.motion_state();
+    assert_eq!(m.cycle_ms, Some(2000.0));
+    assert!(!m.playing, "K pauses so the pin can be posed");
+    assert_eq!(m.keys.len(), 1, "the selected pin's key is on the loop bar");
+    // Scrub to half the loop and drag the head: a second key there, one undo step.
+    h.input(Input::Scrub {
+        phase: 0.5,
+        end: false,
+    });
+    h.input(Input::Scrub {
+        phase: 0.5,
+        end: true,
+    });
+    h.drag(p(300.0, 250.0), p(340.0, 250.0), 8);
+    let head = &h.editor.document().pins()[1];
+    assert_eq!(head.keys.len(), 2, "{:?}", head.keys);
+    assert_eq!(head.keys[1].t, 1.0);
+    assert!(head.keys[1].at().distance(p(340.0, 250.0)) < 1e-6);
+    assert_eq!(h.editor.motion_state().keys.len(), 2);
+    // Played: at 0.5 s it is halfway, at 1 s at the key, by wall time.
+    h.input(Input::Scrub {
+        phase: 0.0,
+        end: false,
+    });
+    h.input(Input::Scrub {
+        phase: 0.0,
+        end: true,
+    });
+    h.key(" ");
+    assert!(h.editor.motion_state().playing);
+    h.frames(1000.0);
+    let at = h.editor.document().pins()[1].to.unwrap();
+    assert!(
+        at.x > 330.0,
+        "a second in, the head is near its second key: {at}"
+    );
+    h.key(" ");
+    // The key dragged along the loop bar to a quarter: undoable as one step.
+    h.input(Input::KeyTime {
+        pin: 1,
+        key: 1,
+        phase: 0.3,
+        end: false,
+    });
+    h.input(Input::KeyTime {
+        pin: 1,
+        key: 1,
+        phase: 0.25,
+        end: true,
+    });
+    assert_eq!(h.editor.document().pins()[1].keys[1].t, 0.5);
+    h.undo();
+    assert_eq!(h.editor.document().pins()[1].keys[1].t, 1.0);
+    // Deleted from the bar; Delete on the pin takes its keys before the pin.
+    h.input(Input::DeleteKey { pin: 1, key: 1 });
+    assert_eq!(h.editor.document().pins()[1].keys.len(), 1);
+    h.key("Delete");
+    assert!(h.editor.document().pins()[1].keys.is_empty());
+    assert_eq!(h.editor.document().pins().len(), 2, "the pin stays");
+    assert_eq!(
+        h.editor.motion_state().cycle_ms,
+        None,
+        "nothing moves: no loop"
+    );
+    // Reload keeps keys.
+    h.undo();
+    let saved = h.json();
+    let mut r = Harness::empty();
+    let effects = r.editor.restore(saved.as_bytes());
+    r.run(effects);
+    assert_eq!(r.editor.document().pins()[1].keys.len(), 1);
+}
+
+#[test]
+fn shift_k_turns_a_recorded_motion_into_keys_and_back() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(500.0, 340.0));
+    record_circle(&mut h);
+    let cycle = h.editor.motion_state().cycle_ms.unwrap();
+    let recorded = h.editor.document().pins()[1].motion.clone().unwrap();
+    h.key("k");
+    assert!(h.last_message().contains("Shift+K"), "{}", h.last_message());
+    let shift = Modifiers {
+        shift: true,
+        ..Default::default()
+    };
+    h.key_with("K", shift);
+    let pin = &h.editor.document().pins()[1];
+    assert!(pin.motion.is_none());
+    assert!(
+        pin.keys.len() >= 4 && pin.keys.len() < 40,
+        "{} keys",
+        pin.keys.len()
+    );
+    let m = h.editor.motion_state();
+    assert_eq!(m.cycle_ms.map(|c| c > 0.0), Some(true));
+    // The keyed curve follows the recorded circle within 1.5 px.
+    let n = recorded.len();
+    for (i, s) in recorded.samples.iter().enumerate().step_by(5) {
+        let t = i as f64 / 60.0;
+        let q = monster_mash::animation::keys::at(&pin.keys, n as f64 / 60.0, t).unwrap();
+        assert!(
+            q.distance(DVec2::new(s[0], s[1])) <= 1.5 + 1e-6,
+            "sample {i}"
+        );
+    }
+    h.key_with("K", shift);
+    let back = h.editor.document().pins()[1].motion.clone().unwrap();
+    assert_eq!(back.len(), recorded.len(), "the same loop length");
+    assert!((h.editor.motion_state().cycle_ms.unwrap() - cycle).abs() < 1e-6);
+    h.undo();
+    h.undo();
+    assert_eq!(
+        h.editor.document().pins()[1].motion.as_ref(),
+        Some(&recorded)
+    );
+}
+
+#[test]
+fn p_makes_pins_ride_on_the_last_selected_one_and_deleting_the_parent_frees_them() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    h.tap(p(500.0, 340.0));
+    h.tap(p(300.0, 250.0));
+    // The head goes round; the body pin rides on it.
+    record_circle(&mut h);
+    let shift = Modifiers {
+        shift: true,
+        ..Default::default()
+    };
+    h.key("Escape");
+    h.tap(p(500.0, 340.0));
+    h.tap_with(
+        h.editor.document().pins()[1].to.unwrap(),
+        Button::Primary,
+        shift,
+    );
+    h.key("p");
+    let pins = h.editor.document().pins();
+    assert_eq!(pins[0].parent, Some(1));
+    assert_eq!(pins[0].keys.len(), 1, "a held pin rides from where it is");
+    assert!(h.last_message().contains("ride"), "{}", h.last_message());
+    // Playing, the body pin moves with the head's circle.
+    h.frames(20.0);
+    let a = h.editor.document().pins()[0].to.unwrap();
+    let ha = h.editor.document().pins()[1].to.unwrap();
+    h.frames(400.0);
+    let b = h.editor.document().pins()[0].to.unwrap();
+    let hb = h.editor.document().pins()[1].to.unwrap();
+    assert!(a.distance(b) > 5.0, "the rider moves");
+    assert!(
+        ((b - a) - (hb - ha)).length() < 1e-6,
+        "by as much as the head: {} vs {}",
+        b - a,
+        hb - ha
+    );
+    // A pin cannot ride on its own rider.
+    h.key("Escape");
+    h.tap(h.editor.document().pins()[1].to.unwrap());
+    h.tap_with(
+        h.editor.document().pins()[0].to.unwrap(),
+        Button::Primary,
+        shift,
+    );
+    h.key("p");
+    assert_eq!(h.editor.document().pins()[1].parent, None);
+    assert!(
+        h.last_message().contains("cannot ride"),
+        "{}",
+        h.last_message()
+    );
+    // Deleting the head pin (after its motion) frees the rider.
+    h.key("Escape");
+    h.tap(h.editor.document().pins()[1].to.unwrap());
+    h.key("Delete");
+    h.key("Delete");
+    let pins = h.editor.document().pins();
+    assert_eq!(pins.len(), 1);
+    assert_eq!(pins[0].parent, None);
+    h.undo();
+    assert_eq!(h.editor.document().pins()[0].parent, Some(1));
+}
+
+#[test]
 fn recording_modes_cycle_and_are_kept_in_the_settings() {
     let mut h = Harness::empty();
     h.draw(&circle((500.0, 400.0), 100.0));

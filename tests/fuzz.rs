@@ -116,6 +116,7 @@ fn one_part(points: Vec<DVec2>) -> Sketch {
         canvas: DVec2::new(1000.0, 800.0),
         parts: vec![PartStroke::new("p", points)],
         pins: Vec::new(),
+        loop_s: None,
     }
 }
 
@@ -174,6 +175,7 @@ fn counts_beyond_reason_are_refused() {
             .map(|i| PartStroke::new(format!("p{i}"), circle(DVec2::new(i as f64, 0.0), 5.0, 8)))
             .collect(),
         pins: Vec::new(),
+        loop_s: None,
     };
     let e = reconstruct(&many, &ReconstructParams::default(), &NoClock).unwrap_err();
     assert!(e.to_string().contains("257 parts"), "{e}");

@@ -6,10 +6,14 @@
 //! Spaces and units: positions are pin targets in **canvas px** (x right, y down; pins are 2D
 //! constraints, depth is always the solver's); times are **seconds**.
 
+pub mod keys;
 pub mod metronome;
+pub mod played;
 pub mod timeline;
 pub mod track;
 
+pub use keys::Key;
+pub use played::Played;
 pub use timeline::{RecordError, RecordMode, Timeline};
 pub use track::{Track, TrackError};
 

@@ -90,6 +90,8 @@ pub struct Timeline {
     time_s: f64,
     playing: bool,
     recording: Option<Recording>,
+    /// The loop's length when nothing is recorded but some pin has keys (s).
+    keyed_cycle_s: Option<f64>,
 }
 
 impl Timeline {
@@ -157,12 +159,27 @@ impl Timeline {
         self.master()
             .and_then(|m| self.track(m))
             .map(|t| t.duration_s())
+            .or(self.keyed_cycle_s)
+    }
+
+    /// Sets the loop's length for when no motion is recorded (s; keys alone play on it).
+    pub fn set_keyed_cycle(&mut self, cycle_s: Option<f64>) {
+        self.keyed_cycle_s = cycle_s.filter(|c| c.is_finite() && *c > 0.0);
+        self.wrap_clock();
     }
 
     /// Where the clock is in the master cycle (0..1); 0 when nothing is animated.
     pub fn phase(&self) -> f64 {
         match self.cycle_s() {
             Some(c) if c > 0.0 => (self.time_s / c).rem_euclid(1.0),
+            _ => 0.0,
+        }
+    }
+
+    /// The clock in master cycles (it runs over several so slowed motions play through).
+    pub fn cycles(&self) -> f64 {
+        match self.cycle_s() {
+            Some(c) if c > 0.0 => self.time_s / c,
             _ => 0.0,
         }
     }
@@ -227,10 +244,7 @@ impl Timeline {
     /// Every pin's played position at the clock's phase: `None` for pins without motion and for
     /// pins being recorded.
     pub fn positions(&self) -> Vec<Option<DVec2>> {
-        let cycles = match self.cycle_s() {
-            Some(c) if c > 0.0 => self.time_s / c,
-            _ => 0.0,
-        };
+        let cycles = self.cycles();
         let recorded = self.recording_pins();
         self.tracks
             .iter()

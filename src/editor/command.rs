@@ -55,6 +55,12 @@ pub enum Command {
     PasteMotion,
     /// Posing with full 3D rotations or rotations about the view axis (the project's setting).
     Rotations,
+    /// A key pose for the selected pins at the loop's current time.
+    AddKey,
+    /// Recorded motion to keys and back.
+    KeysOrMotion,
+    /// The selected pins ride on the last selected one.
+    ParentPins,
 }
 
 const NAMES: &[(Command, &str)] = &[
@@ -109,6 +115,9 @@ const NAMES: &[(Command, &str)] = &[
     (Command::CopyMotion, "copyMotion"),
     (Command::PasteMotion, "pasteMotion"),
     (Command::Rotations, "rotations"),
+    (Command::AddKey, "addKey"),
+    (Command::KeysOrMotion, "keysOrMotion"),
+    (Command::ParentPins, "parentPins"),
 ];
 
 impl Command {

@@ -3,6 +3,7 @@
 //! Selection, the redraw target and drags name parts and pins by id, never by index, so an edit
 //! that renumbers (a delete, an undo, a layer move) can never make them point at something else.
 
+use crate::animation::Key;
 use crate::formats::project::Project;
 use crate::sketch::format;
 use crate::sketch::{PartStroke, PinSpec};
@@ -32,6 +33,8 @@ impl Document {
         };
         let part_ids = ids(project.sketch.parts.len());
         let pin_ids = ids(project.sketch.pins.len());
+        let mut project = project;
+        hold_parented(&mut project.sketch.pins);
         Document {
             project,
             part_ids,
@@ -89,9 +92,24 @@ impl Document {
             .map(|p| !p.part.as_ref().is_some_and(|n| names.contains(n)))
             .collect();
         let gone = pins_keep.iter().filter(|k| !**k).count();
-        retain_by(&mut self.project.sketch.pins, &pins_keep);
-        retain_by(&mut self.pin_ids, &pins_keep);
+        self.retain_pins(&pins_keep);
         gone
+    }
+
+    /// Keeps the pins marked; parents are renumbered, and a pin whose parent goes keeps its own
+    /// motion and no parent.
+    fn retain_pins(&mut self, keep: &[bool]) {
+        let mut new_index = Vec::with_capacity(keep.len());
+        let mut n = 0;
+        for &k in keep {
+            new_index.push(k.then_some(n));
+            n += usize::from(k);
+        }
+        for p in &mut self.project.sketch.pins {
+            p.parent = p.parent.and_then(|i| new_index.get(i).copied().flatten());
+        }
+        retain_by(&mut self.project.sketch.pins, keep);
+        retain_by(&mut self.pin_ids, keep);
     }
 
     pub fn push_pin(&mut self, pin: PinSpec, id: Id) {
@@ -102,8 +120,7 @@ impl Document {
     /// Removes the pins; their motions go with them.
     pub fn remove_pins(&mut self, ids: &[Id]) {
         let keep: Vec<bool> = self.pin_ids.iter().map(|id| !ids.contains(id)).collect();
-        retain_by(&mut self.project.sketch.pins, &keep);
-        retain_by(&mut self.pin_ids, &keep);
+        self.retain_pins(&keep);
     }
 
     /// `base-N` with the smallest N from the part count up that no part is called.
@@ -149,6 +166,16 @@ impl Document {
             .map(|p| 96 + p.motion.as_ref().map_or(0, |m| m.samples.len() * 16))
             .sum();
         parts + pins
+    }
+}
+
+/// A parented pin with no motion of its own rides where it is held; in the editor that is a key
+/// at the loop's start, since a playing pin's target is overwritten every frame.
+fn hold_parented(pins: &mut [PinSpec]) {
+    for p in pins {
+        if p.parent.is_some() && p.motion.is_none() && p.keys.is_empty() {
+            p.keys = vec![Key::new(0.0, p.to.unwrap_or(p.at))];
+        }
     }
 }
 

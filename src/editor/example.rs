@@ -71,5 +71,6 @@ pub fn example_sketch() -> Sketch {
             PartStroke::new("head", arc(DVec2::new(340.0, 285.0), 62.0, 25.0, 80)),
         ],
         pins: Vec::new(),
+        loop_s: None,
     }
 }

@@ -144,6 +144,18 @@ pub enum Input {
         phase: f64,
         end: bool,
     },
+    /// A key on the loop bar dragged to `phase` (0..1); `end` when let go.
+    KeyTime {
+        pin: usize,
+        key: usize,
+        phase: f64,
+        end: bool,
+    },
+    /// A key on the loop bar deleted.
+    DeleteKey {
+        pin: usize,
+        key: usize,
+    },
     /// The metronome's audio is running now: its free-running beats count from here.
     MetronomeStarted,
     /// The host could not start the metronome's audio.

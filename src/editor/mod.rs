@@ -17,6 +17,7 @@ mod files;
 pub mod history;
 mod inflate;
 pub mod input;
+mod key_poses;
 pub mod keys;
 pub mod layers;
 pub mod model_view;
@@ -34,6 +35,7 @@ pub mod view;
 pub use command::Command;
 pub use document::{Document, Id};
 pub use input::{BuiltModel, Button, Effect, Input, Modifiers, PointerDown, PointerKind, Tone};
+pub use key_poses::KeyMark;
 pub use model_view::ModelView;
 pub use part_panel::{PartPanel, PartProperty};
 pub use view::View;
@@ -179,6 +181,8 @@ pub struct Editor {
     last_error: Option<String>,
     /// A part panel slider is being dragged: its undo step is recorded.
     part_gesture: bool,
+    /// A key is being dragged along the loop bar: the document before, for its undo step.
+    key_drag: Option<Document>,
     /// The part panel last published (a change is told with [`Effect::Toolbar`]).
     panel_sent: Option<PartPanel>,
     effects: Vec<Effect>,
@@ -235,6 +239,7 @@ impl Editor {
             playing_frame: false,
             last_error: None,
             part_gesture: false,
+            key_drag: None,
             panel_sent: None,
             effects: Vec::new(),
         };
@@ -305,6 +310,13 @@ impl Editor {
                 self.autosave();
             }
             Input::Scrub { phase, end } => self.scrub(phase, end),
+            Input::KeyTime {
+                pin,
+                key,
+                phase,
+                end,
+            } => self.move_key(pin, key, phase, end),
+            Input::DeleteKey { pin, key } => self.delete_key(pin, key),
             Input::MetronomeStarted => {
                 // The first click, beat one, comes right away.
                 self.metronome_origin_ms = self.now_ms + 30.0;
@@ -381,7 +393,8 @@ impl Editor {
     }
 
     fn load_motions(&mut self) {
-        if let Err(e) = self.motion.load(self.doc.pins()) {
+        let s = &self.doc.project.sketch;
+        if let Err(e) = self.motion.load(&s.pins, s.loop_s) {
             self.fail(format!("The recorded motions could not be used: {e}"));
         }
     }
@@ -950,6 +963,9 @@ impl Editor {
             CopyMotion => self.copy_motion(),
             PasteMotion => self.paste_motion(),
             Rotations => self.toggle_rotations(),
+            AddKey => self.add_keys(),
+            KeysOrMotion => self.keys_or_motion(),
+            ParentPins => self.parent_pins(),
         }
     }
 
@@ -1163,6 +1179,7 @@ impl Editor {
                 }
             }),
             metronome: self.doc.project.settings.metronome,
+            keys: self.key_marks(),
         }
     }
 
@@ -1286,6 +1303,8 @@ pub struct MotionState {
     pub beats: Option<u32>,
     /// The metronome is on (the loop bar shows its beats).
     pub metronome: bool,
+    /// The selected pins' keys.
+    pub keys: Vec<KeyMark>,
 }
 
 fn record_mode_hint(m: RecordMode) -> &'static str {

@@ -3,7 +3,10 @@
 //! them; the timeline is handed them again after every change of the pin list. Pins are named
 //! by their index in that list (a take in progress ends before any edit renumbers them).
 
-use crate::animation::{RecordError, RecordMode, Timeline, Track, TrackError};
+use crate::animation::played;
+use crate::animation::{
+    Played, RecordError, RecordMode, Timeline, Track, TrackError, SAMPLE_RATE_HZ,
+};
 use crate::sketch::PinSpec;
 use glam::DVec2;
 use std::collections::HashMap;
@@ -27,6 +30,8 @@ pub struct Motion {
     pub recorded: Vec<usize>,
     /// From the take's start to the nearest free-running metronome beat (s).
     beat_s: Option<f64>,
+    /// The sketch's loop for keys alone (s), as last loaded.
+    loop_s: Option<f64>,
 }
 
 impl Default for Motion {
@@ -41,19 +46,38 @@ impl Default for Motion {
             revision: 0,
             recorded: Vec::new(),
             beat_s: None,
+            loop_s: None,
         }
     }
 }
 
 impl Motion {
-    /// Takes the pins' motions into the timeline; all or nothing.
-    pub fn load(&mut self, pins: &[PinSpec]) -> Result<(), TrackError> {
+    /// Takes the pins' motions into the timeline; all or nothing. `loop_s`: the sketch's loop
+    /// for keys alone (s).
+    pub fn load(&mut self, pins: &[PinSpec], loop_s: Option<f64>) -> Result<(), TrackError> {
         self.timeline
             .set_tracks(pins.iter().map(|p| p.motion.clone()).collect())?;
+        self.loop_s = loop_s;
+        self.timeline
+            .set_keyed_cycle(played::keyed_loop_s(pins, loop_s));
         self.recorded.clear();
         self.dirty = true;
         self.revision += 1;
         Ok(())
+    }
+
+    /// The pins' keys changed (a key dragged): they are played again from the next tick, and
+    /// the loop of keys takes its new length.
+    pub fn touch(&mut self) {
+        self.dirty = true;
+        self.revision += 1;
+    }
+
+    /// After an edit of keys: the loop of keys takes the length they need.
+    pub fn load_keys(&mut self, pins: &[PinSpec]) {
+        self.timeline
+            .set_keyed_cycle(played::keyed_loop_s(pins, self.loop_s));
+        self.touch();
     }
 
     /// Writes the timeline's motions back onto the pins.
@@ -118,7 +142,37 @@ impl Motion {
         self.recorded.clear();
         let r = self.timeline.end_recording_on_beat(self.beat_s.take());
         self.store(pins);
-        r.map(|_| ())
+        let taken = r?;
+        // A parented pin was dragged where it was seen, its parents' carry included: it keeps
+        // the motion relative to them.
+        let carried: Vec<usize> = taken
+            .into_iter()
+            .filter(|&i| pins.get(i).is_some_and(|p| p.parent.is_some()))
+            .collect();
+        if !carried.is_empty() {
+            let played = self.played(pins);
+            let own: Vec<(usize, Track)> = carried
+                .iter()
+                .filter_map(|&i| {
+                    let mut m = pins[i].motion.clone()?;
+                    let per_cycle = m.len() as f64 * 2f64.powi(m.speed_log2);
+                    for (k, s) in m.samples.iter_mut().enumerate() {
+                        let cycles = (k as f64 - m.offset as f64) / per_cycle;
+                        let d = played.carry(i, cycles);
+                        *s = [s[0] - d.x, s[1] - d.y];
+                    }
+                    m.quantize();
+                    Some((i, m))
+                })
+                .collect();
+            for (i, m) in own {
+                pins[i].motion = Some(m);
+            }
+            // Finite samples moved by finite carries: the timeline takes them (a refusal would
+            // leave it holding the take as seen, which still plays).
+            let _ = self.load(pins, self.loop_s);
+        }
+        Ok(())
     }
 
     /// One frame at host time `now_ms`: the clock moves on by wall time (a take samples the
@@ -138,7 +192,8 @@ impl Motion {
             self.timeline.advance(dt / 1000.0);
         }
         let mut any = false;
-        for (i, (p, pos)) in pins.iter_mut().zip(self.timeline.positions()).enumerate() {
+        let played = self.played_at(pins, self.timeline.cycles());
+        for (i, (p, pos)) in pins.iter_mut().zip(played).enumerate() {
             if let Some(pos) = pos {
                 p.to = Some(pos + self.shift.get(&i).copied().unwrap_or(DVec2::ZERO));
                 any = true;
@@ -149,10 +204,39 @@ impl Motion {
         moved
     }
 
+    /// What plays the pins now.
+    pub fn played<'a>(&'a self, pins: &'a [PinSpec]) -> Played<'a> {
+        Played {
+            pins,
+            tracks: self.timeline.tracks(),
+            cycle_s: self.timeline.cycle_s().unwrap_or(0.0),
+            recording: self.timeline.recording_pins(),
+        }
+    }
+
+    /// Every pin's played target at `cycles` (canvas px); `None` where a pin is not animated.
+    pub fn played_at(&self, pins: &[PinSpec], cycles: f64) -> Vec<Option<DVec2>> {
+        let played = self.played(pins);
+        (0..pins.len()).map(|i| played.at(i, cycles)).collect()
+    }
+
     /// Pin `i`'s trajectory as drawn (shifted while dragged) and the sample not joined to the
-    /// next (`None`: a closed loop).
-    pub fn trajectory(&self, i: usize) -> Option<(Vec<DVec2>, Option<usize>)> {
-        let (mut points, gap) = self.timeline.trajectory(i)?;
+    /// next (`None`: a closed loop). A pin with keys or carried by a parent shows the path it
+    /// plays over one loop.
+    pub fn trajectory(&self, i: usize, pins: &[PinSpec]) -> Option<(Vec<DVec2>, Option<usize>)> {
+        let plain = pins
+            .get(i)
+            .is_some_and(|p| p.keys.is_empty() && p.parent.is_none());
+        let (mut points, gap) = if plain || self.recorded.contains(&i) {
+            self.timeline.trajectory(i)?
+        } else {
+            let played = self.played(pins);
+            let cycle_s = played.cycle_s;
+            let n = ((cycle_s * SAMPLE_RATE_HZ).round() as usize).clamp(1, 2_000);
+            let points: Option<Vec<DVec2>> =
+                (0..n).map(|k| played.at(i, k as f64 / n as f64)).collect();
+            (points?, None)
+        };
         if let Some(s) = self.shift.get(&i) {
             for p in &mut points {
                 *p += *s;

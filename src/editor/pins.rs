@@ -122,6 +122,16 @@ impl Editor {
             .zip(&self.doc.pin_ids)
             .map(|(p, &pid)| (pid, p.to.unwrap_or(p.at)))
             .collect();
+        // Keys are set at one time of the loop: a keyed pin is posed with the loop paused.
+        let keyed = self
+            .selected_pins
+            .iter()
+            .filter_map(|&id| self.doc.pin(id))
+            .any(|p| p.motion.is_none() && !p.keys.is_empty());
+        if keyed && !self.motion.armed && self.motion.is_playing() {
+            self.motion.set_playing(false);
+            self.effects.push(Effect::Toolbar);
+        }
         self.drags.push(Drag {
             pointer: d.id,
             pin: id,
@@ -168,10 +178,16 @@ impl Editor {
         }
         let recording = self.drags[k].recording;
         for (id, i) in moving {
-            let animated = self.doc.pins()[i].motion.is_some();
+            let p = &self.doc.pins()[i];
+            let (animated, keyed) = (p.motion.is_some(), !p.keys.is_empty());
             if animated && !recording {
                 // An animated pin dragged without recording takes its whole trajectory along.
                 self.motion.shift.insert(i, delta);
+            } else if keyed && !recording {
+                // A keyed pin dragged: its key at this time of the loop follows.
+                if let Some(from) = self.drags[k].from.get(&id).copied() {
+                    self.drag_keyed(i, from + delta);
+                }
             } else if let Some(from) = self.drags[k].from.get(&id).copied() {
                 self.doc.project.sketch.pins[i].to = Some(from + delta);
             }
@@ -195,6 +211,7 @@ impl Editor {
             if self.doc.project.sketch != d.before.project.sketch {
                 self.history.push(d.before);
             }
+            self.motion.load_keys(self.doc.pins());
         } else {
             if d.recording {
                 self.motion.cancel();
@@ -251,12 +268,21 @@ impl Editor {
             .iter()
             .filter_map(|&id| self.doc.pin_index(id))
             .collect();
-        let animated = indices.iter().any(|&i| self.doc.pins()[i].motion.is_some());
+        let animated = indices.iter().any(|&i| {
+            let p = &self.doc.pins()[i];
+            p.motion.is_some() || !p.keys.is_empty()
+        });
         self.begin_edit(false);
         if animated {
-            // As the reference: selected pins with motion lose the motion first; the pins stay.
+            // As the reference: selected pins with motion lose the motion (and keys) first; the
+            // pins stay.
             self.motion.timeline.remove(&indices);
             self.motion.store(&mut self.doc.project.sketch.pins);
+            for &i in &indices {
+                let p = &mut self.doc.project.sketch.pins[i];
+                p.keys.clear();
+                p.parent = None;
+            }
         } else {
             self.doc.remove_pins(&ids);
             self.selected_pins.clear();
@@ -395,11 +421,12 @@ impl Editor {
                 Some(_) => self.doc.pins().iter().map(|p| self.pin_depth(p)).collect(),
                 None => vec![0.0; self.doc.pins().len()],
             };
-            for (i, (p, id)) in self.doc.pins().iter().zip(&self.doc.pin_ids).enumerate() {
-                if p.motion.is_none() && !self.motion.recorded.contains(&i) {
+            let played = self.motion.played(self.doc.pins());
+            for (i, id) in self.doc.pin_ids.iter().enumerate() {
+                if !played.is_animated(i) && !self.motion.recorded.contains(&i) {
                     continue;
                 }
-                let Some((mut points, gap)) = self.motion.trajectory(i) else {
+                let Some((mut points, gap)) = self.motion.trajectory(i, self.doc.pins()) else {
                     continue;
                 };
                 if turn.is_some() {

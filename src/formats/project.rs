@@ -145,6 +145,7 @@ impl Default for Project {
                 canvas: DEFAULT_CANVAS,
                 parts: Vec::new(),
                 pins: Vec::new(),
+                loop_s: None,
             },
             settings: Settings::default(),
             tracing_image: None,

@@ -200,6 +200,7 @@ pub fn import(bytes: &[u8]) -> Result<(Project, Vec<String>), ReferenceError> {
                 canvas: REFERENCE_CANVAS,
                 parts,
                 pins,
+                loop_s: None,
             },
             settings,
             tracing_image,
@@ -433,12 +434,10 @@ fn bind_pins(
         .enumerate()
         .map(|(i, p)| match part_of_region.get(&p.region) {
             Some(name) => Some(PinSpec {
-                name: None,
-                at: p.rest,
                 to: Some(p.current),
                 side: if p.back { Side::Back } else { Side::Front },
                 part: Some(name.clone()),
-                motion: None,
+                ..PinSpec::at(p.rest)
             }),
             None => {
                 notes.push(format!(

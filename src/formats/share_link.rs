@@ -21,9 +21,11 @@
 use super::bounded_inflate::{bounded_inflate, Framing, InflateError};
 use super::plain_text::{self, TextProblem};
 use super::project::{Image, Project, Rotations, Settings, View, RECORD_MODES};
+use crate::animation::keys::{self, Key, MAX_KEYS, MAX_KEY_S};
 use crate::animation::metronome::BPM_RANGE;
 use crate::animation::track::{MAX_ORDER, MAX_SAMPLES, SPEED_LOG2_RANGE};
-use crate::animation::Track;
+use crate::animation::{played, Track, SAMPLE_RATE_HZ};
+use crate::sketch::format::MIN_LOOP_S;
 use crate::sketch::limits::STIFFNESS_RANGE;
 use crate::sketch::{PartStroke, PinSpec, Side, Sketch};
 use base64::Engine;
@@ -71,6 +73,8 @@ const FLAG_TITLE: u8 = 1;
 const FLAG_VIEW: u8 = 2;
 const FLAG_TRACING: u8 = 4;
 const FLAG_BACKGROUND: u8 = 8;
+/// The loop's length for keys alone follows the title (a varint of 60 Hz samples).
+const FLAG_LOOP: u8 = 16;
 const PART_PRESSURES: u8 = 1;
 /// The part's stiffness follows its flags (a varint of thousandths); without it, 1.
 const PART_STIFFNESS: u8 = 2;
@@ -80,6 +84,11 @@ const PIN_BACK: u8 = 4;
 const PIN_MOTION: u8 = 8;
 const PIN_PART_INDEX: u8 = 16;
 const PIN_PART_NAME: u8 = 32;
+/// Key poses follow: their count, then each key's time in 60 Hz samples and its position (a
+/// curve from the pin's target).
+const PIN_KEYS: u8 = 64;
+/// The index of the pin's parent follows.
+const PIN_PARENT: u8 = 128;
 const SETTING_METRONOME: u8 = 1;
 const SETTING_SHOW_PINS: u8 = 2;
 const SETTING_FULL_ROTATIONS: u8 = 4;
@@ -391,6 +400,7 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         (view.is_some(), FLAG_VIEW),
         (tracing.is_some(), FLAG_TRACING),
         (background.is_some(), FLAG_BACKGROUND),
+        (s.loop_s.is_some(), FLAG_LOOP),
     ] {
         if on {
             flags |= bit;
@@ -411,6 +421,14 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
     w.varint((s.canvas.y * QUANTA_PER_PX).round() as u64);
     if !title.is_empty() {
         w.text(&title);
+    }
+    if let Some(l) = s.loop_s {
+        if !(l.is_finite() && (MIN_LOOP_S..=MAX_KEY_S).contains(&l)) {
+            return Err(ShareLinkError::Invalid(format!(
+                "the loop lasts {l} s, outside {MIN_LOOP_S:.3} to {MAX_KEY_S} s"
+            )));
+        }
+        w.varint((l * SAMPLE_RATE_HZ).round() as u64);
     }
     let st = &project.settings;
     if !st.tempo_bpm.is_finite() {
@@ -513,6 +531,8 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
             (pin.motion.is_some(), PIN_MOTION),
             (part_index.is_some(), PIN_PART_INDEX),
             (pin.part.is_some() && part_index.is_none(), PIN_PART_NAME),
+            (!pin.keys.is_empty(), PIN_KEYS),
+            (pin.parent.is_some(), PIN_PARENT),
         ] {
             if on {
                 f |= bit;
@@ -554,6 +574,25 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             write_curve(&mut w, origin, &q);
+        }
+        if !pin.keys.is_empty() {
+            keys::validate(&pin.keys).map_err(|e| {
+                ShareLinkError::Invalid(format!("the keys of pin {i} cannot be shared: {e}"))
+            })?;
+            w.varint(pin.keys.len() as u64);
+            for k in &pin.keys {
+                w.varint((k.t * SAMPLE_RATE_HZ).round() as u64);
+            }
+            let q = pin
+                .keys
+                .iter()
+                .enumerate()
+                .map(|(k, key)| quantise(key.at(), || format!("key {k} of pin {i}")))
+                .collect::<Result<Vec<_>, _>>()?;
+            write_curve(&mut w, origin, &q);
+        }
+        if let Some(parent) = pin.parent {
+            w.varint(parent as u64);
         }
     }
     for image in [tracing, background].into_iter().flatten() {
@@ -732,7 +771,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
     let mut r = Reader { bytes, at: 0 };
     let mut notes = Vec::new();
     let flags = r.u8("the header")?;
-    if flags & !(FLAG_TITLE | FLAG_VIEW | FLAG_TRACING | FLAG_BACKGROUND) != 0 {
+    if flags & !(FLAG_TITLE | FLAG_VIEW | FLAG_TRACING | FLAG_BACKGROUND | FLAG_LOOP) != 0 {
         return Err(ShareLinkError::Invalid(format!(
             "unknown header flags {flags:#04x}"
         )));
@@ -751,6 +790,17 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         r.text("the title", MAX_TITLE_BYTES, || "title".into())?
     } else {
         String::new()
+    };
+    let loop_s = if flags & FLAG_LOOP != 0 {
+        let l = r.varint("the loop")? as f64 / SAMPLE_RATE_HZ;
+        if !(MIN_LOOP_S..=MAX_KEY_S).contains(&l) {
+            return Err(ShareLinkError::Invalid(format!(
+                "the loop lasts {l} s, outside {MIN_LOOP_S:.3} to {MAX_KEY_S} s"
+            )));
+        }
+        Some(l)
+    } else {
+        None
     };
     let tempo = r.varint("the settings")? as f64 / 100.0;
     if !BPM_RANGE.contains(&tempo) {
@@ -857,11 +907,9 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
     let mut total_samples = 0;
     for i in 0..n_pins {
         let f = r.u8("a pin")?;
-        let known = PIN_NAME | PIN_TO | PIN_BACK | PIN_MOTION | PIN_PART_INDEX | PIN_PART_NAME;
-        if f & !known != 0 || f & (PIN_PART_INDEX | PIN_PART_NAME) == PIN_PART_INDEX | PIN_PART_NAME
-        {
+        if f & (PIN_PART_INDEX | PIN_PART_NAME) == PIN_PART_INDEX | PIN_PART_NAME {
             return Err(ShareLinkError::Invalid(format!(
-                "pin {i} has unknown flags {f:#04x}"
+                "pin {i} has unknown flags {f:#04x} (it names its part twice)"
             )));
         }
         let name = if f & PIN_NAME != 0 {
@@ -936,6 +984,34 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         } else {
             None
         };
+        let keys = if f & PIN_KEYS != 0 {
+            // A key takes at least 3 bytes (its time, its position).
+            let n = r.count("keys", MAX_KEYS, 3)?;
+            let mut times = Vec::with_capacity(n);
+            for k in 0..n {
+                let t = r.varint("a key")? as f64 / SAMPLE_RATE_HZ;
+                if t > MAX_KEY_S {
+                    return Err(ShareLinkError::Invalid(format!(
+                        "key {k} of pin {i} is at {t} s, beyond {MAX_KEY_S} s"
+                    )));
+                }
+                times.push(t);
+            }
+            let q = read_curve(&mut r, origin, n, "keys", || format!("a key of pin {i}"))?;
+            let given: Vec<Key> = times
+                .into_iter()
+                .zip(q)
+                .map(|(t, q)| Key::new(t, px(q)))
+                .collect();
+            keys::normalized(&given)
+        } else {
+            Vec::new()
+        };
+        let parent = if f & PIN_PARENT != 0 {
+            Some(r.varint("a pin's parent")? as usize)
+        } else {
+            None
+        };
         pins.push(PinSpec {
             name,
             at: px(at),
@@ -947,8 +1023,12 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
             },
             part,
             motion,
+            keys,
+            parent,
         });
     }
+    played::validate_parents(&pins)
+        .map_err(|e| ShareLinkError::Invalid(format!("its pins cannot be played: {e}")))?;
     let tracing_image = if flags & FLAG_TRACING != 0 {
         Some(image(&mut r, "tracing image")?)
     } else {
@@ -969,6 +1049,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
                 canvas: DVec2::from(canvas),
                 parts,
                 pins,
+                loop_s,
             },
             settings,
             tracing_image,

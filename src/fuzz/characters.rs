@@ -414,6 +414,7 @@ pub fn character(seed: u64) -> Character {
             canvas: DVec2::new(1000.0, 800.0),
             parts,
             pins: Vec::new(),
+            loop_s: None,
         },
         body,
     }

@@ -2,6 +2,8 @@
 //! whole-file validation and write back losslessly.
 
 use super::{PartStroke, PinSpec, Side, Sketch};
+use crate::animation::keys::{self, Key, KeysError};
+use crate::animation::played::{self, ParentError};
 use crate::animation::{Track, TrackError};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -25,6 +27,13 @@ pub enum FormatError {
         pin: usize,
         error: TrackError,
     },
+    /// A pin's keys cannot be played.
+    Keys {
+        pin: usize,
+        error: KeysError,
+    },
+    /// A pin's parent is missing or makes a loop.
+    Parent(ParentError),
 }
 
 impl fmt::Display for FormatError {
@@ -43,6 +52,10 @@ impl fmt::Display for FormatError {
             FormatError::Motion { pin, error } => {
                 write!(f, "its recorded motions are damaged (pin {pin}: {error})")
             }
+            FormatError::Keys { pin, error } => {
+                write!(f, "its key poses are damaged (pin {pin}: {error})")
+            }
+            FormatError::Parent(e) => write!(f, "its pins' parents cannot be played: {e}"),
         }
     }
 }
@@ -84,6 +97,12 @@ struct FilePin {
     /// This app's addition: the pin's recorded looping motion. Other readers ignore it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     motion: Option<Track>,
+    /// This app's addition: key poses, `[{"t": s, "to": [x, y]}]`. Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    keys: Vec<Key>,
+    /// This app's addition: the index of the pin whose motion this one rides on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    parent: Option<usize>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -95,7 +114,13 @@ struct FileSketch {
     parts: Vec<FilePart>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pins: Vec<FilePin>,
+    /// This app's addition: the loop's length (s) when keys alone play.
+    #[serde(rename = "loop", default, skip_serializing_if = "Option::is_none")]
+    loop_s: Option<f64>,
 }
+
+/// The shortest loop a file may give (s): one 60 Hz sample.
+pub const MIN_LOOP_S: f64 = 1.0 / 60.0;
 
 /// Default drawing area when a file names none (px).
 pub const DEFAULT_CANVAS: DVec2 = DVec2::new(1000.0, 800.0);
@@ -233,6 +258,7 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
                 m.validate()
                     .map_err(|error| FormatError::Motion { pin: i, error })?;
             }
+            keys::validate(&p.keys).map_err(|error| FormatError::Keys { pin: i, error })?;
             Ok(PinSpec {
                 name: p.name,
                 at: finite(p.at, || format!("pins[{i}].at"))?,
@@ -246,13 +272,25 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
                     m.offset = m.offset.rem_euclid(m.len() as i64);
                     m
                 }),
+                keys: keys::normalized(&p.keys),
+                parent: p.parent,
             })
         })
         .collect::<Result<Vec<_>, FormatError>>()?;
+    played::validate_parents(&pins).map_err(FormatError::Parent)?;
+    if let Some(l) = file.loop_s {
+        if !(l.is_finite() && (MIN_LOOP_S..=keys::MAX_KEY_S).contains(&l)) {
+            return Err(FormatError::Parse(format!(
+                "\"loop\" is {l} s; a loop lasts from {MIN_LOOP_S:.3} to {} s",
+                keys::MAX_KEY_S
+            )));
+        }
+    }
     let sketch = Sketch {
         canvas,
         parts,
         pins,
+        loop_s: file.loop_s.map(keys::snap_s),
     };
     super::limits::check(&sketch).map_err(|e| FormatError::Parse(e.to_string()))?;
     Ok((sketch, notes))
@@ -287,8 +325,11 @@ fn file_of(sketch: &Sketch) -> FileSketch {
                 side: (p.side == Side::Back).then_some(Side::Back),
                 part: p.part.clone(),
                 motion: p.motion.clone(),
+                keys: p.keys.clone(),
+                parent: p.parent,
             })
             .collect(),
+        loop_s: sketch.loop_s,
     }
 }
 

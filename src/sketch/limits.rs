@@ -134,7 +134,11 @@ pub fn check(sketch: &Sketch) -> Result<(), LimitError> {
             .motion
             .iter()
             .flat_map(|m| m.samples.iter().map(|s| DVec2::new(s[0], s[1])));
-        let all = std::iter::once(pin.at).chain(pin.to).chain(samples);
+        let keyed = pin.keys.iter().map(|k| k.at());
+        let all = std::iter::once(pin.at)
+            .chain(pin.to)
+            .chain(samples)
+            .chain(keyed);
         for q in all {
             if let Some(v) = far(q) {
                 return Err(LimitError::FarAway {

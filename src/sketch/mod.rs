@@ -9,7 +9,7 @@ pub mod format;
 pub mod limits;
 pub mod merge;
 
-use crate::animation::Track;
+use crate::animation::{Key, Track};
 use glam::DVec2;
 
 /// Which of a part's two surfaces: the one facing the viewer or the one facing away.
@@ -78,6 +78,11 @@ pub struct PinSpec {
     pub part: Option<String>,
     /// A recorded looping motion of the pin's target (canvas px at 60 samples per second).
     pub motion: Option<Track>,
+    /// Key poses (played when there is no recorded motion; see [`crate::animation::keys`]).
+    pub keys: Vec<Key>,
+    /// The pin whose motion this one rides on (an index into the sketch's pins; see
+    /// [`crate::animation::played`]).
+    pub parent: Option<usize>,
 }
 
 impl PinSpec {
@@ -90,6 +95,8 @@ impl PinSpec {
             side: Side::Front,
             part: None,
             motion: None,
+            keys: Vec::new(),
+            parent: None,
         }
     }
 }
@@ -101,6 +108,9 @@ pub struct Sketch {
     pub canvas: DVec2,
     pub parts: Vec<PartStroke>,
     pub pins: Vec<PinSpec>,
+    /// The loop's length (s) when no motion is recorded and keys alone play; `None`: as long as
+    /// the keys need ([`crate::animation::keys::loop_s`]). A recorded master motion overrides it.
+    pub loop_s: Option<f64>,
 }
 
 impl Sketch {
@@ -121,6 +131,9 @@ impl Sketch {
                     q[0] *= s;
                     q[1] *= s;
                 }
+            }
+            for k in &mut pin.keys {
+                k.to = [k.to[0] * s, k.to[1] * s];
             }
         }
         out

@@ -27,6 +27,7 @@ pub fn sketch(parts: Vec<PartStroke>) -> Sketch {
         canvas: DVec2::new(1000.0, 800.0),
         parts,
         pins: Vec::new(),
+        loop_s: None,
     }
 }
 

@@ -324,6 +324,32 @@ impl WebEditor {
         self.handle(Input::Scrub { phase, end }, now)
     }
 
+    /// Key `key` of pin `pin` dragged along the loop bar to `phase` (0..1); `end` when let go.
+    #[wasm_bindgen(js_name = moveKey)]
+    pub fn move_key(&mut self, pin: u32, key: u32, phase: f64, end: bool, now: f64) -> String {
+        self.handle(
+            Input::KeyTime {
+                pin: pin as usize,
+                key: key as usize,
+                phase,
+                end,
+            },
+            now,
+        )
+    }
+
+    /// Key `key` of pin `pin` deleted from the loop bar.
+    #[wasm_bindgen(js_name = deleteKey)]
+    pub fn delete_key(&mut self, pin: u32, key: u32, now: f64) -> String {
+        self.handle(
+            Input::DeleteKey {
+                pin: pin as usize,
+                key: key as usize,
+            },
+            now,
+        )
+    }
+
     /// The metronome's audio started (creating it can take a while): beat one is now.
     #[wasm_bindgen(js_name = metronomeStarted)]
     pub fn metronome_started(&mut self, now: f64) -> String {
@@ -488,6 +514,8 @@ impl WebEditor {
                     "part": p.part,
                     "animated": p.motion.is_some(),
                     "samples": p.motion.as_ref().map_or(0, |m| m.len()),
+                    "keys": p.keys.iter().map(|k| serde_json::json!({"t": k.t, "to": k.to})).collect::<Vec<_>>(),
+                    "parent": p.parent,
                 })
             })
             .collect();
