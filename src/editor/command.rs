@@ -13,6 +13,8 @@ pub enum Command {
     SelectAll,
     Deselect,
     Duplicate,
+    /// The selected parts copied flipped about their vertical axis, beside them.
+    MirrorDuplicate,
     LayerUp,
     LayerDown,
     LayerFront,
@@ -68,6 +70,7 @@ const NAMES: &[(Command, &str)] = &[
     (Command::SelectAll, "selectAll"),
     (Command::Deselect, "deselect"),
     (Command::Duplicate, "duplicate"),
+    (Command::MirrorDuplicate, "mirrorDuplicate"),
     (Command::LayerUp, "layerUp"),
     (Command::LayerDown, "layerDown"),
     (Command::LayerFront, "layerFront"),

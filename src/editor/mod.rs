@@ -19,6 +19,7 @@ mod inflate;
 pub mod input;
 pub mod keys;
 pub mod layers;
+pub mod mirror;
 pub mod model_view;
 mod motion;
 pub mod overlay;
@@ -804,6 +805,7 @@ impl Editor {
                 self.effects.push(Effect::Redraw);
             }
             Duplicate => self.duplicate_selected(),
+            MirrorDuplicate => self.mirror_selected(),
             LayerUp => self.layer_or_motion(layers::LayerStep::Nearer),
             LayerDown => self.layer_or_motion(layers::LayerStep::Farther),
             LayerFront => self.layer_or_motion(layers::LayerStep::Front),
