@@ -141,7 +141,7 @@ fn shift_d_adds_the_mirror_image_beside_the_selection_and_undo_takes_it_back() {
     let (v0, v1) = (volume(&original), volume(copy));
     assert!(v0 > 0.0 && v1 > 0.0);
     assert!(
-        (v0 - v1).abs() < 0.005 * v0,
+        (v0 - v1).abs() < 0.001 * v0,
         "mirror volume {v1} vs original {v0}"
     );
 
@@ -157,7 +157,7 @@ fn shift_d_adds_the_mirror_image_beside_the_selection_and_undo_takes_it_back() {
         },
         20.0,
     );
-    assert_eq!(e.document().parts(), [original.clone()]);
+    assert_eq!(e.document().parts(), std::slice::from_ref(&original));
     e.handle(Input::Command(Command::Redo), 30.0);
     assert_eq!(e.document().parts().len(), 2);
     assert_eq!(&e.document().parts()[1], copy);

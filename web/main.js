@@ -5,6 +5,7 @@
 import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
+import { Gallery } from './gallery.js';
 import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showBackground, showProjects, linkUrl, decodedImage, decodedBackground, whenStored, storedProjects } from './work.js';
 import { ExportDialog } from './export.js';
 import { attachPartPanel, syncPartPanel } from './part-panel.js';
@@ -326,6 +327,9 @@ async function start() {
   const { saved, legacy } = await openStore();
   editor = new WebEditor(!saved && !legacy && !TEST);
   attachWork({ editor, run, showMessage, requestDraw, syncToolbar, scene: () => scene, projectsEl: $('projects') });
+  const gallery = new Gallery($('gallery'), { editor: () => editor, run, now, opened: () => { syncToolbar(); requestDraw(); } });
+  $('examples').addEventListener('click', () => gallery.show());
+  $('projects').querySelector('.examples').addEventListener('click', () => { $('projects').querySelector('.close').click(); gallery.show(); });
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
@@ -344,6 +348,7 @@ async function start() {
   canvas.width = 1;
   resize();
   restoreAtStart(saved, legacy);
+  if (!saved && !legacy && !TEST && !location.hash) showMessage('Welcome! Draw over the example, or open Examples… for characters that already move.', 8000);
   syncToolbar();
   run(editor.wake(now())); // builds the model ahead of time
   probeSent = now(); probe.port2.postMessage(0);

@@ -14,6 +14,7 @@ pub mod document;
 mod draw;
 pub mod example;
 mod files;
+pub mod gallery;
 pub mod history;
 mod inflate;
 pub mod input;

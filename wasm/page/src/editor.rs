@@ -6,6 +6,7 @@
 //! milliseconds.
 
 use glam::DVec2;
+use monster_mash::editor::gallery;
 use monster_mash::editor::input::PointerSample;
 use monster_mash::editor::{
     BuiltModel, Button, Command, Editor, Effect, Input, Modifiers, PointerDown, PointerKind, Start,
@@ -274,6 +275,36 @@ impl WebEditor {
     #[wasm_bindgen(js_name = thumbnailSvg)]
     pub fn thumbnail_svg(&self, width: u32, height: u32) -> String {
         self.core.thumbnail_svg(width, height)
+    }
+
+    /// The example gallery, as JSON: `[{key, title, what, thumb}]` (`thumb`: an SVG picture,
+    /// 160 × 120 px, numbers only).
+    #[wasm_bindgen(js_name = examplesJson)]
+    pub fn examples_json(&self) -> String {
+        #[derive(Serialize)]
+        struct Entry {
+            key: &'static str,
+            title: &'static str,
+            what: &'static str,
+            thumb: String,
+        }
+        let list: Vec<Entry> = gallery::examples()
+            .into_iter()
+            .enumerate()
+            .map(|(i, e)| Entry {
+                key: e.key,
+                title: e.title,
+                what: e.what,
+                thumb: gallery::example_thumbnail_svg(i, 160, 120).unwrap_or_default(),
+            })
+            .collect();
+        to_json(&list)
+    }
+
+    /// Opens gallery example `index` as a new project, playing (undoable).
+    #[wasm_bindgen(js_name = openExample)]
+    pub fn open_example(&mut self, index: usize, now: f64) -> String {
+        json(&self.core.open_example(index, now))
     }
 
     /// The tracing image's bytes, to decode and draw (`undefined` when there is none).
