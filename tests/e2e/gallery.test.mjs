@@ -1,10 +1,10 @@
-// The example gallery on both backends: with work open, Examples… lists the examples; picking
+// The example gallery on both backends (and the mirrored duplicate's key): with work open, Examples… lists the examples; picking
 // one opens it as a new project in Animate, playing (the model is on screen and moves from one
 // screenshot to the next); the work before is still among the stored projects, and undo
 // brings it back.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, openApp, waitSettled, waitView, colorsAt, QUADRUPED } from './browser.mjs';
+import { startServer, openApp, clickAt, waitSettled, waitView, colorsAt, QUADRUPED } from './browser.mjs';
 
 let server;
 let base;
@@ -25,6 +25,17 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.equal(await page.evaluate(() => window.__mm.backend), backend);
       // Work of one's own first.
       await page.setInputFiles('#openfile', { name: 'quadruped.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(QUADRUPED)) });
+      await page.waitForFunction(() => window.__mm.parts.length === 6);
+      // Shift+D on the selected head: a mirrored copy in front, undone again.
+      await clickAt(page, 300, 250);
+      await page.waitForFunction(() => window.__mm.selectedParts.length === 1);
+      await page.keyboard.press('Shift+D');
+      await page.waitForFunction(() => window.__mm.parts.length === 7);
+      const [head, copy] = await page.evaluate(() => { const p = JSON.parse(window.__mm.sketchJson()).parts; return [p.find((q) => q.name === 'head'), p[p.length - 1]]; });
+      assert.ok(copy.name.startsWith('head-') && copy.points.length === head.points.length, copy.name);
+      const xs = (q) => q.points.map((pt) => pt[0] ?? pt.x);
+      assert.ok(Math.min(...xs(copy)) > Math.max(...xs(head)), 'the mirrored head lies beside the head');
+      await page.click('#undo');
       await page.waitForFunction(() => window.__mm.parts.length === 6);
       const mine = await page.evaluate(() => window.__mm.sketchJson());
       await page.evaluate(() => window.__mm.stored());
@@ -68,8 +79,8 @@ for (const backend of ['webgpu', 'webgl2']) {
         shots.push(await colorsAt(page, GRID));
       }
       const moved = shots.slice(1).map((s, k) => s.filter((p, i) => differs(p, shots[k][i])).length);
-      console.log(`# ${backend} pixels changed between shots: ${moved}`);
-      assert.ok(moved.filter((n) => n >= 12).length >= 3 && Math.max(...moved) >= 40, `pixels changed as it swims: ${moved}`);
+      console.log(`${backend}: pixels changed between shots: ${moved}`);
+      assert.ok(moved.filter((n) => n >= 30).length >= 3 && Math.max(...moved) >= 80, `pixels changed as it swims: ${moved}`);
       assert.ok(await page.evaluate(() => window.__mm.frameStats.maxViolationPx) < 50);
 
       // The work before is kept: a project of its own, and undo brings it back here.
