@@ -35,7 +35,7 @@ struct Example {
     build: fn() -> Sketch,
 }
 
-fn gallery() -> [Example; 4] {
+fn gallery() -> [Example; 5] {
     [
         Example {
             info: ExampleInfo {
@@ -68,6 +68,14 @@ fn gallery() -> [Example; 4] {
                 what: "A wave runs from head to tail",
             },
             build: fish,
+        },
+        Example {
+            info: ExampleInfo {
+                key: "bird",
+                title: "Flapping bird",
+                what: "Wings beat out of step, the body bobbing",
+            },
+            build: bird,
         },
     ]
 }
@@ -464,6 +472,67 @@ fn fish() -> Sketch {
                 3,
                 |t| wave(1.2, 14.0)(t) + DVec2::new(8.0 * (t - 1.2).cos(), 0.0),
             ),
+        ],
+    }
+}
+
+/// A bird in flight, seen from the side: a body with a head, a beak and a tail stitched on, the
+/// far wing behind the body and the near one in front, both stiff (4). The wings swing about
+/// their roots (the far one a little after the near), the body rises as they come down.
+fn bird() -> Sketch {
+    let n = samples(1.0);
+    let (near, near_dir) = (DVec2::new(470.0, 390.0), DVec2::new(-0.1, -1.0));
+    let (far, far_dir) = (DVec2::new(520.0, 380.0), DVec2::new(0.2, -1.0));
+    let (tail, tail_dir) = (DVec2::new(615.0, 405.0), DVec2::new(1.0, -0.3));
+    let (near_tip, far_tip) = (
+        tip(near, near_dir, 70.0, 180.0),
+        tip(far, far_dir, 70.0, 170.0),
+    );
+    // A wing tip swung about the wing's root by `a` radians (clockwise on screen: down and out),
+    // as an offset from where it is bound; stiff wings follow it whole rather than squashing.
+    let swing = |root: DVec2, tip: DVec2, a: f64| {
+        let v = tip - root;
+        DVec2::from_angle(-a).rotate(v) - v
+    };
+    let stiff = |p: PartStroke| PartStroke {
+        stiffness: 4.0,
+        ..p
+    };
+    // The body's closing segment at its belly, clear of the tail (as the fish's).
+    let mut body = ellipse(DVec2::new(500.0, 420.0), DVec2::new(150.0, 80.0), 100);
+    body.rotate_left(25);
+    Sketch {
+        canvas: DEFAULT_CANVAS,
+        parts: vec![
+            stiff(PartStroke::new("farWing", limb(far, far_dir, 70.0, 170.0))),
+            PartStroke::new("body", body),
+            PartStroke::new("tail", limb(tail, tail_dir, 40.0, 90.0)),
+            PartStroke::new("head", arc(DVec2::new(370.0, 370.0), 55.0, 21.0, 30.0, 72)),
+            PartStroke::new(
+                "beak",
+                limb(DVec2::new(330.0, 365.0), DVec2::new(-1.0, 0.15), 18.0, 45.0),
+            ),
+            stiff(PartStroke::new(
+                "nearWing",
+                limb(near, near_dir, 70.0, 180.0),
+            )),
+        ],
+        pins: vec![
+            moving("body", "body", DVec2::new(520.0, 450.0), n, 0, |t| {
+                DVec2::new(0.0, -8.0 * t.sin())
+            }),
+            moving("nearWing", "nearWing", near_tip, n, 1, |t| {
+                swing(near, near_tip, 0.55 * t.sin())
+            }),
+            moving("farWing", "farWing", far_tip, n, 2, |t| {
+                swing(far, far_tip, 0.5 * ((t - 0.4).sin() + 0.4f64.sin()))
+            }),
+            moving("head", "head", DVec2::new(360.0, 375.0), n, 3, |t| {
+                DVec2::new(0.0, -6.0 * (t - 0.5).sin() - 6.0 * 0.5f64.sin())
+            }),
+            moving("tail", "tail", tip(tail, tail_dir, 40.0, 90.0), n, 4, |t| {
+                DVec2::new(0.0, 8.0 * (t - 1.0).sin() + 8.0 * 1.0f64.sin())
+            }),
         ],
     }
 }
