@@ -14,12 +14,14 @@ pub mod document;
 mod draw;
 pub mod example;
 mod files;
+pub mod gallery;
 pub mod history;
 mod inflate;
 pub mod input;
 mod key_poses;
 pub mod keys;
 pub mod layers;
+pub mod mirror;
 pub mod model_view;
 mod motion;
 pub mod overlay;
@@ -817,6 +819,7 @@ impl Editor {
                 self.effects.push(Effect::Redraw);
             }
             Duplicate => self.duplicate_selected(),
+            MirrorDuplicate => self.mirror_selected(),
             LayerUp => self.layer_or_motion(layers::LayerStep::Nearer),
             LayerDown => self.layer_or_motion(layers::LayerStep::Farther),
             LayerFront => self.layer_or_motion(layers::LayerStep::Front),
