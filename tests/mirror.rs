@@ -36,6 +36,7 @@ fn editor_with(parts: Vec<PartStroke>) -> Editor {
         canvas: DVec2::new(1000.0, 800.0),
         parts,
         pins: Vec::new(),
+        loop_s: None,
     };
     e.handle(
         Input::Open {
@@ -73,6 +74,7 @@ fn volume(p: &PartStroke) -> f64 {
         canvas: DVec2::new(1000.0, 800.0),
         parts: vec![p.clone()],
         pins: Vec::new(),
+        loop_s: None,
     };
     let r = model(&s);
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);

@@ -327,6 +327,7 @@ fn waver() -> Sketch {
                 DVec2::new(8.0 * (t - 0.6).sin(), 3.0 * (2.0 * t).sin())
             }),
         ],
+        loop_s: None,
     }
 }
 
@@ -402,6 +403,7 @@ fn hopper() -> Sketch {
                 |t| hop(0.9, 60.0)(t) + DVec2::new(10.0 * (t - 0.9).cos(), 0.0),
             ),
         ],
+        loop_s: None,
     }
 }
 
@@ -473,6 +475,7 @@ fn fish() -> Sketch {
                 |t| wave(1.2, 14.0)(t) + DVec2::new(8.0 * (t - 1.2).cos(), 0.0),
             ),
         ],
+        loop_s: None,
     }
 }
 
@@ -534,5 +537,6 @@ fn bird() -> Sketch {
                 DVec2::new(0.0, 8.0 * (t - 1.0).sin() + 8.0 * 1.0f64.sin())
             }),
         ],
+        loop_s: None,
     }
 }
