@@ -62,6 +62,9 @@ pub struct BakeParams {
     pub max_iterations: usize,
     /// The most frames captured (see [`MAX_FRAMES`]).
     pub max_frames: usize,
+    /// The project's tempo (beats per minute, `settings.tempo_bpm`): breathing parts breathe
+    /// in beats of it (fitted to the master cycle, as the metronome clicks).
+    pub tempo_bpm: f64,
 }
 
 impl Default for BakeParams {
@@ -75,6 +78,7 @@ impl Default for BakeParams {
             tolerance_px: 0.01,
             max_iterations: 200,
             max_frames: MAX_FRAMES,
+            tempo_bpm: crate::formats::project::DEFAULT_BPM,
         }
     }
 }
@@ -104,8 +108,8 @@ impl fmt::Display for BakeError {
         match self {
             BakeError::NoMotion => write!(
                 f,
-                "nothing moves: no pin has a recorded motion (record one in Animate: press E and \
-                 drag a pin)"
+                "nothing moves: no pin has a recorded motion and no part breathes (record one in \
+                 Animate: press E and drag a pin; or give a part breathing)"
             ),
             BakeError::BadMotion { pin, error } => {
                 write!(f, "the motion of pin \"{pin}\" cannot be played: {error}")
@@ -254,6 +258,8 @@ pub struct Baker {
     cycles: u32,
     /// xy of the last two frames, for the warm start.
     history: Vec<Vec<DVec2>>,
+    /// The beat breathing parts count in (s), when a part breathes.
+    breath_beat_s: Option<f64>,
 }
 
 /// xy iterations between convergence checks.
@@ -282,6 +288,20 @@ impl Baker {
             .unwrap_or(0);
         let loop_cycles = 1u32 << slowest.min(3);
         let cycles = params.cycles.unwrap_or(loop_cycles);
+        if let Some(breath) = b
+            .breath_beat_s
+            .and_then(|beat| crate::solver::breathing::loop_s(&b.settled, beat))
+        {
+            let laps = cycles as f64 * cycle_s / breath;
+            if (laps - laps.round()).abs() > 1e-6 {
+                b.warnings.push(format!(
+                    "the breathing ({breath:.2} s a round) does not fit the clip of {:.2} s a \
+                     whole number of times, so it jumps where the clip loops (give breaths a \
+                     number of beats that divides the loop's)",
+                    cycles as f64 * cycle_s
+                ));
+            }
+        }
         if !cycles.is_multiple_of(loop_cycles) {
             b.warnings.push(format!(
                 "a slowed motion comes round every {loop_cycles} cycles, so a clip of {cycles} \
@@ -403,6 +423,17 @@ impl Baker {
         } else {
             0.0
         };
+        // Breathing counts in beats of the loop; with no motion its own round is the loop.
+        let breathes = crate::solver::breathing::breathes(&settled);
+        let breath_beat_s = breathes.then(|| {
+            crate::sketch::breathing::beat_s(params.tempo_bpm, (cycle_s > 0.0).then_some(cycle_s))
+        });
+        let cycle_s = match breath_beat_s {
+            Some(beat) if cycle_s <= 0.0 => {
+                crate::solver::breathing::loop_s(&settled, beat).unwrap_or(0.0)
+            }
+            _ => cycle_s,
+        };
         Ok(Baker {
             solver,
             settled,
@@ -420,6 +451,7 @@ impl Baker {
             duration_s: 0.0,
             cycles: 0,
             history: Vec::new(),
+            breath_beat_s,
         })
     }
 
@@ -460,6 +492,10 @@ impl Baker {
         };
         let (vt, _) = targets(&self.solver.rest.model, &self.pin_targets(t));
         self.solver.set_pins(&vt)?;
+        if let Some(beat) = self.breath_beat_s {
+            let scales = crate::solver::breathing::part_scales(&self.settled, t, beat);
+            self.solver.set_part_scales(&scales);
+        }
         // The pre-roll only needs xy to reach its steady state (planar rotations: depth does
         // not feed back into xy); depth is solved from the first captured frame on.
         self.converge(self.next + 1 >= self.capture_from)?;
@@ -641,6 +677,14 @@ fn check_params(p: &BakeParams) -> Result<(), BakeError> {
         return Err(BakeError::BadParameter(
             "the convergence tolerance must be a positive number of px".into(),
         ));
+    }
+    if !(p.tempo_bpm.is_finite() && crate::animation::metronome::BPM_RANGE.contains(&p.tempo_bpm)) {
+        return Err(BakeError::BadParameter(format!(
+            "the tempo must be between {} and {} bpm, not {}",
+            crate::animation::metronome::BPM_RANGE.start(),
+            crate::animation::metronome::BPM_RANGE.end(),
+            p.tempo_bpm
+        )));
     }
     if p.preroll_loops > 8 {
         return Err(BakeError::BadParameter(

@@ -577,6 +577,7 @@ fn build_model(
             sketch_index: i,
             inflation: inflation[i],
             stiffness: stiffness_of(p.stiffness),
+            breathing: p.breathing,
         })
         .collect();
     let mut model = Model {

@@ -449,6 +449,7 @@ fn a_mesh_with_no_interior_vertices_does_not_break_the_solver() {
             sketch_index: 0,
             inflation: 1.0,
             stiffness: 1.0,
+            breathing: None,
         }],
         vertex_part: vec![0; 4],
         vertex_role: vec![monster_mash::mesh::VertexRole::Contour; 4],

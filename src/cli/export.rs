@@ -167,6 +167,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ..Default::default()
     };
     params.solver.full_rotations = project.settings.rotations == Rotations::Full;
+    // Breathing counts in beats of the project's tempo.
+    params.tempo_bpm = project.settings.clamp_tempo(project.settings.tempo_bpm);
     match a.value("rotations") {
         None => {}
         Some("planar") => params.solver.full_rotations = false,

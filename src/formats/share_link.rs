@@ -9,7 +9,7 @@
 //! change everything behind it.
 //!
 //! Quantisation: points, pin positions and motion samples to 1/8 canvas px (error ≤ 1/16 px),
-//! inflation and stiffness to 1/1000, pen pressure to 1/255, tempo to 1/100 bpm; the view as 32-bit floats.
+//! inflation, stiffness and breathing amplitude to 1/1000, pen pressure to 1/255, tempo to 1/100 bpm; the view as 32-bit floats.
 //! Decoding then re-encoding gives the same link.
 //!
 //! A link is data from a stranger. Decoding checks everything before using it: the length of the
@@ -24,6 +24,7 @@ use super::project::{Image, Project, Rotations, Settings, View, RECORD_MODES};
 use crate::animation::metronome::BPM_RANGE;
 use crate::animation::track::{MAX_ORDER, MAX_SAMPLES, SPEED_LOG2_RANGE};
 use crate::animation::Track;
+use crate::sketch::breathing::Breathing;
 use crate::sketch::limits::STIFFNESS_RANGE;
 use crate::sketch::{PartStroke, PinSpec, Side, Sketch};
 use base64::Engine;
@@ -74,6 +75,9 @@ const FLAG_BACKGROUND: u8 = 8;
 const PART_PRESSURES: u8 = 1;
 /// The part's stiffness follows its flags (a varint of thousandths); without it, 1.
 const PART_STIFFNESS: u8 = 2;
+/// The part breathes: its amplitude (a varint of thousandths) and beats (a varint) follow the
+/// stiffness; without it, the part does not breathe.
+const PART_BREATHING: u8 = 4;
 const PIN_NAME: u8 = 1;
 const PIN_TO: u8 = 2;
 const PIN_BACK: u8 = 4;
@@ -475,9 +479,20 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         if stiffness != 1000 {
             part_flags |= PART_STIFFNESS;
         }
+        let breathing = p
+            .breathing
+            .map(|b| ((b.amplitude * 1000.0).round() as u64, b.beats as u64))
+            .filter(|&(a, _)| a > 0);
+        if breathing.is_some() {
+            part_flags |= PART_BREATHING;
+        }
         w.0.push(part_flags);
         if stiffness != 1000 {
             w.varint(stiffness);
+        }
+        if let Some((amplitude, beats)) = breathing {
+            w.varint(amplitude);
+            w.varint(beats);
         }
         let q = p
             .points
@@ -815,7 +830,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         let n = r.count("points", MAX_POINTS - total_points, 2)?;
         total_points += n;
         let part_flags = r.u8("a part")?;
-        if part_flags & !(PART_PRESSURES | PART_STIFFNESS) != 0 {
+        if part_flags & !(PART_PRESSURES | PART_STIFFNESS | PART_BREATHING) != 0 {
             return Err(ShareLinkError::Invalid(format!(
                 "part {i} has unknown flags {part_flags:#04x}"
             )));
@@ -832,6 +847,15 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         } else {
             1.0
         };
+        let breathing = if part_flags & PART_BREATHING != 0 {
+            let amplitude = r.varint("a part's breathing")? as f64 / 1000.0;
+            let beats = r.varint("a part's breathing")?;
+            let b = Breathing::new(amplitude, u32::try_from(beats).unwrap_or(u32::MAX))
+                .map_err(|e| ShareLinkError::Invalid(format!("part {i}: {e}")))?;
+            Some(b)
+        } else {
+            None
+        };
         let q = read_curve(&mut r, [0, 0], n, "points", || {
             format!("a point of part {i}")
         })?;
@@ -847,6 +871,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
             inflation,
             stiffness,
             pressures,
+            breathing,
         });
     }
     make_names_unique(&mut parts, &mut notes);

@@ -52,6 +52,8 @@ pub struct ModelPart {
     pub inflation: f64,
     /// Factor on the part's ARAP energy (see [`crate::sketch::PartStroke::stiffness`]).
     pub stiffness: f64,
+    /// Its breathing, if it breathes (see [`crate::sketch::breathing`]).
+    pub breathing: Option<crate::sketch::breathing::Breathing>,
 }
 
 /// A seam where `child` joins `host`'s surface on `side`, as merged vertex ids along the run

@@ -7,7 +7,7 @@ use crate::sketch::Side;
 use glam::DVec3;
 use std::fmt;
 
-const MAGIC: &[u8; 8] = b"MMMODEL2";
+const MAGIC: &[u8; 8] = b"MMMODEL3";
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct PacketError(String);
@@ -123,6 +123,10 @@ pub fn encode(m: &Model) -> Vec<u8> {
         w.u32(p.sketch_index);
         w.f64(p.inflation);
         w.f64(p.stiffness);
+        // Breathing: amplitude and beats, (0, 0) when the part does not breathe.
+        let (a, n) = p.breathing.map_or((0.0, 0), |b| (b.amplitude, b.beats));
+        w.f64(a);
+        w.u32(n as usize);
     }
     w.u32(m.surfaces.len());
     for s in &m.surfaces {
@@ -190,14 +194,26 @@ pub fn decode(bytes: &[u8]) -> Result<Model, PacketError> {
             v => return Err(PacketError(format!("{v} is not a vertex role"))),
         });
     }
-    let np = r.count(24)?;
+    let np = r.count(36)?;
     let mut parts = Vec::with_capacity(np);
     for _ in 0..np {
+        let (name, sketch_index, inflation, stiffness) =
+            (r.str()?, r.u32()? as usize, r.f64()?, r.f64()?);
+        let (amplitude, beats) = (r.f64()?, r.u32()?);
+        let breathing = if beats == 0 {
+            None
+        } else {
+            Some(
+                crate::sketch::breathing::Breathing::new(amplitude, beats)
+                    .map_err(|e| PacketError(format!("part {name}: {e}")))?,
+            )
+        };
         parts.push(ModelPart {
-            name: r.str()?,
-            sketch_index: r.u32()? as usize,
-            inflation: r.f64()?,
-            stiffness: r.f64()?,
+            name,
+            sketch_index,
+            inflation,
+            stiffness,
+            breathing,
         });
     }
     if raw_parts.iter().any(|&p| p as usize >= np.max(1)) {

@@ -25,6 +25,12 @@ pub enum FormatError {
         pin: usize,
         error: TrackError,
     },
+    /// A part's breathing is not `{ "amplitude": 0–0.3, "beats": 1–32 }` (the message says
+    /// what is wrong).
+    Breathing {
+        part: usize,
+        why: String,
+    },
 }
 
 impl fmt::Display for FormatError {
@@ -42,6 +48,9 @@ impl fmt::Display for FormatError {
             FormatError::NonFinite(at) => write!(f, "the sketch holds a non-finite number at {at}"),
             FormatError::Motion { pin, error } => {
                 write!(f, "its recorded motions are damaged (pin {pin}: {error})")
+            }
+            FormatError::Breathing { part, why } => {
+                write!(f, "part {part}'s breathing cannot be used: {why}")
             }
         }
     }
@@ -68,6 +77,10 @@ struct FilePart {
     /// This app's addition: pen pressure per point (0–1). Other readers ignore it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pressures: Option<Vec<f64>>,
+    /// This app's addition: `{ "amplitude": 0–0.3, "beats": n }`, the part's rest shape
+    /// breathing with the loop (see [`super::breathing`]). Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    breathing: Option<serde_json::Value>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -216,12 +229,21 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
             }
             None => None,
         };
+        // Missing or null: the part does not breathe; anything else must be right.
+        let breathing = match p.breathing {
+            None | Some(serde_json::Value::Null) => None,
+            Some(v) => Some(
+                super::breathing::Breathing::from_json(&v)
+                    .map_err(|why| FormatError::Breathing { part: i, why })?,
+            ),
+        };
         parts.push(PartStroke {
             name,
             points,
             inflation,
             stiffness,
             pressures,
+            breathing,
         });
     }
     let pins = file
@@ -275,6 +297,7 @@ fn file_of(sketch: &Sketch) -> FileSketch {
                 inflation: (p.inflation != 1.0).then_some(p.inflation),
                 stiffness: (p.stiffness != 1.0).then_some(p.stiffness),
                 pressures: p.pressures.clone(),
+                breathing: p.breathing.map(|b| b.to_json()),
             })
             .collect(),
         pins: sketch

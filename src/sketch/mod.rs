@@ -3,6 +3,7 @@
 //!
 //! All coordinates are canvas pixels: x right, y down, origin top-left.
 
+pub mod breathing;
 pub mod cleanup;
 pub mod crossing;
 pub mod format;
@@ -49,10 +50,13 @@ pub struct PartStroke {
     pub stiffness: f64,
     /// Pen pressure (0–1) per point, for strokes drawn with a pen; the modeling ignores it.
     pub pressures: Option<Vec<f64>>,
+    /// The part's rest shape swelling and shrinking with the loop (see [`breathing`]); `None`:
+    /// it does not breathe.
+    pub breathing: Option<breathing::Breathing>,
 }
 
 impl PartStroke {
-    /// A part with the default inflation and stiffness and no pressures.
+    /// A part with the default inflation and stiffness, no pressures and no breathing.
     pub fn new(name: impl Into<String>, points: Vec<DVec2>) -> Self {
         PartStroke {
             name: name.into(),
@@ -60,6 +64,7 @@ impl PartStroke {
             inflation: 1.0,
             stiffness: 1.0,
             pressures: None,
+            breathing: None,
         }
     }
 }

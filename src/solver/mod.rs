@@ -7,6 +7,7 @@
 //! Each has `step(budget, clock) -> StepReport`. The clock is the caller's (never
 //! `Instant::now()` here: it panics on wasm32). Positions are model-space px.
 
+pub mod breathing;
 pub mod depth_qp;
 pub mod face_grid;
 pub mod layering;
@@ -98,6 +99,13 @@ impl ArapL {
             .collect();
         self.xy.set_pins(&xy)?;
         self.z.set_pins(&z)
+    }
+
+    /// Scales each part's rest shape by `part_scales[part]` in both halves (breathing; see
+    /// [`breathing::part_scales`]).
+    pub fn set_part_scales(&mut self, part_scales: &[f64]) {
+        self.xy.set_part_scales(part_scales);
+        self.z.set_part_scales(part_scales);
     }
 
     /// One frame: xy iterations, then the layering update and the depth QP.

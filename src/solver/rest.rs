@@ -95,6 +95,11 @@ pub struct RestModel {
     /// Per vertex: Σ_j w_ij (p_i − p_j)_z, the depth right-hand side with planar rotations
     /// (which leave depth differentials unchanged): constant.
     pub depth_rhs: Vec<f64>,
+    /// Breathing parts' shares of the edges (adjacency index into `adj`, part, share of the
+    /// edge's weight from that part's faces): an edge's rest vector is scaled by
+    /// 1 + Σ share·(s_part − 1), so an edge inside a breathing part scales with it and one on a
+    /// seam by the weighted mean of its two sides. Empty when no part breathes.
+    pub breath_edges: Vec<(u32, u32, f64)>,
 }
 
 impl RestModel {
@@ -121,18 +126,44 @@ impl RestModel {
         let area = vertex_areas(n, &model.faces, &corner);
         // Symmetric weights, clamped at 0: obtuse 3D triangles near the contour would otherwise
         // make the system indefinite.
-        let mut pairs: Vec<(u32, u32, f64, f64)> = Vec::with_capacity(model.faces.len() * 6);
-        for ((f, w), &s) in model.faces.iter().zip(&half).zip(&face_stiffness) {
+        // Per face: its part if that part breathes (u32::MAX otherwise), for the edges'
+        // breathing shares below.
+        let face_breathing: Vec<u32> = model
+            .face_surface
+            .iter()
+            .map(|&s| {
+                model
+                    .surfaces
+                    .get(s as usize)
+                    .filter(|surface| {
+                        model
+                            .parts
+                            .get(surface.part)
+                            .is_some_and(|p| p.breathing.is_some_and(|b| b.amplitude > 0.0))
+                    })
+                    .map_or(u32::MAX, |surface| surface.part as u32)
+            })
+            .collect();
+        let mut pairs: Vec<(u32, u32, f64, f64, u32)> = Vec::with_capacity(model.faces.len() * 6);
+        for (((f, w), &s), &b) in model
+            .faces
+            .iter()
+            .zip(&half)
+            .zip(&face_stiffness)
+            .zip(&face_breathing)
+        {
             for k in 0..3 {
                 let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
-                pairs.push((i, j, w[k], s * w[k]));
-                pairs.push((j, i, w[k], s * w[k]));
+                pairs.push((i, j, w[k], s * w[k], b));
+                pairs.push((j, i, w[k], s * w[k], b));
             }
         }
         pairs.sort_unstable_by_key(|p| (p.0, p.1));
         let mut adj_ptr = vec![0u32; n + 1];
         let mut adj = Vec::new();
         let mut adj_w = Vec::new();
+        let mut breath_edges = Vec::new();
+        let mut shares: Vec<(u32, f64)> = Vec::new();
         // The regulariser and the attachments scale with the mean diagonal of the Laplacian at
         // stiffness 1, so that a stiff part changes its own energy and nothing else.
         let mut unit_diag = 0.0;
@@ -142,12 +173,21 @@ impl RestModel {
             while k < pairs.len() && pairs[k].0 == v {
                 let j = pairs[k].1;
                 let (mut w, mut unit) = (0.0, 0.0);
+                shares.clear();
                 while k < pairs.len() && pairs[k].0 == v && pairs[k].1 == j {
                     unit += pairs[k].2;
                     w += pairs[k].3;
+                    if pairs[k].4 != u32::MAX {
+                        shares.push((pairs[k].4, pairs[k].3));
+                    }
                     k += 1;
                 }
                 row += unit.max(0.0);
+                if w > 0.0 {
+                    for &(part, share) in &shares {
+                        breath_edges.push((adj.len() as u32, part, share / w));
+                    }
+                }
                 adj.push(j);
                 adj_w.push(w.max(0.0));
             }
@@ -273,6 +313,7 @@ impl RestModel {
             }
         }
         RestModel {
+            breath_edges,
             rest_xy,
             half_edge_sum,
             depth_rhs,
@@ -294,6 +335,43 @@ impl RestModel {
             margin_scale,
             attached_to,
         }
+    }
+
+    /// Per adjacency entry, the factor on its rest edge vector when each part's rest shape is
+    /// scaled by `part_scales[part]` (see [`crate::solver::breathing`]); `None` when every
+    /// factor is 1 (nothing breathes, or a breath passes through its rest size).
+    pub fn edge_scales(&self, part_scales: &[f64]) -> Option<Vec<f64>> {
+        let factor = |p: u32| {
+            part_scales
+                .get(p as usize)
+                .copied()
+                .filter(|s| s.is_finite() && *s > 0.0)
+                .unwrap_or(1.0)
+        };
+        if self.breath_edges.iter().all(|&(_, p, _)| factor(p) == 1.0) {
+            return None;
+        }
+        let mut sigma = vec![1.0; self.adj.len()];
+        for &(k, p, share) in &self.breath_edges {
+            sigma[k as usize] += share * (factor(p) - 1.0);
+        }
+        Some(sigma)
+    }
+
+    /// [`Self::half_edge_sum`] and [`Self::depth_rhs`] with each rest edge vector scaled by
+    /// `sigma` (per adjacency entry).
+    pub fn scaled_edge_sums(&self, sigma: &[f64]) -> (Vec<DVec2>, Vec<f64>) {
+        let n = self.vertex_count();
+        let mut half = vec![DVec2::ZERO; n];
+        let mut depth = vec![0.0; n];
+        for v in 0..n {
+            for k in self.adj_ptr[v] as usize..self.adj_ptr[v + 1] as usize {
+                let e = (self.rest[v] - self.rest[self.adj[k] as usize]) * sigma[k];
+                half[v] += 0.5 * self.adj_w[k] * e.truncate();
+                depth[v] += self.adj_w[k] * e.z;
+            }
+        }
+        (half, depth)
     }
 
     /// The symbolic analysis of the system pattern, shared by the xy and z factors.

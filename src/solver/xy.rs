@@ -29,6 +29,9 @@ pub struct XySolver {
     before: Vec<DVec2>,
     iteration_ms: f64,
     pub times: PhaseTimes,
+    /// Breathing: the factor on each rest edge vector (per adjacency entry) and the rest
+    /// sums built with it; `None` at rest size.
+    breath: Option<(Vec<f64>, Vec<DVec2>)>,
 }
 
 impl XySolver {
@@ -50,6 +53,7 @@ impl XySolver {
             targets: Vec::new(),
             iteration_ms: 0.0,
             times: PhaseTimes::default(),
+            breath: None,
         })
     }
 
@@ -62,6 +66,16 @@ impl XySolver {
         self.system.pin(&rest, targets.iter().map(|&(v, _)| v))?;
         self.targets = targets;
         Ok(())
+    }
+
+    /// Each part's rest shape scaled by `part_scales[part]` (breathing; 1 = as built, one
+    /// factor per model part, missing ones 1): the rest edge vectors the ARAP energy keeps
+    /// are scaled from now on. Costs one pass over the edges when a factor is not 1.
+    pub fn set_part_scales(&mut self, part_scales: &[f64]) {
+        self.breath = self.rest.edge_scales(part_scales).map(|sigma| {
+            let (half, _) = self.rest.scaled_edge_sums(&sigma);
+            (sigma, half)
+        });
     }
 
     /// The latest depth, for full 3D rotations (ignored with planar rotations).
@@ -192,6 +206,10 @@ impl XySolver {
         let xy = &self.xy[..n];
         let p = &rest.rest_xy[..n];
         let (ptr, adj, w) = (&rest.adj_ptr[..], &rest.adj[..], &rest.adj_w[..]);
+        let (sigma, half_sum) = match &self.breath {
+            Some((sigma, half)) => (Some(&sigma[..]), &half[..n]),
+            None => (None, &rest.half_edge_sum[..n]),
+        };
         for i in 0..n {
             let prox = rest.prox[i];
             rhs[2 * i] += prox * xy[i].x;
@@ -204,7 +222,7 @@ impl XySolver {
             for k in a..b {
                 let j = adj[k] as usize;
                 let d = xi - xy[j];
-                let we = w[k] * (pi - p[j]);
+                let we = w[k] * sigma.map_or(1.0, |s| s[k]) * (pi - p[j]);
                 s0 += we.x * d.x;
                 s1 += we.x * d.y;
                 s2 += we.y * d.x;
@@ -212,12 +230,12 @@ impl XySolver {
             }
             let (c, s) = rotations::planar([s0, s1, s2, s3]);
             self.planar[i] = (c, s);
-            let h = rest.half_edge_sum[i];
+            let h = half_sum[i];
             rhs[2 * i] += c * h.x - s * h.y;
             rhs[2 * i + 1] += s * h.x + c * h.y;
             for k in a..b {
                 let j = adj[k] as usize;
-                let he = 0.5 * w[k] * (pi - p[j]);
+                let he = 0.5 * w[k] * sigma.map_or(1.0, |s| s[k]) * (pi - p[j]);
                 rhs[2 * j] -= c * he.x - s * he.y;
                 rhs[2 * j + 1] -= s * he.x + c * he.y;
             }
@@ -227,12 +245,14 @@ impl XySolver {
     /// Full 3D local step (Müller et al., warm-started from the last rotations).
     fn local_full(&mut self) {
         let rest = &*self.rest;
+        let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         for i in 0..rest.vertex_count() {
             let pi = rest.rest[i];
             let gi = self.xy[i].extend(self.z[i]);
             let mut s = DMat3::ZERO;
-            for (j, w) in rest.neighbours(i) {
-                let e = pi - rest.rest[j];
+            for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+                let (j, w) = (rest.adj[k] as usize, rest.adj_w[k]);
+                let e = (pi - rest.rest[j]) * sigma.map_or(1.0, |s| s[k]);
                 let e2 = gi - self.xy[j].extend(self.z[j]);
                 s += DMat3::from_cols(e * e2.x, e * e2.y, e * e2.z) * w;
             }
@@ -243,11 +263,13 @@ impl XySolver {
     /// Right-hand side with full rotations (interleaved xy in `rhs`, zeroed).
     fn rhs_full(&self, rhs: &mut [f64]) {
         let rest = &*self.rest;
+        let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         for i in 0..rest.vertex_count() {
             let pi = rest.rest[i];
             let mut b = DVec3::ZERO;
-            for (j, w) in rest.neighbours(i) {
-                let e = pi - rest.rest[j];
+            for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+                let (j, w) = (rest.adj[k] as usize, rest.adj_w[k]);
+                let e = (pi - rest.rest[j]) * sigma.map_or(1.0, |s| s[k]);
                 b += 0.5 * w * (self.full[i] * e + self.full[j] * e);
             }
             rhs[2 * i] = b.x + rest.prox[i] * self.xy[i].x;
@@ -261,10 +283,12 @@ impl XySolver {
         let rest = &*self.rest;
         let n = rest.vertex_count();
         let mut e_total = 0.0;
+        let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         if rest.params.full_rotations {
             for i in 0..n {
-                for (j, w) in rest.neighbours(i) {
-                    let e = rest.rest[i] - rest.rest[j];
+                for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+                    let (j, w) = (rest.adj[k] as usize, rest.adj_w[k]);
+                    let e = (rest.rest[i] - rest.rest[j]) * sigma.map_or(1.0, |s| s[k]);
                     let d = (self.xy[i].extend(self.z[i]) - self.xy[j].extend(self.z[j]))
                         - self.full[i] * e;
                     e_total += w * d.length_squared();
@@ -278,7 +302,7 @@ impl XySolver {
             let xi = xy[i];
             let mut acc = 0.0;
             for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
-                let e = p[i] - p[rest.adj[k] as usize];
+                let e = (p[i] - p[rest.adj[k] as usize]) * sigma.map_or(1.0, |s| s[k]);
                 let r = DVec2::new(c * e.x - s * e.y, s * e.x + c * e.y);
                 let d = xi - xy[rest.adj[k] as usize] - r;
                 acc += rest.adj_w[k] * d.length_squared();

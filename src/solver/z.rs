@@ -29,6 +29,9 @@ pub struct ZSolver {
     w0: Vec<f64>,
     pub last: QpReport,
     pub times: PhaseTimes,
+    /// Breathing: the factor on each rest edge vector (per adjacency entry) and the planar
+    /// depth right-hand side built with it; `None` at rest size.
+    breath: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl ZSolver {
@@ -49,6 +52,7 @@ impl ZSolver {
             w0: Vec::new(),
             last: QpReport::default(),
             times: PhaseTimes::default(),
+            breath: None,
         })
     }
 
@@ -63,6 +67,16 @@ impl ZSolver {
         }
         self.targets = targets;
         Ok(())
+    }
+
+    /// Each part's rest shape scaled by `part_scales[part]` (breathing; see
+    /// [`super::xy::XySolver::set_part_scales`]): depth keeps the scaled rest differentials, so
+    /// a breathing part thickens as it widens.
+    pub fn set_part_scales(&mut self, part_scales: &[f64]) {
+        self.breath = self.rest.edge_scales(part_scales).map(|sigma| {
+            let (_, depth) = self.rest.scaled_edge_sums(&sigma);
+            (sigma, depth)
+        });
     }
 
     /// The latest xy from the xy solver.
@@ -98,13 +112,15 @@ impl ZSolver {
         let rest = Arc::clone(&self.rest);
         let n = rest.vertex_count();
         let mut r = vec![0.0; n];
+        let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         match &self.rotations {
             Some(rot) => {
                 for i in 0..n {
                     let pi = rest.rest[i];
                     let mut b = 0.0;
-                    for (j, w) in rest.neighbours(i) {
-                        let e = pi - rest.rest[j];
+                    for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+                        let (j, w) = (rest.adj[k] as usize, rest.adj_w[k]);
+                        let e = (pi - rest.rest[j]) * sigma.map_or(1.0, |s| s[k]);
                         b += 0.5 * w * (rot[i] * e + rot[j] * e).z;
                     }
                     r[i] = b + rest.prox_z[i] * self.z[i];
@@ -112,8 +128,12 @@ impl ZSolver {
             }
             // Planar rotations keep depth differentials: the edge part is constant.
             None => {
+                let depth_rhs = self
+                    .breath
+                    .as_ref()
+                    .map_or(&rest.depth_rhs[..], |b| &b.1[..]);
                 for i in 0..n {
-                    r[i] = rest.depth_rhs[i] + rest.prox_z[i] * self.z[i];
+                    r[i] = depth_rhs[i] + rest.prox_z[i] * self.z[i];
                 }
             }
         }
@@ -164,12 +184,12 @@ impl ZSolver {
         let rest = &*self.rest;
         let n = rest.vertex_count();
         let (z, rz) = (&self.z[..n], &rest.rest[..n]);
+        let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         let mut e = 0.0;
         for i in 0..n {
-            let di = z[i] - rz[i].z;
             for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
                 let j = rest.adj[k] as usize;
-                let d = di - (z[j] - rz[j].z);
+                let d = (z[i] - z[j]) - (rz[i].z - rz[j].z) * sigma.map_or(1.0, |s| s[k]);
                 e += rest.adj_w[k] * d * d;
             }
         }

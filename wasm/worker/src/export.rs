@@ -91,6 +91,7 @@ impl ExportBaker {
         };
         let mut params = BakeParams::default();
         params.solver.full_rotations = project.settings.rotations == Rotations::Full;
+        params.tempo_bpm = project.settings.clamp_tempo(project.settings.tempo_bpm);
         if fps.is_finite() && fps > 0.0 {
             params.fps = fps;
         }
