@@ -39,6 +39,8 @@ struct Harness {
     fresh_projects: usize,
     /// Inputs to feed back (worker results), in order.
     queue: Vec<Input>,
+    /// Breathing factors sent to worker xy, in order.
+    breaths: Vec<Vec<f64>>,
 }
 
 const SCREEN: DVec2 = DVec2::new(1200.0, 900.0);
@@ -61,6 +63,7 @@ impl Harness {
             images_shown: 0,
             fresh_projects: 0,
             queue: Vec::new(),
+            breaths: Vec::new(),
         };
         h.input(Input::Resize { size: SCREEN });
         h
@@ -95,6 +98,14 @@ impl Harness {
                     self.set_pins(generation, &msg);
                 }
                 Effect::ResetPose => {}
+                Effect::PartScales { generation, scales } => {
+                    if let Some((g, _, solver, _)) = &mut self.solver {
+                        if *g == generation {
+                            solver.set_part_scales(&scales);
+                        }
+                    }
+                    self.breaths.push(scales);
+                }
                 Effect::Message { text, tone, .. } => self.messages.push((text, tone)),
                 Effect::Status { text } => self.status = text,
                 Effect::Autosave { fresh } => {
@@ -1740,4 +1751,67 @@ fn the_part_panel_sets_thickness_and_stiffness_in_one_undo_step_per_drag() {
         end: true,
     });
     assert_eq!(h.editor.document().parts()[1].stiffness, 6.0);
+}
+
+// ---------------------------------------------------------------------------------- breathing
+
+#[test]
+fn the_part_panel_sets_breathing_and_animate_breathes_with_no_pin_moving() {
+    use monster_mash::editor::PartProperty;
+    let mut h = Harness::empty();
+    h.draw(&circle((300.0, 400.0), 100.0));
+    h.draw(&circle((700.0, 400.0), 80.0));
+    h.tap(p(700.0, 400.0));
+    let panel = h.editor.toolbar().part.expect("panel");
+    assert_eq!((panel.breathing_amplitude, panel.breathing_beats), (0.0, 4));
+    let depth = h.editor.history().depth();
+    for (a, end) in [(0.1, false), (0.2, false), (0.2, true)] {
+        h.input(Input::PartProperty {
+            property: PartProperty::BreathingAmplitude,
+            value: a,
+            end,
+        });
+    }
+    h.input(Input::PartProperty {
+        property: PartProperty::BreathingBeats,
+        value: 2.4,
+        end: true,
+    });
+    assert_eq!(
+        h.editor.history().depth(),
+        depth + 2,
+        "one step per gesture"
+    );
+    let b = h.editor.document().parts()[1].breathing.expect("breathes");
+    assert_eq!((b.amplitude, b.beats), (0.2, 2));
+    assert!(h.editor.document().parts()[0].breathing.is_none());
+    let saved = format::parse(&h.json()).unwrap();
+    assert_eq!(saved.parts[1].breathing, Some(b));
+    // Animate plays the breath with no pin and no motion: the factors swing, the other part
+    // stays at 1, and frames keep coming.
+    h.key("3");
+    assert_eq!(h.editor.mode(), Mode::Animate);
+    assert!(h.editor.model().is_some(), "built");
+    h.frames(100.0);
+    h.breaths.clear();
+    h.frames(2000.0);
+    assert!(h.editor.wants_frames(), "a breathing model keeps drawing");
+    let ours: Vec<f64> = h.breaths.iter().filter_map(|s| s.get(1).copied()).collect();
+    assert!(ours.len() > 60, "{} factors sent", ours.len());
+    assert!(h.breaths.iter().all(|s| s[0] == 1.0));
+    let max = ours.iter().copied().fold(f64::MIN, f64::max).powi(3);
+    let min = ours.iter().copied().fold(f64::MAX, f64::min).powi(3);
+    assert!(
+        (max - 1.2).abs() < 0.01 && (min - 0.8).abs() < 0.01,
+        "{min}..{max}"
+    );
+    // Back in Draw the model is at rest size again.
+    h.key("1");
+    assert_eq!(h.breaths.last(), Some(&Vec::new()));
+    h.undo();
+    assert!(h.editor.document().parts()[1]
+        .breathing
+        .is_some_and(|b| b.beats == 4));
+    h.undo();
+    assert!(h.editor.document().parts()[1].breathing.is_none());
 }

@@ -1,4 +1,4 @@
-// The part panel: thickness and stiffness of the selected parts. The editor decides what it
+// The part panel: thickness, stiffness and breathing of the selected parts. The editor decides what it
 // shows (the toolbar state's `part`) and makes one undo step of each slider gesture; the page
 // only shows it and hands the slider's values over (`input` while dragging, `change` at the end).
 
@@ -16,6 +16,13 @@ export function attachPartPanel(editor, run, now) {
   thickness.addEventListener('change', () => send('thickness', Number(thickness.value), true));
   stiffness.addEventListener('input', () => send('stiffness', stiffnessFromSlider(Number(stiffness.value)), false));
   stiffness.addEventListener('change', () => send('stiffness', stiffnessFromSlider(Number(stiffness.value)), true));
+  const breathing = $('part-breathing');
+  const beats = $('part-breath-beats');
+  breathing.addEventListener('input', () => send('breathingAmplitude', Number(breathing.value), false));
+  breathing.addEventListener('change', () => send('breathingAmplitude', Number(breathing.value), true));
+  // A typed number is one step; Enter or Esc hands the keyboard back to the shortcuts.
+  beats.addEventListener('change', () => send('breathingBeats', Number(beats.value), true));
+  beats.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') beats.blur(); });
 }
 
 /** Shows the toolbar state's part panel (`t.part`), or hides it. */
@@ -33,6 +40,13 @@ export function syncPartPanel(t) {
   // A slider being dragged keeps its own position (the editor may have brought it in range).
   if (document.activeElement !== thickness) thickness.value = String(p.thickness);
   if (document.activeElement !== stiffness) stiffness.value = String(sliderFromStiffness(p.stiffness));
+  const breathing = $('part-breathing');
+  const beats = $('part-breath-beats');
+  [breathing.min, breathing.max] = p.breathingAmplitudeRange.map(String);
+  [beats.min, beats.max] = p.breathingBeatsRange.map(String);
+  if (document.activeElement !== breathing) breathing.value = String(p.breathingAmplitude);
+  if (document.activeElement !== beats) beats.value = String(p.breathingBeats);
+  $('part-breathing-value').textContent = p.breathingAmplitude > 0 ? `±${Math.round(p.breathingAmplitude * 100)} %` : 'off';
   $('part-thickness-value').textContent = p.thickness.toFixed(2);
   $('part-stiffness-value').textContent = p.stiffness < 1 ? p.stiffness.toFixed(2) : p.stiffness.toFixed(1);
 }

@@ -18,6 +18,7 @@ const MAX_CREDITS = 2;
 let credits = MAX_CREDITS;
 // Milliseconds a step may take: a share of the page's frame interval (it tells us).
 let budgetMs = 6;
+let partScales = null; // breathing: each part's rest-shape factor now (Float64Array), or null at rest
 let settledLater = null; // worker z's settled depths for a build this worker has not finished
 const stepTimes = [];
 const stepMs = [];
@@ -66,6 +67,7 @@ function tick() {
     const msg = { type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs };
     const transfer = [copy.buffer];
     if (solver.fullRotations) { msg.rot = solver.rotations(); transfer.push(msg.rot.buffer); }
+    if (partScales) msg.scales = partScales.slice();
     zPort.postMessage(msg, transfer);
   }
   self.postMessage({ type: 'xy', generation, xy, time: now, report, stats: stats(now), atRest }, [xy.buffer]);
@@ -107,6 +109,7 @@ self.onmessage = async (e) => {
     } else if (m.type === 'build') {
       if (solver) solver.free();
       solver = null;
+      partScales = null;
       generation = m.generation;
       const s = new XyWorker(m.sketch, m.density ?? NaN, m.fullRotations === true);
       const mesh = s.mesh();
@@ -128,6 +131,12 @@ self.onmessage = async (e) => {
       kick();
     } else if (m.type === 'pins' && solver && m.generation === generation) {
       lost(solver.setPins(m.pins));
+      dirty = true;
+      kick();
+    } else if (m.type === 'partScales' && solver && m.generation === generation) {
+      // Breathing: the editor's factors for this moment; an empty list is the rest size.
+      partScales = Float64Array.from(m.scales);
+      solver.setPartScales(partScales);
       dirty = true;
       kick();
     } else if (m.type === 'reset' && solver) {

@@ -37,6 +37,7 @@ function tick() {
     solver.setXy(m.xy);
     const full = m.rot !== undefined;
     if (full) solver.setRotations(m.rot);
+    if (m.scales) solver.setPartScales(m.scales); // breathing: as xy was solved
     // One depth solve per frame shown (xy is paced to the display): most of a frame's time.
     const report = solver.step(Math.max(12, m.budgetMs ?? 12));
     stepTimes.push(performance.now());

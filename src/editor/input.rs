@@ -204,6 +204,12 @@ pub enum Effect {
         generation: u64,
         pins: String,
     },
+    /// Breathing: each part's rest-shape factor now (one per part, in depth order; empty: all
+    /// at rest size), for worker xy (which hands them to worker z with each xy).
+    PartScales {
+        generation: u64,
+        scales: Vec<f64>,
+    },
     /// Back to the rest pose.
     ResetPose,
     /// Draw a frame.

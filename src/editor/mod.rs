@@ -9,6 +9,7 @@
 //! document is in **canvas** px; the model in **model** px (canvas px, z into the screen). Times
 //! are the host's milliseconds.
 
+mod breathing;
 pub mod command;
 pub mod document;
 mod draw;
@@ -181,6 +182,10 @@ pub struct Editor {
     part_gesture: bool,
     /// The part panel last published (a change is told with [`Effect::Toolbar`]).
     panel_sent: Option<PartPanel>,
+    /// Breathing factors last sent to worker xy, with the model generation they were for.
+    breath_sent: (u64, Vec<f64>),
+    /// The breath's own clock while no motion sets the loop: (s, host ms of the last frame).
+    breath_clock: (f64, Option<f64>),
     effects: Vec<Effect>,
 }
 
@@ -236,6 +241,8 @@ impl Editor {
             last_error: None,
             part_gesture: false,
             panel_sent: None,
+            breath_sent: (0, Vec::new()),
+            breath_clock: (0.0, None),
             effects: Vec::new(),
         };
         e.load_motions();
@@ -347,6 +354,7 @@ impl Editor {
                 end,
             } => self.set_part_property(property, value, end),
         }
+        self.sync_breath();
         let panel = self.part_panel();
         if panel != self.panel_sent {
             self.panel_sent = panel;
@@ -669,6 +677,7 @@ impl Editor {
     fn frame(&mut self) {
         let turning = self.view.animate(self.now_ms);
         self.playing_frame = false;
+        self.advance_breath_clock();
         if self.mode == Mode::Animate && self.model.is_some() {
             let moved = self
                 .motion
@@ -676,6 +685,10 @@ impl Editor {
             self.playing_frame = moved;
             if moved || !self.motion.shift.is_empty() {
                 self.send_pins();
+            }
+            // A breathing part moves the model with no pin moving.
+            if self.motion.is_playing() && self.breath_scales().is_some() {
+                self.playing_frame = true;
             }
         }
         if turning || self.playing_frame {
@@ -694,7 +707,8 @@ impl Editor {
             || (self.mode == Mode::Animate
                 && self.model.is_some()
                 && (self.motion.is_recording()
-                    || (self.motion.is_playing() && self.motion.cycle_ms().is_some())))
+                    || (self.motion.is_playing()
+                        && (self.motion.cycle_ms().is_some() || self.breath_scales().is_some()))))
     }
 
     fn scrub(&mut self, phase: f64, end: bool) {

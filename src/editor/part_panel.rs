@@ -1,9 +1,10 @@
-//! The part panel: the selected parts' thickness and stiffness, set by a slider. The editor
+//! The part panel: the selected parts' thickness, stiffness and breathing, set by sliders. The editor
 //! decides what it shows (published with the toolbar's state) and makes each slider gesture
 //! one undo step, however many values it passes through.
 
 use super::{Editor, Effect, Mode};
 use crate::formats::palette::part_color;
+use crate::sketch::breathing::{Breathing, AMPLITUDE_RANGE, BEATS_RANGE};
 use crate::sketch::limits::{INFLATION_RANGE, STIFFNESS_RANGE};
 use serde::Serialize;
 
@@ -14,6 +15,11 @@ pub enum PartProperty {
     Thickness,
     /// `parts[].stiffness`: the factor on the part's ARAP energy.
     Stiffness,
+    /// `parts[].breathing.amplitude`: how much of its volume the part gains and loses in a
+    /// breath (0: it does not breathe).
+    BreathingAmplitude,
+    /// `parts[].breathing.beats`: how many beats a breath lasts.
+    BreathingBeats,
 }
 
 impl PartProperty {
@@ -22,6 +28,8 @@ impl PartProperty {
         match name {
             "thickness" => Some(PartProperty::Thickness),
             "stiffness" => Some(PartProperty::Stiffness),
+            "breathingAmplitude" => Some(PartProperty::BreathingAmplitude),
+            "breathingBeats" => Some(PartProperty::BreathingBeats),
             _ => None,
         }
     }
@@ -30,6 +38,24 @@ impl PartProperty {
 /// Thickness the panel offers (a part's inflation factor; files may hold more, see
 /// [`INFLATION_RANGE`]).
 pub const THICKNESS_RANGE: (f64, f64) = (0.1, 4.0);
+/// Beats of a breath the panel shows for a part that does not breathe yet.
+pub const DEFAULT_BREATH_BEATS: u32 = 4;
+
+/// A part's (amplitude, beats) as the panel shows them: (0, default) when it does not
+/// breathe.
+fn breath_of(p: &crate::sketch::PartStroke) -> (f64, u32) {
+    p.breathing
+        .map_or((0.0, DEFAULT_BREATH_BEATS), |b| (b.amplitude, b.beats))
+}
+
+/// The breathing a panel value gives a part: none at amplitude 0 with the default beats (so a
+/// slider dragged back to 0 leaves the file as it was).
+fn breathing_from(amplitude: f64, beats: u32) -> Option<Breathing> {
+    if amplitude <= 0.0 && beats == DEFAULT_BREATH_BEATS {
+        return None;
+    }
+    Breathing::new(amplitude, beats).ok()
+}
 
 /// What the part panel shows: the first selected part's values; an edit sets every selected
 /// part.
@@ -43,6 +69,12 @@ pub struct PartPanel {
     pub stiffness: f64,
     pub thickness_range: (f64, f64),
     pub stiffness_range: (f64, f64),
+    /// Breathing: the fraction of its volume the part gains and loses (0: none) and the beats
+    /// a breath lasts (of the project's tempo, fitted to the loop).
+    pub breathing_amplitude: f64,
+    pub breathing_beats: u32,
+    pub breathing_amplitude_range: (f64, f64),
+    pub breathing_beats_range: (u32, u32),
     /// The part's colour as drawn and exported (`#rrggbb`). It follows the part's place in
     /// depth order; the file format has no colour of its own, so the panel only shows it.
     pub color: String,
@@ -65,6 +97,10 @@ impl Editor {
             stiffness: p.stiffness,
             thickness_range: THICKNESS_RANGE,
             stiffness_range: STIFFNESS_RANGE,
+            breathing_amplitude: breath_of(p).0,
+            breathing_beats: breath_of(p).1,
+            breathing_amplitude_range: AMPLITUDE_RANGE,
+            breathing_beats_range: BEATS_RANGE,
             color: format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]),
         })
     }
@@ -83,14 +119,23 @@ impl Editor {
                 THICKNESS_RANGE.1.min(INFLATION_RANGE.1),
             ),
             PartProperty::Stiffness => STIFFNESS_RANGE,
+            PartProperty::BreathingAmplitude => AMPLITUDE_RANGE,
+            PartProperty::BreathingBeats => (BEATS_RANGE.0 as f64, BEATS_RANGE.1 as f64),
         };
-        let value = value.clamp(lo, hi);
+        let value = match property {
+            // Thousandths, as share links keep it.
+            PartProperty::BreathingAmplitude => (value.clamp(lo, hi) * 1000.0).round() / 1000.0,
+            PartProperty::BreathingBeats => value.round().clamp(lo, hi),
+            _ => value.clamp(lo, hi),
+        };
         let indices = self.selected_parts();
         let changes = indices.iter().any(|&i| {
             let p = &self.doc.parts()[i];
             let now = match property {
                 PartProperty::Thickness => p.inflation,
                 PartProperty::Stiffness => p.stiffness,
+                PartProperty::BreathingAmplitude => breath_of(p).0,
+                PartProperty::BreathingBeats => breath_of(p).1 as f64,
             };
             now != value
         });
@@ -101,9 +146,14 @@ impl Editor {
             }
             for &i in &indices {
                 let p = &mut self.doc.project.sketch.parts[i];
+                let (amplitude, beats) = breath_of(p);
                 match property {
                     PartProperty::Thickness => p.inflation = value,
                     PartProperty::Stiffness => p.stiffness = value,
+                    PartProperty::BreathingAmplitude => p.breathing = breathing_from(value, beats),
+                    PartProperty::BreathingBeats => {
+                        p.breathing = breathing_from(amplitude, value as u32)
+                    }
                 }
             }
         }

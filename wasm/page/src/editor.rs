@@ -304,7 +304,8 @@ impl WebEditor {
         self.handle(Input::Tempo(bpm), now)
     }
 
-    /// A part panel slider ("thickness" or "stiffness") moved to `value`; `end` when let go.
+    /// A part panel slider ("thickness", "stiffness", "breathingAmplitude" or "breathingBeats")
+    /// moved to `value`; `end` when let go.
     #[wasm_bindgen(js_name = partProperty)]
     pub fn part_property(&mut self, property: &str, value: f64, end: bool, now: f64) -> String {
         match monster_mash::editor::PartProperty::from_name(property) {
@@ -471,6 +472,7 @@ impl WebEditor {
                     "depth": i,
                     "inflation": p.inflation,
                     "stiffness": p.stiffness,
+                    "breathing": p.breathing.map(|b| b.to_json()),
                 })
             })
             .collect();

@@ -206,6 +206,14 @@ impl XyWorker {
         }
     }
 
+    /// Breathing: each part's rest-shape factor now (one per model part, 1 = as built; the
+    /// editor's `partScales` effect). Out-of-range or non-finite factors count as 1. Worker z
+    /// is given the same factors with each xy (`ZWorker::setPartScales`).
+    #[wasm_bindgen(js_name = setPartScales)]
+    pub fn set_part_scales(&mut self, scales: &[f64]) {
+        self.solver.set_part_scales(&sane_scales(scales));
+    }
+
     /// The newest depth from worker z (px, into the screen), which full rotations are fitted
     /// on from the next step; ignored with planar rotations or when it does not fit the model.
     /// A non-finite depth keeps the vertex's last one.
@@ -331,6 +339,13 @@ impl ZWorker {
         self.solver.reset();
     }
 
+    /// Breathing: the part factors the xy it was given was solved with (see
+    /// `XyWorker::setPartScales`), so depth swells with the outline.
+    #[wasm_bindgen(js_name = setPartScales)]
+    pub fn set_part_scales(&mut self, scales: &[f64]) {
+        self.solver.set_part_scales(&sane_scales(scales));
+    }
+
     pub fn step(&mut self, budget_ms: f64) -> Result<JsValue, JsValue> {
         let r = self
             .solver
@@ -344,4 +359,19 @@ impl ZWorker {
         let v: Vec<f32> = self.solver.z.iter().map(|&z| z as f32).collect();
         js_sys::Float32Array::from(&v[..])
     }
+}
+
+/// Part factors from the page: a factor that is not finite or not within 0.5–2 (breathing
+/// stays within 0.3 of the volume, so within ±0.1 of size) is taken as 1.
+fn sane_scales(scales: &[f64]) -> Vec<f64> {
+    scales
+        .iter()
+        .map(|&s| {
+            if s.is_finite() && (0.5..=2.0).contains(&s) {
+                s
+            } else {
+                1.0
+            }
+        })
+        .collect()
 }
