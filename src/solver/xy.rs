@@ -201,15 +201,28 @@ impl XySolver {
     /// plus, for each neighbour j, (w_ij/2) R_j e_ij, which vertex j scatters to i as soon as
     /// R_j is known. One pass over the edges instead of two, and no rotation is read back.
     fn local_planar_with_rhs(&mut self, rhs: &mut [f64]) {
+        // Two instances of one loop: at rest size the edge factor is the constant 1 and the
+        // loop is the one without breathing (no per-edge branch or load in the hot path).
+        let rest = Arc::clone(&self.rest);
+        match self.breath.take() {
+            Some((sigma, half)) => {
+                self.planar_pass(rhs, |k| sigma[k], &half);
+                self.breath = Some((sigma, half));
+            }
+            None => self.planar_pass(rhs, |_| 1.0, &rest.half_edge_sum),
+        }
+    }
+
+    /// [`Self::local_planar_with_rhs`] with rest edge `k` scaled by `sigma(k)` and the
+    /// matching ½ Σ_j w_ij σ_ij e_ij in `half_sum`.
+    #[inline(always)]
+    fn planar_pass(&mut self, rhs: &mut [f64], sigma: impl Fn(usize) -> f64, half_sum: &[DVec2]) {
         let rest = &*self.rest;
         let n = rest.vertex_count();
         let xy = &self.xy[..n];
         let p = &rest.rest_xy[..n];
         let (ptr, adj, w) = (&rest.adj_ptr[..], &rest.adj[..], &rest.adj_w[..]);
-        let (sigma, half_sum) = match &self.breath {
-            Some((sigma, half)) => (Some(&sigma[..]), &half[..n]),
-            None => (None, &rest.half_edge_sum[..n]),
-        };
+        let half_sum = &half_sum[..n];
         for i in 0..n {
             let prox = rest.prox[i];
             rhs[2 * i] += prox * xy[i].x;
@@ -222,7 +235,7 @@ impl XySolver {
             for k in a..b {
                 let j = adj[k] as usize;
                 let d = xi - xy[j];
-                let we = w[k] * sigma.map_or(1.0, |s| s[k]) * (pi - p[j]);
+                let we = w[k] * sigma(k) * (pi - p[j]);
                 s0 += we.x * d.x;
                 s1 += we.x * d.y;
                 s2 += we.y * d.x;
@@ -235,7 +248,7 @@ impl XySolver {
             rhs[2 * i + 1] += s * h.x + c * h.y;
             for k in a..b {
                 let j = adj[k] as usize;
-                let he = 0.5 * w[k] * sigma.map_or(1.0, |s| s[k]) * (pi - p[j]);
+                let he = 0.5 * w[k] * sigma(k) * (pi - p[j]);
                 rhs[2 * j] -= c * he.x - s * he.y;
                 rhs[2 * j + 1] -= s * he.x + c * he.y;
             }
