@@ -15,6 +15,7 @@
 use super::SAMPLE_RATE_HZ;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::fmt;
 
 /// Most keys one pin may hold (a key a frame for 8 s at 60 Hz: no one sets more by hand).
@@ -127,27 +128,38 @@ pub fn at(keys: &[Key], cycle_s: f64, t_s: f64) -> Option<DVec2> {
     if keys.len() == 1 || cycle_s.is_nan() || cycle_s <= 0.0 || !t_s.is_finite() {
         return Some(first.at());
     }
-    // The keys within one loop, in time order (a key past the loop's end wraps round).
-    let mut ks: Vec<(f64, DVec2)> = keys
-        .iter()
-        .map(|k| (k.t.rem_euclid(cycle_s), k.at()))
-        .collect();
-    ks.sort_by(|a, b| a.0.total_cmp(&b.0));
-    ks.dedup_by(|b, a| (b.0 - a.0).abs() < 1e-9);
+    // The keys within one loop, in time order: normalized keys inside the loop as they are (no
+    // copy every played frame), else wrapped round the loop and sorted.
+    let inside = keys.windows(2).all(|w| w[0].t < w[1].t)
+        && keys.iter().all(|k| k.t >= 0.0 && k.t < cycle_s);
+    let ks: Cow<[Key]> = if inside {
+        Cow::Borrowed(keys)
+    } else {
+        let mut ks: Vec<Key> = keys
+            .iter()
+            .map(|k| Key {
+                t: k.t.rem_euclid(cycle_s),
+                to: k.to,
+            })
+            .collect();
+        ks.sort_by(|a, b| a.t.total_cmp(&b.t));
+        ks.dedup_by(|b, a| (b.t - a.t).abs() < 1e-9);
+        Cow::Owned(ks)
+    };
     let m = ks.len();
     if m == 1 {
-        return Some(ks[0].1);
+        return Some(ks[0].at());
     }
     let t = t_s.rem_euclid(cycle_s);
     // Key i's time, continued round the loop for indices outside 0..m.
     let time = |i: isize| {
         let laps = i.div_euclid(m as isize) as f64;
-        ks[i.rem_euclid(m as isize) as usize].0 + laps * cycle_s
+        ks[i.rem_euclid(m as isize) as usize].t + laps * cycle_s
     };
-    let pos = |i: isize| ks[i.rem_euclid(m as isize) as usize].1;
+    let pos = |i: isize| ks[i.rem_euclid(m as isize) as usize].at();
     // The segment [i, i + 1] holding t: i = -1 before the first key (from the last, a loop
     // earlier).
-    let i = ks.iter().rposition(|k| k.0 <= t).map_or(-1, |i| i as isize);
+    let i = ks.iter().rposition(|k| k.t <= t).map_or(-1, |i| i as isize);
     let tangent = |j: isize| (pos(j + 1) - pos(j - 1)) / (time(j + 1) - time(j - 1));
     let (t0, t1) = (time(i), time(i + 1));
     let h = t1 - t0;

@@ -236,6 +236,9 @@ impl Editor {
     /// Drags key `key` of pin `pin` to `phase` of the loop (from the loop bar); `end` when let
     /// go, which makes the whole drag one undo step.
     pub(super) fn move_key(&mut self, pin: usize, key: usize, phase: f64, end: bool) {
+        if self.refuse_in_viewer() {
+            return;
+        }
         let cycle_s = self.motion.timeline.cycle_s().unwrap_or(0.0);
         let exists = self.doc.pins().get(pin).is_some_and(|p| key < p.keys.len());
         if !exists || !phase.is_finite() || cycle_s <= 0.0 {
@@ -264,7 +267,7 @@ impl Editor {
 
     /// Deletes key `key` of pin `pin` (from the loop bar).
     pub(super) fn delete_key(&mut self, pin: usize, key: usize) {
-        if self.doc.pins().get(pin).is_none_or(|p| key >= p.keys.len()) {
+        if self.refuse_in_viewer() || self.doc.pins().get(pin).is_none_or(|p| key >= p.keys.len()) {
             return;
         }
         self.begin_edit(false);

@@ -31,6 +31,7 @@ pub const KINDS: &[&str] = &[
     "tangled",
     "tiny",
     "overlapping-slivers",
+    "bad-animation",
 ];
 
 fn file_with(parts: Vec<Value>, pins: Vec<Value>) -> String {
@@ -175,6 +176,36 @@ pub fn file_of_kind(kind: &str, seed: u64) -> String {
             ];
             let body = circle(DVec2::new(500.0, 400.0), 100.0, 80);
             file_with(vec![part("body", &body)], pins)
+        }
+        "bad-animation" => {
+            // Keys, parents, the loop and the per-part fields at and past their limits.
+            let body = circle(DVec2::new(500.0, 400.0), 100.0, 80);
+            let t: f64 = [-1.0, 0.0, 1e-9, 599.99, 600.0, 601.0, 1e300][rng.int(0, 6)];
+            let many = rng.int(1, 700);
+            let keys: Vec<Value> = (0..many)
+                .map(|k| json!({"t": (k as f64 * t.abs()) % 1e6, "to": [500.0 + k as f64, 400.0]}))
+                .collect();
+            let parent = [0u64, 1, 2, 99, u64::MAX][rng.int(0, 4)];
+            let mut pins = vec![
+                json!({"at": [500, 400], "keys": keys}),
+                json!({"at": [520, 400], "parent": parent, "keys": [{"t": t, "to": [1e300, 0]}]}),
+                json!({"at": [480, 400], "parent": 1}),
+            ];
+            if rng.int(0, 1) == 0 {
+                pins[0]["parent"] = json!(2);
+            }
+            let mut p = part("body", &body);
+            let stiffness = [0.0, -5.0, 1e-300, 1e300, 3.0][rng.int(0, 4)];
+            p["stiffness"] = json!(stiffness);
+            if rng.int(0, 1) == 0 {
+                let amplitude = [5.0, -1.0, 0.3, 1e300][rng.int(0, 3)];
+                let beats = [0.0, 1.5, 4.0, 1e9][rng.int(0, 3)];
+                p["breathing"] = json!({"amplitude": amplitude, "beats": beats});
+            }
+            let mut f: Value = serde_json::from_str(&file_with(vec![p], pins)).unwrap_or_default();
+            let loop_s = [0.0, -1.0, 1e-6, 2.0, 1e9][rng.int(0, 4)];
+            f["loop"] = json!(loop_s);
+            f.to_string()
         }
         "giant-part" => {
             let r = [5_000.0, 50_000.0, 400_000.0, 999_000.0][rng.int(0, 3)];

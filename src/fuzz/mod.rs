@@ -113,9 +113,42 @@ pub fn check_sketch(
 }
 
 /// Parses and models a sketch file's text (hostile input: refusals are expected).
+/// Plays every pin of a file that was accepted at a few times of its loop (recorded motions,
+/// keys and parents as the page and the bake play them): each is finite or not animated.
+fn check_playback(sketch: &crate::sketch::Sketch) -> Option<String> {
+    use crate::animation::{played, Played, Timeline};
+    let mut timeline = Timeline::new(sketch.pins.len());
+    let tracks: Vec<_> = sketch.pins.iter().map(|p| p.motion.clone()).collect();
+    if let Err(e) = timeline.set_tracks(tracks.clone()) {
+        return Some(format!(
+            "a file accepted with motions the timeline refuses: {e}"
+        ));
+    }
+    timeline.set_keyed_cycle(played::keyed_loop_s(&sketch.pins, sketch.loop_s));
+    let play = Played {
+        pins: &sketch.pins,
+        tracks: &tracks,
+        cycle_s: timeline.cycle_s().unwrap_or(0.0),
+        recording: &[],
+    };
+    for i in 0..sketch.pins.len() {
+        for c in [0.0, 0.37, 0.999, 5.5] {
+            if let Some(p) = play.at(i, c) {
+                if !p.is_finite() {
+                    return Some(format!("pin {i} plays a non-finite target at {c} cycles"));
+                }
+            }
+        }
+    }
+    None
+}
+
 pub fn check_file(text: &str, params: &ReconstructParams, clock: &dyn Clock) -> Outcome {
     match crate::sketch::format::parse(text) {
-        Ok(sketch) => check_sketch(&sketch, params, None, clock),
+        Ok(sketch) => match check_playback(&sketch) {
+            Some(why) => Outcome::Failure(why),
+            None => check_sketch(&sketch, params, None, clock),
+        },
         Err(e) => {
             let m = e.to_string();
             if m.is_empty() {
