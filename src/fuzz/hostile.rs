@@ -178,32 +178,56 @@ pub fn file_of_kind(kind: &str, seed: u64) -> String {
             file_with(vec![part("body", &body)], pins)
         }
         "bad-animation" => {
-            // Keys, parents, the loop and the per-part fields at and past their limits.
+            // Keys, parents, the loop and the per-part fields: one of them at or past its limits
+            // (or none), the rest as a user leaves them, so accepted files are played too.
+            let bad = rng.int(0, 7);
             let body = circle(DVec2::new(500.0, 400.0), 100.0, 80);
-            let t: f64 = [-1.0, 0.0, 1e-9, 599.99, 600.0, 601.0, 1e300][rng.int(0, 6)];
-            let many = rng.int(1, 700);
+            let pick = |rng: &mut Rng, hostile: bool, worse: &[f64], fine: &[f64]| {
+                let from = if hostile { worse } else { fine };
+                from[rng.int(0, from.len() - 1)]
+            };
+            let t = pick(
+                &mut rng,
+                bad == 0,
+                &[-1.0, 600.5, 1e300],
+                &[0.0, 0.5, 599.99],
+            );
+            let many = if bad == 1 {
+                rng.int(513, 700)
+            } else {
+                rng.int(1, 512)
+            };
             let keys: Vec<Value> = (0..many)
-                .map(|k| json!({"t": (k as f64 * t.abs()) % 1e6, "to": [500.0 + k as f64, 400.0]}))
+                .map(|k| json!({"t": k as f64 / 60.0, "to": [500.0 + (k % 40) as f64, 400.0]}))
                 .collect();
-            let parent = [0u64, 1, 2, 99, u64::MAX][rng.int(0, 4)];
+            let far = pick(&mut rng, bad == 2, &[1e300, 2e6], &[520.0, 480.0]);
+            let parent = pick(&mut rng, bad == 3, &[1.0, 2.0, 99.0, 4e18], &[0.0]) as u64;
             let mut pins = vec![
                 json!({"at": [500, 400], "keys": keys}),
-                json!({"at": [520, 400], "parent": parent, "keys": [{"t": t, "to": [1e300, 0]}]}),
+                json!({"at": [520, 400], "parent": parent, "keys": [{"t": t, "to": [far, 400]}]}),
                 json!({"at": [480, 400], "parent": 1}),
             ];
-            if rng.int(0, 1) == 0 {
+            if bad == 3 && rng.int(0, 1) == 0 {
                 pins[0]["parent"] = json!(2);
             }
             let mut p = part("body", &body);
-            let stiffness = [0.0, -5.0, 1e-300, 1e300, 3.0][rng.int(0, 4)];
+            let stiffness = pick(
+                &mut rng,
+                bad == 4,
+                &[0.0, -5.0, 1e-300, 1e300],
+                &[0.5, 1.0, 3.0],
+            );
             p["stiffness"] = json!(stiffness);
-            if rng.int(0, 1) == 0 {
-                let amplitude = [5.0, -1.0, 0.3, 1e300][rng.int(0, 3)];
-                let beats = [0.0, 1.5, 4.0, 1e9][rng.int(0, 3)];
-                p["breathing"] = json!({"amplitude": amplitude, "beats": beats});
-            }
+            let amplitude = pick(&mut rng, bad == 5, &[5.0, -1.0, 1e300], &[0.0, 0.2, 0.3]);
+            let beats = pick(&mut rng, bad == 5, &[0.0, 1.5, 1e9], &[1.0, 4.0]);
+            p["breathing"] = json!({"amplitude": amplitude, "beats": beats});
             let mut f: Value = serde_json::from_str(&file_with(vec![p], pins)).unwrap_or_default();
-            let loop_s = [0.0, -1.0, 1e-6, 2.0, 1e9][rng.int(0, 4)];
+            let loop_s = pick(
+                &mut rng,
+                bad == 6,
+                &[0.0, -1.0, 1e-6, 1e9],
+                &[1.5, 3.0, 12.0],
+            );
             f["loop"] = json!(loop_s);
             f.to_string()
         }
