@@ -232,20 +232,20 @@ fn parents_that_loop_or_are_missing_are_refused_with_the_pins_named() {
     );
 }
 
+/// The index of the pin called `name`.
+fn pin_named(s: &Sketch, name: &str) -> usize {
+    s.pins
+        .iter()
+        .position(|p| p.name.as_deref() == Some(name))
+        .unwrap()
+}
+
 /// The walk fixture with the head's circle replaced by keys (0 s, 0.5 s, 1 s: a 2 s loop) and a
 /// body pin riding on the head.
 fn keyed_walk() -> Sketch {
     let mut s = format::parse(WALK).unwrap();
-    let head = s
-        .pins
-        .iter()
-        .position(|p| p.name.as_deref() == Some("head"))
-        .unwrap();
-    let body = s
-        .pins
-        .iter()
-        .position(|p| p.name.as_deref() == Some("body"))
-        .unwrap();
+    let head = pin_named(&s, "head");
+    let body = pin_named(&s, "body");
     let h = s.pins[head].at;
     s.pins[head].motion = None;
     s.pins[head].keys = keys::normalized(&[
@@ -324,16 +324,8 @@ fn the_bake_plays_keys_at_their_times_and_carries_the_riding_pin() {
     assert_eq!(c.cycle_s, 2.0, "keys alone set a 2 s loop");
     assert_eq!(c.frame_count(), 60);
     assert_eq!(c.stats.unconverged_frames, 0, "{:?}", c.stats);
-    let head = s
-        .pins
-        .iter()
-        .position(|p| p.name.as_deref() == Some("head"))
-        .unwrap();
-    let body = s
-        .pins
-        .iter()
-        .position(|p| p.name.as_deref() == Some("body"))
-        .unwrap();
+    let head = pin_named(&s, "head");
+    let body = pin_named(&s, "body");
     for k in &s.pins[head].keys {
         let frame = (k.t * 30.0).round() as usize;
         assert!((c.times_s[frame] - k.t).abs() < 1e-9);

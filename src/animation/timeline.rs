@@ -519,7 +519,7 @@ impl Timeline {
     }
 
     /// The order a new motion gets: after every other (saturating; files are bounded).
-    fn next_order(&self) -> u64 {
+    pub fn next_order(&self) -> u64 {
         self.tracks
             .iter()
             .flatten()

@@ -6,11 +6,13 @@ use crate::sketch::{PartStroke, Sketch};
 use glam::DVec2;
 use std::f64::consts::{PI, TAU};
 
-fn round1(p: DVec2) -> DVec2 {
+/// `p` rounded to 1/10 px (what a drawn point keeps).
+pub(super) fn round1(p: DVec2) -> DVec2 {
     (p * 10.0).round() / 10.0
 }
 
-fn ellipse(c: DVec2, r: DVec2, n: usize) -> Vec<DVec2> {
+/// `n` points round an ellipse of radii `r` about `c` (canvas px).
+pub(super) fn ellipse(c: DVec2, r: DVec2, n: usize) -> Vec<DVec2> {
     (0..n)
         .map(|i| {
             let a = i as f64 / n as f64 * TAU;

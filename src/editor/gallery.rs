@@ -7,7 +7,7 @@
 //! periodic functions over its samples, so the sample after the last is the first (a closed
 //! loop with no seam).
 
-use super::example::example_sketch;
+use super::example::{ellipse, example_sketch, round1};
 use super::{Editor, Effect, Mode};
 use crate::animation::Track;
 use crate::formats::project::Project;
@@ -139,19 +139,6 @@ impl Editor {
 }
 
 // ------------------------------------------------------------------------- drawing helpers
-
-fn round1(p: DVec2) -> DVec2 {
-    (p * 10.0).round() / 10.0
-}
-
-fn ellipse(c: DVec2, r: DVec2, n: usize) -> Vec<DVec2> {
-    (0..n)
-        .map(|i| {
-            let a = i as f64 / n as f64 * TAU;
-            round1(c + DVec2::new(r.x * a.cos(), r.y * a.sin()))
-        })
-        .collect()
-}
 
 /// An open U starting at `root`, `len` long along `dir` and `w` wide (to the right of `dir`
 /// seen with y down), its round end away from the root: its closing segment lies across the

@@ -29,14 +29,6 @@ pub struct KeyMark {
 }
 
 impl Editor {
-    /// The selected pins' indices, in selection order.
-    fn selected_indices(&self) -> Vec<usize> {
-        self.selected_pins
-            .iter()
-            .filter_map(|&id| self.doc.pin_index(id))
-            .collect()
-    }
-
     /// The loop's current time (s) and clock (cycles).
     fn key_time(&self) -> (f64, f64) {
         let t = &self.motion.timeline;
@@ -121,13 +113,7 @@ impl Editor {
             return;
         }
         let cycle_s = self.motion.timeline.cycle_s().unwrap_or(0.0);
-        let mut order = self
-            .doc
-            .pins()
-            .iter()
-            .filter_map(|p| p.motion.as_ref().map(|m| m.order.saturating_add(1)))
-            .max()
-            .unwrap_or(0);
+        let mut order = self.motion.timeline.next_order();
         self.begin_edit(false);
         for i in indices {
             let pin = &mut self.doc.project.sketch.pins[i];

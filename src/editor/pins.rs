@@ -255,6 +255,14 @@ impl Editor {
         self.effects.push(Effect::Redraw);
     }
 
+    /// The selected pins' indices, in selection order.
+    pub(super) fn selected_indices(&self) -> Vec<usize> {
+        self.selected_pins
+            .iter()
+            .filter_map(|&id| self.doc.pin_index(id))
+            .collect()
+    }
+
     pub(super) fn delete_pins(&mut self) {
         if self.selected_pins.is_empty() {
             self.message(
@@ -264,10 +272,7 @@ impl Editor {
             return;
         }
         let ids = self.selected_pins.clone();
-        let indices: Vec<usize> = ids
-            .iter()
-            .filter_map(|&id| self.doc.pin_index(id))
-            .collect();
+        let indices = self.selected_indices();
         let animated = indices.iter().any(|&i| {
             let p = &self.doc.pins()[i];
             p.motion.is_some() || !p.keys.is_empty()
@@ -297,9 +302,8 @@ impl Editor {
             return;
         }
         let indices: Vec<usize> = self
-            .selected_pins
-            .iter()
-            .filter_map(|&id| self.doc.pin_index(id))
+            .selected_indices()
+            .into_iter()
             .filter(|&i| self.doc.pins()[i].motion.is_some())
             .collect();
         if indices.is_empty() {
@@ -344,11 +348,7 @@ impl Editor {
             self.message("Copy a pin's motion first (Ctrl+C).".into(), HINT_MS);
             return;
         };
-        let indices: Vec<usize> = self
-            .selected_pins
-            .iter()
-            .filter_map(|&id| self.doc.pin_index(id))
-            .collect();
+        let indices = self.selected_indices();
         self.begin_edit(false);
         let at: Vec<DVec2> = indices
             .iter()

@@ -111,16 +111,18 @@ impl RestModel {
         // multiplied by its part's factor. An edge along a seam between parts of different
         // stiffness gets the sum of its two faces' scaled halves — the mean of the two factors
         // — as the energy on each side counts by its own part's factor.
-        let face_stiffness: Vec<f64> = model
+        // Each face's part (index and description), looked up once for stiffness and breathing.
+        let face_part: Vec<Option<(usize, &crate::mesh::ModelPart)>> = model
             .face_surface
             .iter()
             .map(|&s| {
-                model
-                    .surfaces
-                    .get(s as usize)
-                    .and_then(|surface| model.parts.get(surface.part))
-                    .map_or(1.0, |p| crate::reconstruct::stiffness_of(p.stiffness))
+                let part = model.surfaces.get(s as usize)?.part;
+                Some((part, model.parts.get(part)?))
             })
+            .collect();
+        let face_stiffness: Vec<f64> = face_part
+            .iter()
+            .map(|p| p.map_or(1.0, |(_, p)| crate::reconstruct::stiffness_of(p.stiffness)))
             .collect();
         let corner = voronoi_corner_areas(&rest, &model.faces);
         let area = vertex_areas(n, &model.faces, &corner);
@@ -128,20 +130,11 @@ impl RestModel {
         // make the system indefinite.
         // Per face: its part if that part breathes (u32::MAX otherwise), for the edges'
         // breathing shares below.
-        let face_breathing: Vec<u32> = model
-            .face_surface
+        let face_breathing: Vec<u32> = face_part
             .iter()
-            .map(|&s| {
-                model
-                    .surfaces
-                    .get(s as usize)
-                    .filter(|surface| {
-                        model
-                            .parts
-                            .get(surface.part)
-                            .is_some_and(|p| p.breathing.is_some_and(|b| b.amplitude > 0.0))
-                    })
-                    .map_or(u32::MAX, |surface| surface.part as u32)
+            .map(|p| match p {
+                Some((i, p)) if p.breathing.is_some_and(|b| b.amplitude > 0.0) => *i as u32,
+                _ => u32::MAX,
             })
             .collect();
         let mut pairs: Vec<(u32, u32, f64, f64, u32)> = Vec::with_capacity(model.faces.len() * 6);
