@@ -18,6 +18,7 @@
 //! Spaces and units: positions are **model space px** (canvas px, z into the screen); times
 //! are **seconds of motion time** (the master clock's, 60 samples per second of recording).
 
+use crate::animation::layer_keys::{self, LayerKey};
 use crate::animation::{played, Played, Timeline, Track, TrackError};
 use crate::clock::NoClock;
 use crate::geometry::triangle_grid::TriangleGrid;
@@ -264,6 +265,8 @@ pub struct Baker {
     tracks: Vec<Option<Track>>,
     /// The beat breathing parts count in (s), when a part breathes.
     breath_beat_s: Option<f64>,
+    /// The sketch's layer keys (depth order that follows the loop).
+    layer_keys: Vec<LayerKey>,
 }
 
 /// xy iterations between convergence checks.
@@ -465,6 +468,7 @@ impl Baker {
             all_pins: sketch.pins.clone(),
             tracks,
             breath_beat_s,
+            layer_keys: sketch.layer_keys.clone(),
         })
     }
 
@@ -513,6 +517,13 @@ impl Baker {
         if let Some(beat) = self.breath_beat_s {
             let scales = crate::solver::breathing::part_scales(&self.settled, t, beat);
             self.solver.set_part_scales(&scales);
+        }
+        if !self.layer_keys.is_empty() {
+            let parts = &self.settled.parts;
+            let order = layer_keys::order_at(&self.layer_keys, t, self.cycle_s, |name| {
+                parts.iter().position(|p| p.name == name).map(|i| i as u32)
+            });
+            self.solver.set_layer_order(order);
         }
         // The pre-roll only needs xy to reach its steady state (planar rotations: depth does
         // not feed back into xy); depth is solved from the first captured frame on.

@@ -685,6 +685,7 @@ mod tests {
             ],
             pins: Vec::new(),
             loop_s: None,
+            layer_keys: Vec::new(),
         }
     }
 

@@ -16,6 +16,7 @@ use monster_mash::editor::{
 use monster_mash::mesh::Model;
 use monster_mash::reconstruct::{reconstruct, ReconstructParams};
 use monster_mash::sketch::format;
+use monster_mash::solver::layer_order::LayerOrder;
 use monster_mash::solver::pin_set::{PinSet, PinsMessage};
 use monster_mash::solver::{ArapL, Budget, SolverParams};
 
@@ -41,6 +42,8 @@ struct Harness {
     queue: Vec<Input>,
     /// Breathing factors sent to worker xy, in order.
     breaths: Vec<Vec<f64>>,
+    /// Depth orders sent to worker z (layer keys), in order.
+    layer_orders: Vec<Vec<f64>>,
 }
 
 const SCREEN: DVec2 = DVec2::new(1200.0, 900.0);
@@ -64,6 +67,7 @@ impl Harness {
             fresh_projects: 0,
             queue: Vec::new(),
             breaths: Vec::new(),
+            layer_orders: Vec::new(),
         };
         h.input(Input::Resize { size: SCREEN });
         h
@@ -105,6 +109,15 @@ impl Harness {
                         }
                     }
                     self.breaths.push(scales);
+                }
+                Effect::LayerOrder { generation, pairs } => {
+                    if let Some((g, _, solver, _)) = &mut self.solver {
+                        if *g == generation {
+                            let parts = solver.rest.model.parts.len();
+                            solver.set_layer_order(LayerOrder::from_flat(&pairs, parts));
+                        }
+                    }
+                    self.layer_orders.push(pairs);
                 }
                 Effect::Message { text, tone, .. } => self.messages.push((text, tone)),
                 Effect::Status { text } => self.status = text,
@@ -2009,4 +2022,108 @@ fn the_part_panel_sets_breathing_and_animate_breathes_with_no_pin_moving() {
         .is_some_and(|b| b.beats == 4));
     h.undo();
     assert!(h.editor.document().parts()[1].breathing.is_none());
+}
+
+#[test]
+fn shift_pgup_keys_the_pins_part_in_front_for_a_span_the_order_follows_it_and_undo_takes_it() {
+    let mut h = Harness::empty();
+    h.quadruped_animate();
+    // A pin on the far back leg (drawn behind the body), then a recorded loop on the head.
+    h.tap(p(360.0, 580.0));
+    let shift = Modifiers {
+        shift: true,
+        ..Modifiers::default()
+    };
+    // No loop yet: a hint, nothing keyed.
+    h.key_with("PageUp", shift);
+    assert!(
+        h.last_message().contains("Record a motion first"),
+        "{}",
+        h.last_message()
+    );
+    record_circle(&mut h);
+    let cycle_ms = h.editor.motion_state().cycle_ms.expect("a loop");
+    // Nothing selected: a hint.
+    h.key("Escape");
+    h.key_with("PageUp", shift);
+    assert!(
+        h.last_message().contains("Select a pin"),
+        "{}",
+        h.last_message()
+    );
+    h.tap(p(360.0, 580.0));
+    h.key_with("PageUp", shift);
+    let keys = h.editor.document().project.sketch.layer_keys.clone();
+    assert_eq!(keys.len(), 1, "{}", h.last_message());
+    assert_eq!(
+        (keys[0].front.as_str(), keys[0].behind.as_str()),
+        ("backLegL", "body")
+    );
+    let span = (keys[0].to - keys[0].from).rem_euclid(cycle_ms / 1000.0);
+    assert!(
+        (span - 0.25 * cycle_ms / 1000.0).abs() < 0.02,
+        "a quarter of the loop: {span}"
+    );
+    let marks = h.editor.motion_state().layers;
+    assert_eq!(marks.len(), 1);
+    assert_eq!(marks[0].front, "backLegL");
+    // Played through a whole loop: worker z is told the turned order (backLegL = 0 in front of
+    // body = 2), then the drawn order again.
+    h.layer_orders.clear();
+    for _ in 0..(cycle_ms / 20.0).ceil() as usize + 20 {
+        h.now += 20.0;
+        h.input(Input::Frame);
+        h.solve(1);
+    }
+    let turned = h
+        .layer_orders
+        .iter()
+        .filter(|o| o.len() == 3 && o[0] == 0.0 && o[1] == 2.0)
+        .count();
+    assert!(
+        turned >= 3,
+        "the turned order was sent while in the span: {:?}",
+        h.layer_orders
+    );
+    assert!(
+        h.layer_orders
+            .iter()
+            .any(|o| o.len() == 3 && o[2] > 0.0 && o[2] < 1.0),
+        "the switch is blended (slack between 0 and 1)"
+    );
+    assert!(
+        h.layer_orders.iter().any(|o| o.is_empty()),
+        "and back to the drawn order"
+    );
+    // Dragging its end along the loop bar is one undo step.
+    let before = h.editor.document().project.sketch.layer_keys[0].clone();
+    for (k, end) in [(0.9, false), (0.95, true)] {
+        h.input(Input::LayerKeyTime {
+            index: 0,
+            from: None,
+            to: Some(k),
+            end,
+        });
+    }
+    let moved = h.editor.document().project.sketch.layer_keys[0].clone();
+    assert_eq!(moved.from, before.from);
+    assert!(
+        (moved.to - 0.95 * cycle_ms / 1000.0).abs() < 0.02,
+        "{moved:?}"
+    );
+    h.undo();
+    assert_eq!(h.editor.document().project.sketch.layer_keys[0], before);
+    // Deleted from the loop bar; undo brings it back.
+    h.input(Input::DeleteLayerKey { index: 0 });
+    assert!(h.editor.document().project.sketch.layer_keys.is_empty());
+    h.undo();
+    assert_eq!(h.editor.document().project.sketch.layer_keys.len(), 1);
+    // Saved with the project.
+    assert!(h.json().contains("\"layer_keys\""), "{}", h.json());
+    // Outside Animate, Shift+PgUp still moves the selected part a layer nearer.
+    h.key("1");
+    h.tap(p(360.0, 580.0));
+    let order = h.part_names();
+    h.key_with("PageUp", shift);
+    assert_ne!(h.part_names(), order, "a layer nearer in Draw mode");
 }

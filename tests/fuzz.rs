@@ -117,6 +117,7 @@ fn one_part(points: Vec<DVec2>) -> Sketch {
         parts: vec![PartStroke::new("p", points)],
         pins: Vec::new(),
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }
 
@@ -176,6 +177,7 @@ fn counts_beyond_reason_are_refused() {
             .collect(),
         pins: Vec::new(),
         loop_s: None,
+        layer_keys: Vec::new(),
     };
     let e = reconstruct(&many, &ReconstructParams::default(), &NoClock).unwrap_err();
     assert!(e.to_string().contains("257 parts"), "{e}");

@@ -37,6 +37,7 @@ fn editor_with(parts: Vec<PartStroke>) -> Editor {
         parts,
         pins: Vec::new(),
         loop_s: None,
+        layer_keys: Vec::new(),
     };
     e.handle(
         Input::Open {
@@ -75,6 +76,7 @@ fn volume(p: &PartStroke) -> f64 {
         parts: vec![p.clone()],
         pins: Vec::new(),
         loop_s: None,
+        layer_keys: Vec::new(),
     };
     let r = model(&s);
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);

@@ -10,6 +10,7 @@ use glam::{DVec2, DVec3};
 use monster_mash::clock::{FakeClock, NoClock};
 use monster_mash::mesh::Model;
 use monster_mash::sketch::{PinSpec, Side, Sketch};
+use monster_mash::solver::layer_order::LayerOrder;
 use monster_mash::solver::pins::{bind, pick_grid, targets, PinError};
 use monster_mash::solver::xy::XySolver;
 use monster_mash::solver::z::ZSolver;
@@ -709,8 +710,8 @@ fn the_updated_face_grid_finds_the_same_layering_rows_as_a_rebuild_on_a_drag() {
     let mut total_rows = 0;
     let compare = |updated: &mut LayerSearch, xy: &[DVec2], z: &[f64], label: &str| {
         let (mut kept, mut fresh) = (Vec::new(), Vec::new());
-        updated.rows(&rest, xy, z, &mut kept);
-        LayerSearch::new(&rest).rows(&rest, xy, z, &mut fresh);
+        updated.rows(&rest, xy, z, &LayerOrder::drawn(), &mut kept);
+        LayerSearch::new(&rest).rows(&rest, xy, z, &LayerOrder::drawn(), &mut fresh);
         assert_eq!(kept, fresh, "{label}: rows differ");
         kept.len()
     };

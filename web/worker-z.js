@@ -11,6 +11,9 @@ let generation = 0;
 let pending = null;
 let running = false;
 const stepTimes = [];
+// Layer keys: the newest depth order from the editor ({ generation, pairs, fresh }); applied
+// before the next step of that model's generation (it may arrive before the model does).
+let layerOrder = null;
 self.__mmPanic = (message) => self.postMessage({ type: 'panic', worker: 'z', message });
 let wasm = null; // the module's exports: its memory is reported with the stats (the soak watches it)
 const ready = init().then((w) => { wasm = w; installPanicHook(); });
@@ -38,6 +41,10 @@ function tick() {
     const full = m.rot !== undefined;
     if (full) solver.setRotations(m.rot);
     if (m.scales) solver.setPartScales(m.scales); // breathing: as xy was solved
+    if (layerOrder?.fresh && layerOrder.generation === generation) {
+      solver.setLayerOrder(Float64Array.from(layerOrder.pairs));
+      layerOrder.fresh = false;
+    }
     // One depth solve per frame shown (xy is paced to the display): most of a frame's time.
     const report = solver.step(Math.max(12, m.budgetMs ?? 12));
     stepTimes.push(performance.now());
@@ -82,6 +89,8 @@ self.onmessage = async (e) => {
     if (m.type === 'port') {
       xyPort = m.port;
       xyPort.onmessage = fromXy;
+    } else if (m.type === 'layerOrder') {
+      layerOrder = { generation: m.generation, pairs: m.pairs, fresh: true };
     } else if (m.type === 'reset' && solver) {
       solver.reset();
     } else if (m.type === 'panic') {

@@ -7,6 +7,7 @@
 //! constraints, depth is always the solver's); times are **seconds**.
 
 pub mod keys;
+pub mod layer_keys;
 pub mod metronome;
 pub mod played;
 pub mod timeline;

@@ -63,6 +63,12 @@ pub enum Command {
     KeysOrMotion,
     /// The selected pins ride on the last selected one.
     ParentPins,
+    /// A layer key from now: the selected pin's part passes in front of the part over it.
+    LayerKeyFront,
+    /// A layer key from now: the selected pin's part passes behind the part under it.
+    LayerKeyBehind,
+    /// A layer key from now, in front if it can, else behind (the toolbar's Swap depth).
+    LayerKeySwap,
 }
 
 const NAMES: &[(Command, &str)] = &[
@@ -121,6 +127,9 @@ const NAMES: &[(Command, &str)] = &[
     (Command::AddKey, "addKey"),
     (Command::KeysOrMotion, "keysOrMotion"),
     (Command::ParentPins, "parentPins"),
+    (Command::LayerKeyFront, "layerKeyFront"),
+    (Command::LayerKeyBehind, "layerKeyBehind"),
+    (Command::LayerKeySwap, "layerKeySwap"),
 ];
 
 impl Command {

@@ -93,6 +93,11 @@ impl Document {
             .collect();
         let gone = pins_keep.iter().filter(|k| !**k).count();
         self.retain_pins(&pins_keep);
+        // A layer key needs both its parts.
+        self.project
+            .sketch
+            .layer_keys
+            .retain(|k| !names.contains(&k.front) && !names.contains(&k.behind));
         gone
     }
 

@@ -74,5 +74,6 @@ pub fn example_sketch() -> Sketch {
         ],
         pins: Vec::new(),
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }

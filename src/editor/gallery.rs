@@ -315,6 +315,7 @@ fn waver() -> Sketch {
             }),
         ],
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }
 
@@ -391,6 +392,7 @@ fn hopper() -> Sketch {
             ),
         ],
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }
 
@@ -463,6 +465,7 @@ fn fish() -> Sketch {
             ),
         ],
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }
 
@@ -525,5 +528,6 @@ fn bird() -> Sketch {
             }),
         ],
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }

@@ -156,6 +156,18 @@ pub enum Input {
         pin: usize,
         key: usize,
     },
+    /// A layer key's span on the loop bar dragged: its start and/or end to phases (0..1);
+    /// `end` when let go.
+    LayerKeyTime {
+        index: usize,
+        from: Option<f64>,
+        to: Option<f64>,
+        end: bool,
+    },
+    /// A layer key on the loop bar deleted.
+    DeleteLayerKey {
+        index: usize,
+    },
     /// The metronome's audio is running now: its free-running beats count from here.
     MetronomeStarted,
     /// The host could not start the metronome's audio.
@@ -221,6 +233,12 @@ pub enum Effect {
     PartScales {
         generation: u64,
         scales: Vec<f64>,
+    },
+    /// Layer keys: the depth order now, for worker z, as `[front, behind, slack, …]` (model
+    /// part indices; empty: the drawn order). See `solver::layer_order::LayerOrder::from_flat`.
+    LayerOrder {
+        generation: u64,
+        pairs: Vec<f64>,
     },
     /// Back to the rest pose.
     ResetPose,

@@ -51,6 +51,8 @@ pub fn shortcuts() -> Vec<Shortcut> {
         key!(["Esc"], None, "Cancel the stroke, deselect", Deselect, |k, _| k == "Escape"),
         key!(["D"], Some("or double-click a part; again removes the copy"), "Duplicate the selected parts behind everything", Duplicate, |k, m| !m.shift && plain(k, m, "d")),
         key!(["Shift+D"], None, "Mirrored duplicate: the selected parts flipped left to right, beside them", MirrorDuplicate, |k, m| m.shift && plain(k, m, "d")),
+        key!(["Shift+PgUp"], Some("or Swap depth in the toolbar; the span shows on the loop bar (drag its ends, double-click to delete)"), "Animate: from now the selected pin's part passes in front of the part over it", LayerKeyFront, |k, m| m.shift && k == "PageUp"),
+        key!(["Shift+PgDn"], None, "Animate: from now the selected pin's part passes behind the part under it", LayerKeyBehind, |k, m| m.shift && k == "PageDown"),
         key!(["PgUp"], None, "Move the selected parts one layer nearer (Animate: shift the motion ⅛ loop ahead)", LayerUp, |k, _| k == "PageUp"),
         key!(["PgDn"], None, "Move the selected parts one layer farther (Animate: shift the motion ⅛ loop back)", LayerDown, |k, _| k == "PageDown"),
         key!(["Home"], None, "Move the selected parts to the front (Animate: back to the loop's start)", LayerFront, |k, _| k == "Home"),

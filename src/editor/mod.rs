@@ -21,6 +21,7 @@ mod inflate;
 pub mod input;
 mod key_poses;
 pub mod keys;
+mod layer_keys;
 pub mod layers;
 pub mod mirror;
 pub mod model_view;
@@ -190,6 +191,8 @@ pub struct Editor {
     panel_sent: Option<PartPanel>,
     /// Breathing factors last sent to worker xy, with the model generation they were for.
     breath_sent: (u64, Vec<f64>),
+    /// The depth order last sent to worker z (model generation, flat pairs).
+    layers_sent: (u64, Vec<f64>),
     /// The breath's own clock while no motion sets the loop: (s, host ms of the last frame).
     breath_clock: (f64, Option<f64>),
     effects: Vec<Effect>,
@@ -249,6 +252,7 @@ impl Editor {
             key_drag: None,
             panel_sent: None,
             breath_sent: (0, Vec::new()),
+            layers_sent: (0, Vec::new()),
             breath_clock: (0.0, None),
             effects: Vec::new(),
         };
@@ -326,6 +330,13 @@ impl Editor {
                 end,
             } => self.move_key(pin, key, phase, end),
             Input::DeleteKey { pin, key } => self.delete_key(pin, key),
+            Input::LayerKeyTime {
+                index,
+                from,
+                to,
+                end,
+            } => self.move_layer_key(index, from, to, end),
+            Input::DeleteLayerKey { index } => self.delete_layer_key(index),
             Input::MetronomeStarted => {
                 // The first click, beat one, comes right away.
                 self.metronome_origin_ms = self.now_ms + 30.0;
@@ -369,6 +380,7 @@ impl Editor {
             } => self.set_part_property(property, value, end),
         }
         self.sync_breath();
+        self.sync_layers();
         let panel = self.part_panel();
         if panel != self.panel_sent {
             self.panel_sent = panel;
@@ -983,6 +995,16 @@ impl Editor {
             AddKey => self.add_keys(),
             KeysOrMotion => self.keys_or_motion(),
             ParentPins => self.parent_pins(),
+            // Outside Animate, Shift+PgUp/PgDn move parts in depth as PgUp/PgDn do.
+            LayerKeyFront if self.mode != Mode::Animate => {
+                self.layer_or_motion(layers::LayerStep::Nearer)
+            }
+            LayerKeyBehind if self.mode != Mode::Animate => {
+                self.layer_or_motion(layers::LayerStep::Farther)
+            }
+            LayerKeyFront => self.add_layer_key(layer_keys::Pass::InFront),
+            LayerKeyBehind => self.add_layer_key(layer_keys::Pass::Behind),
+            LayerKeySwap => self.add_layer_key(layer_keys::Pass::Either),
         }
     }
 
@@ -1197,6 +1219,7 @@ impl Editor {
             }),
             metronome: self.doc.project.settings.metronome,
             keys: self.key_marks(),
+            layers: self.layer_marks(),
         }
     }
 
@@ -1322,6 +1345,8 @@ pub struct MotionState {
     pub metronome: bool,
     /// The selected pins' keys.
     pub keys: Vec<KeyMark>,
+    /// Every layer key (spans of the loop with a depth order of their own).
+    pub layers: Vec<layer_keys::LayerMark>,
 }
 
 fn record_mode_hint(m: RecordMode) -> &'static str {

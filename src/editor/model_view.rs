@@ -121,6 +121,56 @@ impl ModelView {
         self.rest.iter().map(|p| p.truncate()).sum::<DVec2>() / self.rest.len() as f64
     }
 
+    /// The other parts whose front view overlaps `part`'s on the current positions (model
+    /// part indices, ascending): up to 400 of the part's vertices are tested against the other
+    /// parts' triangles whose bounds meet the part's.
+    pub fn parts_overlapping(&self, part: u32) -> Vec<u32> {
+        let mut mine = vec![false; self.vertex_count()];
+        for (f, &p) in self.faces.iter().zip(&self.face_part) {
+            if p == part {
+                for &v in f {
+                    mine[v as usize] = true;
+                }
+            }
+        }
+        let own: Vec<DVec2> = (0..mine.len())
+            .filter(|&v| mine[v])
+            .map(|v| self.xy[v])
+            .filter(|p| p.is_finite())
+            .collect();
+        let step = own.len().div_ceil(400).max(1);
+        let samples: Vec<DVec2> = own.iter().step_by(step).copied().collect();
+        let Some((lo, hi)) = samples.iter().fold(None, |b: Option<(DVec2, DVec2)>, &p| {
+            Some(b.map_or((p, p), |(lo, hi)| (lo.min(p), hi.max(p))))
+        }) else {
+            return Vec::new();
+        };
+        let mut found = vec![false; self.part_names.len()];
+        for (f, &q) in self.faces.iter().zip(&self.face_part) {
+            if q == part || found.get(q as usize).is_none_or(|&x| x) {
+                continue;
+            }
+            let [a, b, c] = f.map(|i| self.xy[i as usize]);
+            let (flo, fhi) = (a.min(b).min(c), a.max(b).max(c));
+            if fhi.x < lo.x || fhi.y < lo.y || flo.x > hi.x || flo.y > hi.y {
+                continue;
+            }
+            let inside = samples.iter().any(|&p| {
+                p.x >= flo.x
+                    && p.y >= flo.y
+                    && p.x <= fhi.x
+                    && p.y <= fhi.y
+                    && barycentric(p, a, b, c).is_some_and(|w| w.iter().all(|&x| x >= 0.0))
+            });
+            if inside {
+                found[q as usize] = true;
+            }
+        }
+        (0..found.len() as u32)
+            .filter(|&q| found[q as usize])
+            .collect()
+    }
+
     /// The front-most (or back-most) surface under a canvas point in the front view, on the
     /// current positions.
     pub fn pick(&self, p: DVec2, back: bool) -> Option<Hit> {
@@ -196,6 +246,34 @@ impl ModelView {
 
     pub fn side_of_face(&self, face: u32) -> Option<Side> {
         self.face_side.get(face as usize).copied()
+    }
+
+    /// The part a pin pressed at `at` (canvas px) on the settled model is bound to: the
+    /// front-most surface there at rest (the back-most for a back pin), as the solver binds it.
+    pub fn part_at_rest(&self, at: DVec2, side: Side) -> Option<&str> {
+        let mut best: Option<(f64, u32)> = None;
+        for (f, face) in self.faces.iter().enumerate() {
+            let [a, b, c] = face.map(|v| self.rest[v as usize].truncate());
+            let Some(w) = barycentric(at, a, b, c) else {
+                continue;
+            };
+            if w.iter().any(|&x| x < -1e-9) {
+                continue;
+            }
+            let z: f64 = face
+                .iter()
+                .zip(w)
+                .map(|(&v, w)| self.rest[v as usize].z * w)
+                .sum();
+            let better = best.is_none_or(|(bz, _)| match side {
+                Side::Front => z < bz,
+                Side::Back => z > bz,
+            });
+            if better {
+                best = Some((z, self.face_part[f]));
+            }
+        }
+        best.and_then(|(_, p)| self.part_names.get(p as usize).map(String::as_str))
     }
 
     /// The current depth (px) of the surface point of `part`'s `side` (any part if `None`) that

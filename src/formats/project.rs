@@ -146,6 +146,7 @@ impl Default for Project {
                 parts: Vec::new(),
                 pins: Vec::new(),
                 loop_s: None,
+                layer_keys: Vec::new(),
             },
             settings: Settings::default(),
             tracing_image: None,

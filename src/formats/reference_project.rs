@@ -201,6 +201,7 @@ pub fn import(bytes: &[u8]) -> Result<(Project, Vec<String>), ReferenceError> {
                 parts,
                 pins,
                 loop_s: None,
+                layer_keys: Vec::new(),
             },
             settings,
             tracing_image,

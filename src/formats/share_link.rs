@@ -22,6 +22,7 @@ use super::bounded_inflate::{bounded_inflate, Framing, InflateError};
 use super::plain_text::{self, TextProblem};
 use super::project::{Image, Project, Rotations, Settings, View, RECORD_MODES};
 use crate::animation::keys::{self, Key, MAX_KEYS, MAX_KEY_S};
+use crate::animation::layer_keys::{self, LayerKey};
 use crate::animation::metronome::BPM_RANGE;
 use crate::animation::track::{MAX_ORDER, MAX_SAMPLES, SPEED_LOG2_RANGE};
 use crate::animation::{played, Track, SAMPLE_RATE_HZ};
@@ -76,6 +77,9 @@ const FLAG_TRACING: u8 = 4;
 const FLAG_BACKGROUND: u8 = 8;
 /// The loop's length for keys alone follows the title (a varint of 60 Hz samples).
 const FLAG_LOOP: u8 = 16;
+/// Layer keys follow the pins: count, then per key the front and behind parts' indices and
+/// the start and end as 60 Hz sample counts.
+const FLAG_LAYER_KEYS: u8 = 32;
 const PART_PRESSURES: u8 = 1;
 /// The part's stiffness follows its flags (a varint of thousandths); without it, 1.
 const PART_STIFFNESS: u8 = 2;
@@ -405,6 +409,7 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         (tracing.is_some(), FLAG_TRACING),
         (background.is_some(), FLAG_BACKGROUND),
         (s.loop_s.is_some(), FLAG_LOOP),
+        (!s.layer_keys.is_empty(), FLAG_LAYER_KEYS),
     ] {
         if on {
             flags |= bit;
@@ -610,6 +615,20 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
             w.varint(parent as u64);
         }
     }
+    if !s.layer_keys.is_empty() {
+        let names: Vec<&str> = s.parts.iter().map(|p| p.name.as_str()).collect();
+        layer_keys::validate(&s.layer_keys, &names).map_err(|e| {
+            ShareLinkError::Invalid(format!("its depth-order keys cannot be shared: {e}"))
+        })?;
+        w.varint(s.layer_keys.len() as u64);
+        let index = |name: &str| names.iter().position(|n| *n == name).unwrap_or(0) as u64;
+        for k in &s.layer_keys {
+            w.varint(index(&k.front));
+            w.varint(index(&k.behind));
+            w.varint((k.from * SAMPLE_RATE_HZ).round() as u64);
+            w.varint((k.to * SAMPLE_RATE_HZ).round() as u64);
+        }
+    }
     for image in [tracing, background].into_iter().flatten() {
         w.0.push(image_code(image));
         w.varint(image.bytes.len() as u64);
@@ -786,7 +805,10 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
     let mut r = Reader { bytes, at: 0 };
     let mut notes = Vec::new();
     let flags = r.u8("the header")?;
-    if flags & !(FLAG_TITLE | FLAG_VIEW | FLAG_TRACING | FLAG_BACKGROUND | FLAG_LOOP) != 0 {
+    if flags
+        & !(FLAG_TITLE | FLAG_VIEW | FLAG_TRACING | FLAG_BACKGROUND | FLAG_LOOP | FLAG_LAYER_KEYS)
+        != 0
+    {
         return Err(ShareLinkError::Invalid(format!(
             "unknown header flags {flags:#04x}"
         )));
@@ -1054,6 +1076,11 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
     }
     played::validate_parents(&pins)
         .map_err(|e| ShareLinkError::Invalid(format!("its pins cannot be played: {e}")))?;
+    let layer_keys = if flags & FLAG_LAYER_KEYS != 0 {
+        read_layer_keys(&mut r, &parts)?
+    } else {
+        Vec::new()
+    };
     let tracing_image = if flags & FLAG_TRACING != 0 {
         Some(image(&mut r, "tracing image")?)
     } else {
@@ -1075,6 +1102,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
                 parts,
                 pins,
                 loop_s,
+                layer_keys,
             },
             settings,
             tracing_image,
@@ -1082,6 +1110,42 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         },
         notes,
     ))
+}
+
+/// Reads the layer keys [`payload`] wrote, naming the parts as read (names already unique).
+fn read_layer_keys(r: &mut Reader, parts: &[PartStroke]) -> Result2<Vec<LayerKey>> {
+    // A key takes at least 4 bytes.
+    let n = r.count("layer keys", layer_keys::MAX_LAYER_KEYS, 4)?;
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let part = |r: &mut Reader| -> Result2<String> {
+            let i = r.varint("a layer key")?;
+            parts
+                .get(i as usize)
+                .map(|p| p.name.clone())
+                .ok_or_else(|| {
+                    ShareLinkError::Invalid(format!(
+                        "layer key {k} names part {i}, and the link has {} parts",
+                        parts.len()
+                    ))
+                })
+        };
+        let front = part(r)?;
+        let behind = part(r)?;
+        let from = r.varint("a layer key")? as f64 / SAMPLE_RATE_HZ;
+        let to = r.varint("a layer key")? as f64 / SAMPLE_RATE_HZ;
+        out.push(LayerKey {
+            front,
+            behind,
+            from,
+            to,
+        });
+    }
+    let names: Vec<&str> = parts.iter().map(|p| p.name.as_str()).collect();
+    layer_keys::validate(&out, &names).map_err(|e| {
+        ShareLinkError::Invalid(format!("its depth-order keys cannot be played: {e}"))
+    })?;
+    Ok(out)
 }
 
 /// The interchange format's rule: a name used twice becomes `name-2`, `name-3`, … (a model with

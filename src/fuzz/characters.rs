@@ -415,6 +415,7 @@ pub fn character(seed: u64) -> Character {
             parts,
             pins: Vec::new(),
             loop_s: None,
+            layer_keys: Vec::new(),
         },
         body,
     }

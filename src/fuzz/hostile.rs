@@ -180,7 +180,7 @@ pub fn file_of_kind(kind: &str, seed: u64) -> String {
         "bad-animation" => {
             // Keys, parents, the loop and the per-part fields: one of them at or past its limits
             // (or none), the rest as a user leaves them, so accepted files are played too.
-            let bad = rng.int(0, 7);
+            let bad = rng.int(0, 8);
             let body = circle(DVec2::new(500.0, 400.0), 100.0, 80);
             let pick = |rng: &mut Rng, hostile: bool, worse: &[f64], fine: &[f64]| {
                 let from = if hostile { worse } else { fine };
@@ -221,7 +221,25 @@ pub fn file_of_kind(kind: &str, seed: u64) -> String {
             let amplitude = pick(&mut rng, bad == 5, &[5.0, -1.0, 1e300], &[0.0, 0.2, 0.3]);
             let beats = pick(&mut rng, bad == 5, &[0.0, 1.5, 1e9], &[1.0, 4.0]);
             p["breathing"] = json!({"amplitude": amplitude, "beats": beats});
-            let mut f: Value = serde_json::from_str(&file_with(vec![p], pins)).unwrap_or_default();
+            let arm = part("arm", &circle(DVec2::new(620.0, 400.0), 40.0, 40));
+            let mut f: Value =
+                serde_json::from_str(&file_with(vec![p, arm], pins)).unwrap_or_default();
+            // Layer keys: a missing part, the same part twice, an empty span, far or too many.
+            let (front, behind, from, to, count) = if bad == 7 {
+                match rng.int(0, 4) {
+                    0 => ("arm", "tail", 0.5, 1.0, 1),
+                    1 => ("arm", "arm", 0.5, 1.0, 1),
+                    2 => ("arm", "body", 0.5, 0.5, 1),
+                    3 => ("arm", "body", 0.5, 1e300, 1),
+                    _ => ("arm", "body", 0.5, 1.0, 300),
+                }
+            } else {
+                ("arm", "body", 0.25, 1.0, rng.int(0, 3))
+            };
+            f["layer_keys"] = json!(vec![
+                json!({"front": front, "behind": behind, "from": from, "to": to});
+                count
+            ]);
             let loop_s = pick(
                 &mut rng,
                 bad == 6,

@@ -3,6 +3,7 @@
 
 use super::{PartStroke, PinSpec, Side, Sketch};
 use crate::animation::keys::{self, Key, KeysError};
+use crate::animation::layer_keys::{self, LayerKey, LayerKeyError};
 use crate::animation::played::{self, ParentError};
 use crate::animation::{Track, TrackError};
 use glam::DVec2;
@@ -34,6 +35,8 @@ pub enum FormatError {
     },
     /// A pin's parent is missing or makes a loop.
     Parent(ParentError),
+    /// The layer keys name missing parts, bad times, or are too many.
+    LayerKeys(LayerKeyError),
     /// A part's breathing is not `{ "amplitude": 0–0.3, "beats": 1–32 }` (the message says
     /// what is wrong).
     Breathing {
@@ -62,6 +65,7 @@ impl fmt::Display for FormatError {
                 write!(f, "its key poses are damaged (pin {pin}: {error})")
             }
             FormatError::Parent(e) => write!(f, "its pins' parents cannot be played: {e}"),
+            FormatError::LayerKeys(e) => write!(f, "its depth-order keys cannot be played: {e}"),
             FormatError::Breathing { part, why } => {
                 write!(f, "part {part}'s breathing cannot be used: {why}")
             }
@@ -130,6 +134,10 @@ struct FileSketch {
     /// This app's addition: the loop's length (s) when keys alone play.
     #[serde(rename = "loop", default, skip_serializing_if = "Option::is_none")]
     loop_s: Option<f64>,
+    /// This app's addition: spans of the loop in which a part is kept in front of another,
+    /// `[{"front": name, "behind": name, "from": s, "to": s}]`. Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    layer_keys: Vec<LayerKey>,
 }
 
 /// The shortest loop a file may give (s): one 60 Hz sample.
@@ -308,11 +316,14 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
             )));
         }
     }
+    let names: Vec<&str> = parts.iter().map(|p| p.name.as_str()).collect();
+    layer_keys::validate(&file.layer_keys, &names).map_err(FormatError::LayerKeys)?;
     let sketch = Sketch {
         canvas,
         parts,
         pins,
         loop_s: file.loop_s.map(keys::snap_s),
+        layer_keys: file.layer_keys.iter().map(layer_keys::snapped).collect(),
     };
     super::limits::check(&sketch).map_err(|e| FormatError::Parse(e.to_string()))?;
     Ok((sketch, notes))
@@ -353,6 +364,7 @@ fn file_of(sketch: &Sketch) -> FileSketch {
             })
             .collect(),
         loop_s: sketch.loop_s,
+        layer_keys: sketch.layer_keys.clone(),
     }
 }
 
@@ -370,6 +382,7 @@ pub fn to_value(sketch: &Sketch) -> serde_json::Value {
 pub fn geometry_json(sketch: &Sketch) -> String {
     let mut file = file_of(sketch);
     file.pins.clear();
+    file.layer_keys.clear();
     for p in &mut file.parts {
         p.pressures = None;
     }

@@ -10,6 +10,7 @@ pub mod format;
 pub mod limits;
 pub mod merge;
 
+use crate::animation::layer_keys::LayerKey;
 use crate::animation::{Key, Track};
 use glam::DVec2;
 
@@ -116,6 +117,9 @@ pub struct Sketch {
     /// The loop's length (s) when no motion is recorded and keys alone play; `None`: as long as
     /// the keys need ([`crate::animation::keys::loop_s`]). A recorded master motion overrides it.
     pub loop_s: Option<f64>,
+    /// Spans of the loop in which one part is kept in front of another against the drawn order
+    /// (see [`crate::animation::layer_keys`]).
+    pub layer_keys: Vec<LayerKey>,
 }
 
 impl Sketch {

@@ -12,8 +12,13 @@
 //! one-ring are skipped (where a limb grows out of its host they are the same surface), the
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
 //! layering against that host.
+//!
+//! "Behind" and "in front" are the drawn order unless a [`LayerOrder`] turns a pair round (a
+//! layer key); a turned pair's rows are loosened by its slack while the parts pass through
+//! each other.
 
 use super::face_grid::FaceGrid;
+use super::layer_order::LayerOrder;
 use super::rest::RestModel;
 use crate::geometry::triangle_grid::barycentric;
 use crate::sketch::Side;
@@ -46,6 +51,8 @@ impl LayerRow {
 pub struct LayerSearch {
     grid: FaceGrid,
     cell: f64,
+    /// Per part: its depth extent at rest (px), for a turned pair's slack.
+    depth_extent: Vec<f64>,
 }
 
 impl LayerSearch {
@@ -59,9 +66,22 @@ impl LayerSearch {
                 .distance(rest.rest[f[1] as usize].truncate());
         }
         let mean = total / m.faces.len().max(1) as f64;
+        let mut lo = vec![f64::INFINITY; m.parts.len()];
+        let mut hi = vec![f64::NEG_INFINITY; m.parts.len()];
+        for (p, &part) in rest.rest.iter().zip(&m.vertex_part) {
+            if let (Some(l), Some(h)) = (lo.get_mut(part as usize), hi.get_mut(part as usize)) {
+                *l = l.min(p.z);
+                *h = h.max(p.z);
+            }
+        }
         LayerSearch {
             grid: FaceGrid::default(),
             cell: (2.0 * mean).max(1.0),
+            depth_extent: lo
+                .iter()
+                .zip(&hi)
+                .map(|(l, h)| if h > l { h - l } else { 0.0 })
+                .collect(),
         }
     }
 
@@ -70,14 +90,36 @@ impl LayerSearch {
         self.grid.rebuilds
     }
 
+    /// How far a turned pair's rows are loosened at slack 1 (px): both parts' depth extents
+    /// and twice the margin, so that no row of the pair binds wherever the two are.
+    fn reach(&self, p: u32, q: u32, margin: f64) -> f64 {
+        let extent = |k: u32| self.depth_extent.get(k as usize).copied().unwrap_or(0.0);
+        extent(p) + extent(q) + 2.0 * margin
+    }
+
     /// Finds the rows for positions `xy` (px) and depths `z` (used only to pick the most
     /// restrictive of several overlapping triangles of one surface; equal depths go to the
-    /// lower face index, so the rows do not depend on the grid's candidate order).
-    pub fn rows(&mut self, rest: &RestModel, xy: &[DVec2], z: &[f64], out: &mut Vec<LayerRow>) {
+    /// lower face index, so the rows do not depend on the grid's candidate order), keeping the
+    /// parts in `order`.
+    ///
+    /// A pair on its way from one order to the other (slack above 0) gets rows both ways: the
+    /// order it is going to, loosened by its slack, and the order it comes from, loosened by
+    /// the rest. Between them the pair's depth is held in a window that slides from the old
+    /// order to the new one as the slack falls, so the parts pass through each other at the
+    /// pace of the blend.
+    pub fn rows(
+        &mut self,
+        rest: &RestModel,
+        xy: &[DVec2],
+        z: &[f64],
+        order: &LayerOrder,
+        out: &mut Vec<LayerRow>,
+    ) {
         out.clear();
         let m = &rest.model;
         self.grid.update(xy, &m.faces, self.cell);
         let margin = rest.params.margin;
+        let blending = order.pairs.iter().any(|o| o.slack > 0.0);
         for &(v, part) in &rest.contour {
             let p = xy[v as usize];
             if !p.is_finite() {
@@ -89,33 +131,25 @@ impl LayerSearch {
             for &f in self.grid.candidates(p) {
                 // Cheap rejections first: most candidates are the vertex's own part.
                 let (q, side) = rest.face_owner[f as usize];
-                let useful = (q < part && side == Side::Front) || (q > part && side == Side::Back);
-                if !useful
-                    || rest.attached_to[part as usize] == Some(q)
-                    || rest.attached_to[q as usize] == Some(part)
-                {
+                if q == part {
                     continue;
                 }
-                let t = m.faces[f as usize];
-                let corners = t.map(|u| xy[u as usize]);
-                let Some(w) = barycentric(p, corners[0], corners[1], corners[2]) else {
+                let q_behind = order.in_front(part, q);
+                let useful = (q_behind && side == Side::Front) || (!q_behind && side == Side::Back);
+                if !useful {
+                    continue;
+                }
+                let Some((w, depth)) = self.under(rest, xy, z, v, f) else {
                     continue;
                 };
-                if w.iter().any(|&x| x < -1e-9) {
-                    continue;
-                }
-                let near =
-                    |u: u32| u == v || rest.neighbours(v as usize).any(|(j, _)| j as u32 == u);
-                if t.iter().any(|&u| near(u)) {
-                    continue;
-                }
-                let depth =
-                    w[0] * z[t[0] as usize] + w[1] * z[t[1] as usize] + w[2] * z[t[2] as usize];
-                if q < part {
+                // The nearest layer on each side: the front-most of those behind, the back-most
+                // of those in front.
+                if q_behind {
                     let better = match behind {
                         None => true,
                         Some((bq, bf, _, bz)) => {
-                            q > bq || (q == bq && (depth < bz || (depth == bz && f < bf)))
+                            (q != bq && order.in_front(q, bq))
+                                || (q == bq && (depth < bz || (depth == bz && f < bf)))
                         }
                     };
                     if better {
@@ -125,7 +159,8 @@ impl LayerSearch {
                     let better = match front {
                         None => true,
                         Some((fq, ff, _, fz)) => {
-                            q < fq || (q == fq && (depth > fz || (depth == fz && f < ff)))
+                            (q != fq && order.in_front(fq, q))
+                                || (q == fq && (depth > fz || (depth == fz && f < ff)))
                         }
                     };
                     if better {
@@ -134,24 +169,124 @@ impl LayerSearch {
                 }
             }
             let gap = margin * rest.margin_scale[v as usize];
-            if let Some((_, f, w, _)) = behind {
-                let t = m.faces[f as usize];
-                out.push(LayerRow {
-                    vertices: [v, t[0], t[1], t[2]],
-                    coeffs: [1.0, -w[0], -w[1], -w[2]],
-                    bound: -gap,
-                    key: (v, 0),
-                });
+            let loosened = |q: u32| {
+                let s = order.slack(part, q);
+                if s > 0.0 {
+                    s * self.reach(part, q, margin)
+                } else {
+                    0.0
+                }
+            };
+            if let Some((q, f, w, _)) = behind {
+                out.push(row(v, m.faces[f as usize], w, true, loosened(q) - gap, 0));
             }
-            if let Some((_, f, w, _)) = front {
-                let t = m.faces[f as usize];
-                out.push(LayerRow {
-                    vertices: [v, t[0], t[1], t[2]],
-                    coeffs: [-1.0, w[0], w[1], w[2]],
-                    bound: -gap,
-                    key: (v, 1),
-                });
+            if let Some((q, f, w, _)) = front {
+                out.push(row(v, m.faces[f as usize], w, false, loosened(q) - gap, 1));
+            }
+            if blending {
+                for o in &order.pairs {
+                    let q = match (o.front == part, o.behind == part) {
+                        (true, _) => o.behind,
+                        (_, true) => o.front,
+                        _ => continue,
+                    };
+                    if o.slack <= 0.0 || self.attached(rest, part, q) {
+                        continue;
+                    }
+                    // The order the pair comes from: `part` in front of `q` if it is going
+                    // behind it.
+                    let was_in_front = o.behind == part;
+                    let bound = (1.0 - o.slack) * self.reach(part, q, margin) - gap;
+                    if let Some((f, w)) = self.nearest_of(rest, xy, z, v, q, was_in_front) {
+                        let kind = if was_in_front { 2 } else { 3 };
+                        out.push(row(v, m.faces[f as usize], w, was_in_front, bound, kind));
+                    }
+                }
             }
         }
+    }
+
+    /// Whether `p` and `q` are joined by attachment equalities (no layering between them).
+    fn attached(&self, rest: &RestModel, p: u32, q: u32) -> bool {
+        rest.attached_to[p as usize] == Some(q) || rest.attached_to[q as usize] == Some(p)
+    }
+
+    /// Face `f` of another part, if it lies under contour vertex `v` (and is not next to it) and
+    /// the two parts are not attached: its weights at `v` and its depth there.
+    fn under(
+        &self,
+        rest: &RestModel,
+        xy: &[DVec2],
+        z: &[f64],
+        v: u32,
+        f: u32,
+    ) -> Option<([f64; 3], f64)> {
+        let (q, _) = rest.face_owner[f as usize];
+        let part = rest.model.vertex_part[v as usize];
+        if self.attached(rest, part, q) {
+            return None;
+        }
+        let t = rest.model.faces[f as usize];
+        let corners = t.map(|u| xy[u as usize]);
+        let w = barycentric(xy[v as usize], corners[0], corners[1], corners[2])?;
+        if w.iter().any(|&x| x < -1e-9) {
+            return None;
+        }
+        let near = |u: u32| u == v || rest.neighbours(v as usize).any(|(j, _)| j as u32 == u);
+        if t.iter().any(|&u| near(u)) {
+            return None;
+        }
+        Some((
+            w,
+            w[0] * z[t[0] as usize] + w[1] * z[t[1] as usize] + w[2] * z[t[2] as usize],
+        ))
+    }
+
+    /// Part `q`'s most restrictive face under `v` for `v` in front of it (its front surface,
+    /// the nearest depth) or behind it (its back surface, the farthest).
+    fn nearest_of(
+        &self,
+        rest: &RestModel,
+        xy: &[DVec2],
+        z: &[f64],
+        v: u32,
+        q: u32,
+        v_in_front: bool,
+    ) -> Option<(u32, [f64; 3])> {
+        let side = if v_in_front { Side::Front } else { Side::Back };
+        let mut best: Option<(u32, [f64; 3], f64)> = None;
+        for &f in self.grid.candidates(xy[v as usize]) {
+            if rest.face_owner[f as usize] != (q, side) {
+                continue;
+            }
+            let Some((w, depth)) = self.under(rest, xy, z, v, f) else {
+                continue;
+            };
+            let better = match best {
+                None => true,
+                Some((bf, _, bz)) => {
+                    let tighter = if v_in_front { depth < bz } else { depth > bz };
+                    tighter || (depth == bz && f < bf)
+                }
+            };
+            if better {
+                best = Some((f, w, depth));
+            }
+        }
+        best.map(|(f, w, _)| (f, w))
+    }
+}
+
+/// The row keeping contour vertex `v` in front of (`in_front`) or behind the point of face `t`
+/// at weights `w`: `z_v − z_t(w) ≤ bound` in front, `z_t(w) − z_v ≤ bound` behind (model z
+/// points into the screen). `kind` goes into the row's key (0, 1: nearest layers behind and in
+/// front; 2, 3: a blending pair's old order).
+fn row(v: u32, t: [u32; 3], w: [f64; 3], in_front: bool, bound: f64, kind: u8) -> LayerRow {
+    let s = if in_front { 1.0 } else { -1.0 };
+    LayerRow {
+        vertices: [v, t[0], t[1], t[2]],
+        coeffs: [s, -s * w[0], -s * w[1], -s * w[2]],
+        bound,
+        key: (v, kind),
     }
 }

@@ -10,6 +10,7 @@
 pub mod breathing;
 pub mod depth_qp;
 pub mod face_grid;
+pub mod layer_order;
 pub mod layering;
 pub mod pin_set;
 pub mod pinned;
@@ -106,6 +107,11 @@ impl ArapL {
     pub fn set_part_scales(&mut self, part_scales: &[f64]) {
         self.xy.set_part_scales(part_scales);
         self.z.set_part_scales(part_scales);
+    }
+
+    /// The depth order to keep from the next step on (layer keys).
+    pub fn set_layer_order(&mut self, order: layer_order::LayerOrder) {
+        self.z.set_layer_order(order);
     }
 
     /// One frame: xy iterations, then the layering update and the depth QP.

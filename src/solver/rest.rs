@@ -15,8 +15,12 @@ pub struct SolverParams {
     /// Proximal weight toward the current iterate, relative to the Laplacian's mean diagonal and
     /// scaled by vertex area (the notes' εM; the reference's 1 − rigidity = 0.001).
     pub proximal: f64,
-    /// The same for depth. Much smaller: depth should reach the constrained optimum within a
-    /// frame (depth live), while xy keeps the reference's soft, "inflatable toy" dynamics.
+    /// The same for depth, but (with planar rotations) toward the *rest* depth rather than the
+    /// current one. Much
+    /// smaller: depth should reach the constrained optimum within a frame (depth live), while
+    /// xy keeps the reference's soft, "inflatable toy" dynamics. Toward rest, so that a part
+    /// standing apart (depth differentials fix its shape, not where it sits) pushed back by
+    /// another comes forward again once free, and a loop's depth closes by itself.
     pub depth_proximal: f64,
     /// Stiffness of the attachment equalities (closed parts lying on a host), relative to the
     /// mean diagonal: they hold to ~1e-6 px.

@@ -4,6 +4,7 @@
 //! latest xy it rebuilds the layering rows and solves the depth QP.
 
 use super::depth_qp::{DepthQp, QpReport};
+use super::layer_order::LayerOrder;
 use super::layering::{LayerRow, LayerSearch};
 use super::pinned::PinnedSystem;
 use super::pins::first_per_vertex;
@@ -32,6 +33,8 @@ pub struct ZSolver {
     /// Breathing: the factor on each rest edge vector (per adjacency entry) and the planar
     /// depth right-hand side built with it; `None` at rest size.
     breath: Option<(Vec<f64>, Vec<f64>)>,
+    /// The depth order kept (the drawn one unless a layer key turns a pair round).
+    order: LayerOrder,
 }
 
 impl ZSolver {
@@ -53,6 +56,7 @@ impl ZSolver {
             last: QpReport::default(),
             times: PhaseTimes::default(),
             breath: None,
+            order: LayerOrder::drawn(),
         })
     }
 
@@ -77,6 +81,21 @@ impl ZSolver {
             let (_, depth) = self.rest.scaled_edge_sums(&sigma);
             (sigma, depth)
         });
+    }
+
+    /// The depth order to keep from the next step on (layer keys; see [`LayerOrder`]).
+    pub fn set_layer_order(&mut self, order: LayerOrder) {
+        self.order = order;
+    }
+
+    /// The depth order kept.
+    pub fn layer_order(&self) -> &LayerOrder {
+        &self.order
+    }
+
+    /// The rest model solved over.
+    pub fn rest_model(&self) -> &RestModel {
+        &self.rest
     }
 
     /// The latest xy from the xy solver.
@@ -123,17 +142,20 @@ impl ZSolver {
                         let e = (pi - rest.rest[j]) * sigma.map_or(1.0, |s| s[k]);
                         b += 0.5 * w * (rot[i] * e + rot[j] * e).z;
                     }
+                    // Toward the current depth: with full rotations depth carries the pose
+                    // out of the image plane, and a pull toward rest would damp it.
                     r[i] = b + rest.prox_z[i] * self.z[i];
                 }
             }
-            // Planar rotations keep depth differentials: the edge part is constant.
+            // Planar rotations keep depth differentials: the edge part is constant, and the
+            // proximal pull is toward rest depth (see `SolverParams::depth_proximal`).
             None => {
                 let depth_rhs = self
                     .breath
                     .as_ref()
                     .map_or(&rest.depth_rhs[..], |b| &b.1[..]);
                 for i in 0..n {
-                    r[i] = depth_rhs[i] + rest.prox_z[i] * self.z[i];
+                    r[i] = depth_rhs[i] + rest.prox_z[i] * rest.rest[i].z;
                 }
             }
         }
@@ -146,7 +168,8 @@ impl ZSolver {
         self.system.factor.forward_permuted(&r, &mut self.w0)?;
         let t2 = clock.now_ms();
         self.times.back_substitution += t2 - t1;
-        self.search.rows(&rest, &self.xy, &self.z, &mut self.rows);
+        self.search
+            .rows(&rest, &self.xy, &self.z, &self.order, &mut self.rows);
         let t3 = clock.now_ms();
         self.times.correspondence += t3 - t2;
         let (z, qp) = self.qp.solve(

@@ -28,6 +28,7 @@ pub fn sketch(parts: Vec<PartStroke>) -> Sketch {
         parts,
         pins: Vec::new(),
         loop_s: None,
+        layer_keys: Vec::new(),
     }
 }
 

@@ -382,6 +382,39 @@ impl WebEditor {
         )
     }
 
+    /// Layer key `index`'s span dragged along the loop bar: its start and/or end to phases
+    /// (0..1; `undefined` leaves that end); `end` when let go.
+    #[wasm_bindgen(js_name = moveLayerKey)]
+    pub fn move_layer_key(
+        &mut self,
+        index: u32,
+        from: Option<f64>,
+        to: Option<f64>,
+        end: bool,
+        now: f64,
+    ) -> String {
+        self.handle(
+            Input::LayerKeyTime {
+                index: index as usize,
+                from,
+                to,
+                end,
+            },
+            now,
+        )
+    }
+
+    /// Layer key `index` deleted from the loop bar.
+    #[wasm_bindgen(js_name = deleteLayerKey)]
+    pub fn delete_layer_key(&mut self, index: u32, now: f64) -> String {
+        self.handle(
+            Input::DeleteLayerKey {
+                index: index as usize,
+            },
+            now,
+        )
+    }
+
     /// The metronome's audio started (creating it can take a while): beat one is now.
     #[wasm_bindgen(js_name = metronomeStarted)]
     pub fn metronome_started(&mut self, now: f64) -> String {

@@ -16,6 +16,7 @@ use mm_bridge::{clock, err};
 use monster_mash::mesh::Model;
 use monster_mash::reconstruct::{reconstruct, ReconstructParams};
 use monster_mash::sketch::format;
+use monster_mash::solver::layer_order::LayerOrder;
 use monster_mash::solver::pin_set::{PinSet, PinsMessage};
 use monster_mash::solver::xy::XySolver;
 use monster_mash::solver::z::ZSolver;
@@ -344,6 +345,16 @@ impl ZWorker {
     #[wasm_bindgen(js_name = setPartScales)]
     pub fn set_part_scales(&mut self, scales: &[f64]) {
         self.solver.set_part_scales(&sane_scales(scales));
+    }
+
+    /// Layer keys: the depth order to keep from the next step, `[front, behind, slack, …]`
+    /// (model part indices; the editor's `layerOrder` effect). Entries that do not name two
+    /// parts of the model are dropped; empty: the drawn order.
+    #[wasm_bindgen(js_name = setLayerOrder)]
+    pub fn set_layer_order(&mut self, pairs: &[f64]) {
+        let parts = self.solver.rest_model().model.parts.len();
+        self.solver
+            .set_layer_order(LayerOrder::from_flat(pairs, parts));
     }
 
     pub fn step(&mut self, budget_ms: f64) -> Result<JsValue, JsValue> {
