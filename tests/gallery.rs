@@ -6,6 +6,8 @@ mod common;
 
 use common::{assert_clean, model};
 use glam::DVec2;
+use monster_mash::animation::played::validate_parents;
+use monster_mash::animation::{keys, Played, Track};
 use monster_mash::clock::NoClock;
 use monster_mash::editor::gallery::{example_project, examples};
 use monster_mash::editor::{Editor, Effect, Mode, Start};
@@ -54,23 +56,61 @@ fn every_example_builds_clean_with_no_warnings_and_its_pins_bind() {
     }
 }
 
+/// The master cycle the editor plays example `i` with (s).
+fn cycle_s(i: usize) -> f64 {
+    let mut e = Editor::new(Start::Empty);
+    e.open_example(i, 0.0);
+    e.motion_state().cycle_ms.expect("the example has a loop") / 1000.0
+}
+
 #[test]
 fn every_example_motion_is_a_closed_loop_with_no_seam() {
     for (i, e) in examples().iter().enumerate() {
         let p = example_project(i).unwrap();
-        let tracks: Vec<_> = p
-            .sketch
-            .pins
-            .iter()
-            .filter_map(|pin| pin.motion.as_ref().map(|m| (pin, m)))
-            .collect();
-        assert!(tracks.len() >= 2, "{}: {} motions", e.key, tracks.len());
-        for (pin, m) in tracks {
-            m.validate().expect("a valid track");
-            let s: Vec<DVec2> = m.samples.iter().map(|&q| DVec2::from(q)).collect();
-            let n = s.len();
-            assert!(n >= 30, "{}: {n} samples", e.key);
-            let steps: Vec<f64> = (0..n).map(|k| s[k].distance(s[(k + 1) % n])).collect();
+        let pins = &p.sketch.pins;
+        validate_parents(pins).expect("parents name other pins, with no loop");
+        let tracks: Vec<Option<Track>> = pins.iter().map(|p| p.motion.clone()).collect();
+        for t in tracks.iter().flatten() {
+            t.validate().expect("a valid track");
+        }
+        let cycle_s = cycle_s(i);
+        let played = Played {
+            pins,
+            tracks: &tracks,
+            cycle_s,
+            recording: &[],
+        };
+        for pin in pins {
+            keys::validate(&pin.keys).expect("valid keys");
+            assert!(
+                pin.keys.iter().all(|k| k.t < cycle_s),
+                "{} {:?}: a key past the loop's end ({cycle_s} s)",
+                e.key,
+                pin.name
+            );
+        }
+        // What each pin plays over one loop, a sample a 60th of a second: recorded, keyed or
+        // carried by a parent alike.
+        let n = (cycle_s * 60.0).round() as usize;
+        assert!(n >= 30, "{}: a loop of {n} samples", e.key);
+        let animated: Vec<usize> = (0..pins.len()).filter(|&k| played.is_animated(k)).collect();
+        assert!(
+            animated.len() >= 2,
+            "{}: {} moving pins",
+            e.key,
+            animated.len()
+        );
+        for k in animated {
+            let pin = &pins[k];
+            let s: Vec<DVec2> = (0..n)
+                .map(|j| {
+                    played
+                        .at(k, j as f64 / n as f64)
+                        .expect("an animated pin plays")
+                })
+                .collect();
+            assert!(s.iter().all(|q| q.is_finite()));
+            let steps: Vec<f64> = (0..n).map(|j| s[j].distance(s[(j + 1) % n])).collect();
             let seam = steps[n - 1];
             let largest_inside = steps[..n - 1].iter().copied().fold(0.0, f64::max);
             assert!(
@@ -95,6 +135,29 @@ fn every_example_motion_is_a_closed_loop_with_no_seam() {
             );
         }
     }
+}
+
+/// Between them the examples show what the editor can do beyond recorded motion: keys, motion
+/// parenting, breathing, stiffness, and parts drawn both behind and in front.
+#[test]
+fn the_examples_between_them_use_keys_parents_breathing_and_stiffness() {
+    let sketches: Vec<_> = (0..examples().len())
+        .map(|i| example_project(i).unwrap().sketch)
+        .collect();
+    let pins = || sketches.iter().flat_map(|s| &s.pins);
+    let parts = || sketches.iter().flat_map(|s| &s.parts);
+    assert!(
+        sketches.iter().any(|s| !s.pins.is_empty()
+            && s.pins
+                .iter()
+                .all(|p| p.motion.is_none() && !p.keys.is_empty())),
+        "one example plays from keys alone"
+    );
+    assert!(pins().any(|p| p.parent.is_some() && p.motion.is_some()));
+    assert!(pins().any(|p| p.parent.is_some() && !p.keys.is_empty()));
+    assert!(parts().any(|p| p.breathing.is_some_and(|b| b.amplitude > 0.05)));
+    assert!(parts().any(|p| p.stiffness > 2.0));
+    assert_eq!(examples().len(), 8, "the reference ships eight");
 }
 
 #[test]

@@ -9,8 +9,9 @@
 
 use super::example::{ellipse, example_sketch, round1};
 use super::{Editor, Effect, Mode};
-use crate::animation::Track;
+use crate::animation::{Key, Track};
 use crate::formats::project::Project;
+use crate::sketch::breathing::Breathing;
 use crate::sketch::format::DEFAULT_CANVAS;
 use crate::sketch::{PartStroke, PinSpec, Sketch};
 use glam::DVec2;
@@ -35,7 +36,7 @@ struct Example {
     build: fn() -> Sketch,
 }
 
-fn gallery() -> [Example; 5] {
+fn gallery() -> [Example; 8] {
     [
         Example {
             info: ExampleInfo {
@@ -76,6 +77,30 @@ fn gallery() -> [Example; 5] {
                 what: "Wings beat out of step, the body bobbing",
             },
             build: bird,
+        },
+        Example {
+            info: ExampleInfo {
+                key: "caterpillar",
+                title: "Crawling caterpillar",
+                what: "A hump runs from tail to head, played from keys",
+            },
+            build: caterpillar,
+        },
+        Example {
+            info: ExampleInfo {
+                key: "octopus",
+                title: "Bobbing octopus",
+                what: "Bobs and breathes, its arms riding along, two behind and two in front",
+            },
+            build: octopus,
+        },
+        Example {
+            info: ExampleInfo {
+                key: "dancer",
+                title: "Dancing monster",
+                what: "Sways its hips, stiff arms circling on the sway, its belly breathing",
+            },
+            build: dancer,
         },
     ]
 }
@@ -207,6 +232,31 @@ fn moving(
         .collect();
     PinSpec {
         motion: Some(Track::new(pts, order)),
+        ..held(name, part, at)
+    }
+}
+
+/// A pin on `part` played from `count` keys over a loop of `loop_s` s: key k is at
+/// `at + offset(θ)` at θ = 2πk / count. With a `parent`, these are its own positions and the
+/// parent's motion carries them.
+fn keyed(
+    name: &str,
+    part: &str,
+    at: DVec2,
+    loop_s: f64,
+    count: usize,
+    parent: Option<usize>,
+    offset: impl Fn(f64) -> DVec2,
+) -> PinSpec {
+    let keys = (0..count)
+        .map(|k| {
+            let f = k as f64 / count as f64;
+            Key::new(f * loop_s, round1(at + offset(f * TAU)))
+        })
+        .collect();
+    PinSpec {
+        keys,
+        parent,
         ..held(name, part, at)
     }
 }
@@ -523,6 +573,239 @@ fn bird() -> Sketch {
             moving("tail", "tail", tip(tail, tail_dir, 40.0, 90.0), n, 4, |t| {
                 DVec2::new(0.0, 8.0 * (t - 1.0).sin() + 8.0 * 1.0f64.sin())
             }),
+        ],
+        loop_s: None,
+    }
+}
+
+/// A caterpillar from the side, crawling left: six round segments, each drawn in front of the
+/// one behind it (overlapping parts kept in depth order), a head in front of them all with one
+/// antenna behind it and one in front. Nothing is recorded: every pin plays from keys (eight a
+/// loop), a hump running from the tail to the head, each segment pulled forward as it lifts.
+fn caterpillar() -> Sketch {
+    const LOOP_S: f64 = 1.6;
+    let y = 450.0;
+    let xs = [680.0, 620.0, 560.0, 500.0, 440.0, 380.0];
+    let head = DVec2::new(305.0, 430.0);
+    let (near, near_dir) = (DVec2::new(290.0, 400.0), DVec2::new(-0.4, -1.0));
+    let (far, far_dir) = (DVec2::new(320.0, 395.0), DVec2::new(0.1, -1.0));
+    // Segment i's lift at θ: a squared half sine, a fraction of a loop after the segment behind.
+    let hump = |i: usize, h: f64| {
+        move |t: f64| {
+            let s = (t - 0.9 * i as f64).sin().max(0.0);
+            DVec2::new(-7.0 * s, -h * s * s)
+        }
+    };
+    let mut parts: Vec<PartStroke> = xs
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| {
+            PartStroke::new(
+                format!("segment{}", i + 1),
+                ellipse(DVec2::new(x, y), DVec2::new(40.0, 40.0), 64),
+            )
+        })
+        .collect();
+    parts.push(PartStroke::new(
+        "farAntenna",
+        limb(far, far_dir, 16.0, 55.0),
+    ));
+    parts.push(PartStroke::new(
+        "head",
+        ellipse(head, DVec2::new(52.0, 50.0), 72),
+    ));
+    parts.push(PartStroke::new("antenna", limb(near, near_dir, 16.0, 55.0)));
+    let mut pins: Vec<PinSpec> = xs
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| {
+            let name = format!("segment{}", i + 1);
+            keyed(
+                &name,
+                &name,
+                DVec2::new(x, y - 8.0),
+                LOOP_S,
+                8,
+                None,
+                hump(i, 26.0),
+            )
+        })
+        .collect();
+    pins.push(keyed(
+        "head",
+        "head",
+        head + DVec2::new(0.0, 5.0),
+        LOOP_S,
+        8,
+        None,
+        hump(6, 14.0),
+    ));
+    Sketch {
+        canvas: DEFAULT_CANVAS,
+        parts,
+        pins,
+        loop_s: Some(LOOP_S),
+    }
+}
+
+/// An octopus from the front: a round head that breathes, two eyes on it, two arms drawn
+/// behind it reaching out to the sides and two in front hanging down. The head bobs (a
+/// recorded motion, the master); each arm tip rides on the head's pin (motion parenting) and
+/// curls on its own from keys, out of step with the others.
+fn octopus() -> Sketch {
+    let n = samples(1.5);
+    let loop_s = n as f64 / SAMPLES_PER_SECOND;
+    let head = DVec2::new(500.0, 320.0);
+    let w = 40.0;
+    let arms = [
+        (
+            "farLeftArm",
+            DVec2::new(420.0, 380.0),
+            DVec2::new(-1.0, 0.5),
+            170.0,
+        ),
+        (
+            "farRightArm",
+            DVec2::new(598.0, 344.0),
+            DVec2::new(1.0, 0.5),
+            170.0,
+        ),
+        (
+            "leftArm",
+            DVec2::new(470.0, 400.0),
+            DVec2::new(-0.35, 1.0),
+            170.0,
+        ),
+        (
+            "rightArm",
+            DVec2::new(568.0, 387.0),
+            DVec2::new(0.35, 1.0),
+            170.0,
+        ),
+    ];
+    let arm = |k: usize| {
+        let (name, root, dir, len) = arms[k];
+        PartStroke::new(name, limb(root, dir, w, len))
+    };
+    let breathing = Breathing::new(0.12, 3).ok();
+    let mut parts = vec![
+        arm(0),
+        arm(1),
+        PartStroke {
+            breathing,
+            ..PartStroke::new("head", ellipse(head, DVec2::new(120.0, 130.0), 110))
+        },
+        PartStroke::new(
+            "leftEye",
+            ellipse(DVec2::new(455.0, 300.0), DVec2::new(18.0, 22.0), 40),
+        ),
+        PartStroke::new(
+            "rightEye",
+            ellipse(DVec2::new(545.0, 300.0), DVec2::new(18.0, 22.0), 40),
+        ),
+    ];
+    parts.push(arm(2));
+    parts.push(arm(3));
+    let mut pins = vec![moving(
+        "head",
+        "head",
+        head + DVec2::new(0.0, -60.0),
+        n,
+        0,
+        |t| DVec2::new(6.0 * t.sin(), -18.0 * t.sin()),
+    )];
+    for (k, &(name, root, dir, len)) in arms.iter().enumerate() {
+        let lag = 1.5 * k as f64;
+        let side = if root.x < head.x { -1.0 } else { 1.0 };
+        pins.push(keyed(
+            &format!("{name}Tip"),
+            name,
+            tip(root, dir, w, len),
+            loop_s,
+            6,
+            Some(0),
+            move |t| {
+                DVec2::new(
+                    side * 16.0 * (t - lag).sin(),
+                    12.0 * ((t - lag).cos() - lag.cos()),
+                )
+            },
+        ));
+    }
+    Sketch {
+        canvas: DEFAULT_CANVAS,
+        parts,
+        pins,
+        loop_s: None,
+    }
+}
+
+/// A monster dancing on the spot, seen from the front: legs drawn behind a round belly that
+/// breathes, a head, two stiff arms (3) raised in a V in front. Its feet stay put while the hips
+/// sway and dip (the master); the hands circle out of step and ride on the sway (motion
+/// parenting), and the head nods from keys on top of it.
+fn dancer() -> Sketch {
+    let n = samples(1.6);
+    let loop_s = n as f64 / SAMPLES_PER_SECOND;
+    let down = DVec2::Y;
+    let (left_leg, right_leg) = (DVec2::new(490.0, 470.0), DVec2::new(550.0, 470.0));
+    let (left_arm, left_dir) = (DVec2::new(440.0, 345.0), DVec2::new(-1.0, -0.9));
+    let (right_arm, right_dir) = (DVec2::new(537.3, 319.7), DVec2::new(1.0, -0.9));
+    let stiff = |p: PartStroke| PartStroke {
+        stiffness: 3.0,
+        ..p
+    };
+    let body = DVec2::new(500.0, 390.0);
+    let (left_hand, right_hand) = (
+        tip(left_arm, left_dir, 34.0, 150.0),
+        tip(right_arm, right_dir, 34.0, 150.0),
+    );
+    Sketch {
+        canvas: DEFAULT_CANVAS,
+        parts: vec![
+            PartStroke::new("leftLeg", limb(left_leg, down, 40.0, 170.0)),
+            PartStroke::new("rightLeg", limb(right_leg, down, 40.0, 170.0)),
+            PartStroke {
+                breathing: Breathing::new(0.1, 2).ok(),
+                ..PartStroke::new("body", ellipse(body, DVec2::new(80.0, 115.0), 96))
+            },
+            PartStroke::new("head", arc(DVec2::new(500.0, 240.0), 60.0, 90.0, 28.0, 80)),
+            stiff(PartStroke::new(
+                "leftArm",
+                limb(left_arm, left_dir, 34.0, 150.0),
+            )),
+            stiff(PartStroke::new(
+                "rightArm",
+                limb(right_arm, right_dir, 34.0, 150.0),
+            )),
+        ],
+        pins: vec![
+            held("leftFoot", "leftLeg", tip(left_leg, down, 40.0, 170.0)),
+            held("rightFoot", "rightLeg", tip(right_leg, down, 40.0, 170.0)),
+            moving("hips", "body", body + DVec2::new(0.0, 30.0), n, 0, |t| {
+                DVec2::new(26.0 * t.sin(), 8.0 * (1.0 - (2.0 * t).cos()))
+            }),
+            PinSpec {
+                parent: Some(2),
+                ..moving("leftHand", "leftArm", left_hand, n, 1, |t| {
+                    DVec2::new(14.0 * t.sin(), 16.0 * (t.cos() - 1.0))
+                })
+            },
+            PinSpec {
+                parent: Some(2),
+                ..moving("rightHand", "rightArm", right_hand, n, 2, |t| {
+                    DVec2::new(-14.0 * t.sin(), 16.0 * (1.0 - t.cos()))
+                })
+            },
+            keyed(
+                "head",
+                "head",
+                DVec2::new(500.0, 230.0),
+                loop_s,
+                8,
+                Some(2),
+                |t| DVec2::new(0.0, 7.0 * (2.0 * t).sin()),
+            ),
         ],
         loop_s: None,
     }
