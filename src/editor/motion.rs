@@ -5,10 +5,11 @@
 
 use crate::animation::played;
 use crate::animation::{
-    Played, RecordError, RecordMode, Timeline, Track, TrackError, SAMPLE_RATE_HZ,
+    Key, Played, RecordError, RecordMode, Timeline, Track, TrackError, SAMPLE_RATE_HZ,
 };
 use crate::sketch::PinSpec;
 use glam::DVec2;
+use std::cell::RefCell;
 use std::collections::HashMap;
 
 #[derive(Debug, Clone)]
@@ -32,6 +33,34 @@ pub struct Motion {
     beat_s: Option<f64>,
     /// The sketch's loop for keys alone (s), as last loaded.
     loop_s: Option<f64>,
+    /// Keyed and riding pins' paths as last sampled (the overlay draws them every frame).
+    trajectories: RefCell<TrajectoryCache>,
+}
+
+/// The paths of pins with keys or a parent, sampled over one loop: sampling one walks its keys
+/// and its parents at every 60 Hz step, so a frame that only plays (or only redraws) takes the
+/// path sampled before. Each entry keeps what its path was sampled from and is sampled again
+/// when any of it differs.
+#[derive(Debug, Clone, Default)]
+struct TrajectoryCache {
+    /// Pin index → (what it was sampled from, the path; `None` where the pin plays nothing).
+    entries: HashMap<usize, (TrajectoryInputs, Option<Vec<DVec2>>)>,
+    /// Paths sampled so far (tests count them).
+    samplings: u64,
+}
+
+/// What a keyed or riding pin's played path depends on. Recorded motions change only through
+/// [`Motion`]'s methods, which bump `revision`; keys and parents live on the document's pins
+/// and are compared as they are (an edit of them that forgot to [`Motion::touch`] still shows).
+#[derive(Debug, Clone, PartialEq)]
+struct TrajectoryInputs {
+    revision: u64,
+    cycle_s: Option<f64>,
+    recording: Vec<usize>,
+    /// The pin and its parents, nearest first: index, parent, keys, whether it has a motion.
+    chain: Vec<(usize, Option<usize>, Vec<Key>, bool)>,
+    /// Where a riding pin with no motion of its own is held (its path starts there).
+    held: Option<DVec2>,
 }
 
 impl Default for Motion {
@@ -47,6 +76,7 @@ impl Default for Motion {
             recorded: Vec::new(),
             beat_s: None,
             loop_s: None,
+            trajectories: RefCell::default(),
         }
     }
 }
@@ -222,7 +252,7 @@ impl Motion {
 
     /// Pin `i`'s trajectory as drawn (shifted while dragged) and the sample not joined to the
     /// next (`None`: a closed loop). A pin with keys or carried by a parent shows the path it
-    /// plays over one loop.
+    /// plays over one loop (sampled once until what it plays changes).
     pub fn trajectory(&self, i: usize, pins: &[PinSpec]) -> Option<(Vec<DVec2>, Option<usize>)> {
         let plain = pins
             .get(i)
@@ -230,12 +260,7 @@ impl Motion {
         let (mut points, gap) = if plain || self.recorded.contains(&i) {
             self.timeline.trajectory(i)?
         } else {
-            let played = self.played(pins);
-            let cycle_s = played.cycle_s;
-            let n = ((cycle_s * SAMPLE_RATE_HZ).round() as usize).clamp(1, 2_000);
-            let points: Option<Vec<DVec2>> =
-                (0..n).map(|k| played.at(i, k as f64 / n as f64)).collect();
-            (points?, None)
+            (self.played_trajectory(i, pins)?, None)
         };
         if let Some(s) = self.shift.get(&i) {
             for p in &mut points {
@@ -243,6 +268,57 @@ impl Motion {
             }
         }
         Some((points, gap))
+    }
+
+    /// The path pin `i` plays over one loop, from the cache when nothing it depends on changed.
+    fn played_trajectory(&self, i: usize, pins: &[PinSpec]) -> Option<Vec<DVec2>> {
+        let inputs = self.trajectory_inputs(i, pins);
+        let mut cache = self.trajectories.borrow_mut();
+        if let Some((was, path)) = cache.entries.get(&i) {
+            if *was == inputs {
+                return path.clone();
+            }
+        }
+        let path = self.sample_played(i, pins);
+        cache.samplings += 1;
+        cache.entries.insert(i, (inputs, path.clone()));
+        path
+    }
+
+    /// Samples the path pin `i` plays over one loop at 60 Hz (at most 2,000 points).
+    fn sample_played(&self, i: usize, pins: &[PinSpec]) -> Option<Vec<DVec2>> {
+        let played = self.played(pins);
+        let n = ((played.cycle_s * SAMPLE_RATE_HZ).round() as usize).clamp(1, 2_000);
+        (0..n).map(|k| played.at(i, k as f64 / n as f64)).collect()
+    }
+
+    fn trajectory_inputs(&self, i: usize, pins: &[PinSpec]) -> TrajectoryInputs {
+        let mut chain = Vec::new();
+        let mut at = Some(i);
+        while let Some(k) = at.filter(|&k| chain.len() <= pins.len() && k < pins.len()) {
+            let p = &pins[k];
+            chain.push((k, p.parent, p.keys.clone(), p.motion.is_some()));
+            at = p.parent.filter(|&a| a != i);
+        }
+        let held = pins
+            .get(i)
+            .filter(|p| p.parent.is_some())
+            .map(|p| p.to.unwrap_or(p.at));
+        let own_motion = self.timeline.tracks().get(i).is_some_and(Option::is_some);
+        TrajectoryInputs {
+            revision: self.revision,
+            cycle_s: self.timeline.cycle_s(),
+            recording: self.timeline.recording_pins().to_vec(),
+            chain,
+            // Only a riding pin that plays nothing of its own starts where it is held.
+            held: held.filter(|_| !own_motion && pins[i].keys.is_empty()),
+        }
+    }
+
+    /// Keyed and riding paths sampled so far.
+    #[cfg(test)]
+    fn trajectory_samplings(&self) -> u64 {
+        self.trajectories.borrow().samplings
     }
 
     /// Bakes the whole-trajectory drags into the motions.
@@ -278,5 +354,89 @@ impl Motion {
 
     pub fn cycle_ms(&self) -> Option<f64> {
         self.timeline.cycle_s().map(|c| c * 1000.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// Pin 0 records a circle; pin 1 rides on it with keys of its own.
+    fn pins() -> Vec<PinSpec> {
+        let circle = (0..90)
+            .map(|k| {
+                let a = k as f64 / 90.0 * TAU;
+                DVec2::new(100.0 + 20.0 * a.cos(), 100.0 + 20.0 * a.sin())
+            })
+            .collect();
+        let mut parent = PinSpec::at(DVec2::new(120.0, 100.0));
+        parent.motion = Some(Track::new(circle, 0));
+        let mut child = PinSpec::at(DVec2::new(200.0, 100.0));
+        child.parent = Some(0);
+        child.keys = vec![
+            Key::new(0.0, DVec2::new(200.0, 100.0)),
+            Key::new(0.5, DVec2::new(210.0, 80.0)),
+            Key::new(1.0, DVec2::new(190.0, 90.0)),
+        ];
+        vec![parent, child]
+    }
+
+    fn fresh(pins: &[PinSpec]) -> Option<(Vec<DVec2>, Option<usize>)> {
+        let mut m = Motion::default();
+        m.load(pins, None).expect("loads");
+        m.trajectory(1, pins)
+    }
+
+    #[test]
+    fn a_riding_keyed_path_is_sampled_once_while_it_plays_and_again_after_an_edit() {
+        let mut pins = pins();
+        let mut m = Motion::default();
+        m.load(&pins, None).expect("loads");
+        m.set_playing(true);
+        let first = m.trajectory(1, &pins).expect("a path");
+        assert_eq!(first.0.len(), 90, "a 1.5 s loop sampled at 60 Hz");
+        assert_eq!(m.trajectory_samplings(), 1);
+        // Frames that only play (the pins' targets move every one) take the same path.
+        for f in 0..30 {
+            m.tick(&mut pins, 16.0 * f as f64);
+            assert_eq!(m.trajectory(1, &pins), Some(first.clone()));
+        }
+        assert_eq!(m.trajectory_samplings(), 1, "no frame sampled it again");
+        assert_eq!(Some(first), fresh(&pins));
+
+        // A key moved (as a drag does: the keys change, then the motion is touched).
+        pins[1].keys[1].to = [230.0, 60.0];
+        m.touch();
+        let moved = m.trajectory(1, &pins);
+        assert_eq!(m.trajectory_samplings(), 2);
+        assert_eq!(moved, fresh(&pins), "the cached path is the fresh one");
+        // A key changed with no touch is seen too.
+        pins[1].keys.push(Key::new(1.25, DVec2::new(180.0, 120.0)));
+        let keyed = m.trajectory(1, &pins);
+        assert_eq!(m.trajectory_samplings(), 3);
+        assert_eq!(keyed, fresh(&pins));
+        assert_ne!(keyed, moved);
+        // The parent's motion edited (reloaded, as every edit of motions is).
+        if let Some(t) = pins[0].motion.as_mut() {
+            for s in &mut t.samples {
+                s[1] += 0.5 * (s[0] - 100.0);
+            }
+        }
+        m.load(&pins, None).expect("loads");
+        let carried = m.trajectory(1, &pins);
+        assert_eq!(carried, fresh(&pins));
+        assert_ne!(carried, keyed);
+        // Freed from its parent: the path is its keys alone.
+        pins[1].parent = None;
+        m.touch();
+        assert_eq!(m.trajectory(1, &pins), fresh(&pins));
+        let samplings = m.trajectory_samplings();
+        m.trajectory(1, &pins);
+        assert_eq!(
+            m.trajectory_samplings(),
+            samplings,
+            "reused when nothing changed"
+        );
     }
 }
