@@ -5,7 +5,7 @@
 import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
 import { Metronome } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
-import { Gallery } from './gallery.js';
+import { Gallery, gallerySeen } from './gallery.js';
 import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showBackground, showProjects, linkUrl, decodedImage, decodedBackground, whenStored, storedProjects } from './work.js';
 import { ExportDialog } from './export.js';
 import { attachPartPanel, syncPartPanel } from './part-panel.js';
@@ -15,6 +15,9 @@ const TEST = params.has('test');
 const FORCE_WEBGL = params.get('backend') === 'webgl2';
 const PANIC = params.get('panic');
 const NO_GRAPHICS = TEST && params.get('graphics') === 'fail'; // tests: as if set-up failed
+// A first visit shows the example and the gallery; tests (`?test`) start empty unless they ask
+// for a visitor's start (`&firstvisit`).
+const AS_VISITOR = !TEST || params.has('firstvisit');
 const $ = (id) => document.getElementById(id);
 const now = () => performance.now();
 
@@ -326,9 +329,10 @@ async function start() {
   installPanicHook();
   window.__mmPanic = (m) => crashed('page', m);
   const { saved, legacy } = await openStore();
-  editor = new WebEditor(!saved && !legacy && !TEST);
+  editor = new WebEditor(!saved && !legacy && AS_VISITOR);
   attachWork({ editor, run, showMessage, requestDraw, syncToolbar, scene: () => scene, projectsEl: $('projects') });
-  const gallery = new Gallery($('gallery'), { editor: () => editor, run, now, opened: () => { syncToolbar(); requestDraw(); } });
+  const welcome = () => showMessage('Welcome! Draw over the example, or open Examples… for characters that already move.', 8000);
+  const gallery = new Gallery($('gallery'), { editor: () => editor, run, now, opened: () => { syncToolbar(); requestDraw(); }, startDrawing: welcome });
   $('examples').addEventListener('click', () => gallery.show());
   $('projects').querySelector('.examples').addEventListener('click', () => { $('projects').querySelector('.close').click(); gallery.show(); });
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
@@ -349,7 +353,10 @@ async function start() {
   canvas.width = 1;
   resize();
   restoreAtStart(saved, legacy);
-  if (!saved && !legacy && !TEST && !location.hash) showMessage('Welcome! Draw over the example, or open Examples… for characters that already move.', 8000);
+  if (!saved && !legacy && AS_VISITOR && !location.hash) {
+    // The start screen: the gallery, until it is dismissed once or there is work of one's own.
+    if (gallerySeen()) welcome(); else gallery.show({ firstVisit: true });
+  }
   syncToolbar();
   run(editor.wake(now())); // builds the model ahead of time
   probeSent = now(); probe.port2.postMessage(0);
