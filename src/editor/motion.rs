@@ -300,18 +300,18 @@ impl Motion {
             chain.push((k, p.parent, p.keys.clone(), p.motion.is_some()));
             at = p.parent.filter(|&a| a != i);
         }
+        // Only a riding pin that plays nothing of its own starts where it is held.
+        let own_motion = self.timeline.tracks().get(i).is_some_and(Option::is_some);
         let held = pins
             .get(i)
-            .filter(|p| p.parent.is_some())
+            .filter(|p| p.parent.is_some() && p.keys.is_empty() && !own_motion)
             .map(|p| p.to.unwrap_or(p.at));
-        let own_motion = self.timeline.tracks().get(i).is_some_and(Option::is_some);
         TrajectoryInputs {
             revision: self.revision,
             cycle_s: self.timeline.cycle_s(),
             recording: self.timeline.recording_pins().to_vec(),
             chain,
-            // Only a riding pin that plays nothing of its own starts where it is held.
-            held: held.filter(|_| !own_motion && pins[i].keys.is_empty()),
+            held,
         }
     }
 
