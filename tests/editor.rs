@@ -1396,6 +1396,27 @@ fn p_makes_pins_ride_on_the_last_selected_one_and_deleting_the_parent_frees_them
         b - a,
         hb - ha
     );
+    // Its only key deleted on the loop bar, it is held where it is and goes on riding (it
+    // does not drift by the carry every frame).
+    h.input(Input::DeleteKey { pin: 0, key: 0 });
+    assert_eq!(h.editor.document().pins()[0].keys.len(), 1, "held by a key");
+    h.frames(20.0);
+    let (a, ha) = (
+        h.editor.document().pins()[0].to.unwrap(),
+        h.editor.document().pins()[1].to.unwrap(),
+    );
+    h.frames(400.0);
+    let (b, hb) = (
+        h.editor.document().pins()[0].to.unwrap(),
+        h.editor.document().pins()[1].to.unwrap(),
+    );
+    assert!(
+        ((b - a) - (hb - ha)).length() < 1e-6,
+        "still by as much as the head: {} vs {}",
+        b - a,
+        hb - ha
+    );
+    h.undo();
     // A pin cannot ride on its own rider.
     h.key("Escape");
     h.tap(h.editor.document().pins()[1].to.unwrap());

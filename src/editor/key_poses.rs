@@ -258,6 +258,14 @@ impl Editor {
         }
         self.begin_edit(false);
         self.doc.project.sketch.pins[pin].keys.remove(key);
+        // A riding pin left with nothing to play is held where it is now, as `P` holds one: a
+        // key there of its own position (else its played target would gain the carry again
+        // every frame and drift away).
+        let p = &self.doc.pins()[pin];
+        if p.parent.is_some() && p.keys.is_empty() && p.motion.is_none() {
+            let own = self.own_position(pin, p.to.unwrap_or(p.at));
+            self.doc.project.sketch.pins[pin].keys = vec![Key::new(0.0, own)];
+        }
         self.after_edit();
     }
 
