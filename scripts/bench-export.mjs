@@ -2,12 +2,13 @@
 // viewport): each format through the Export dialog, its total time, the export worker's share
 // (setup: model, settle, bind; bake: and the solver frames) and the file size; and while the GLB
 // bakes, the frames the page draws per second and its main-thread gaps (the model playing).
-// `node scripts/bench-export.mjs [webgl2]`; numbers go to docs/PERFORMANCE.md.
+// `node scripts/bench-export.mjs [webgl2] [--glb]` (`--glb`: four GLB exports in a row, through
+// the one export worker the dialog keeps); numbers go to docs/PERFORMANCE.md.
 import { readFileSync } from 'node:fs';
 import { openApp, startServer, waitSettled } from '../tests/e2e/browser.mjs';
 import { WALK } from '../tests/formats/mm.mjs';
 
-const query = process.argv[2] === 'webgl2' ? '&backend=webgl2' : '';
+const query = process.argv.includes('webgl2') ? '&backend=webgl2' : '';
 const { server, base } = await startServer();
 const { browser, page } = await openApp(base, query);
 try {
@@ -18,7 +19,7 @@ try {
   await page.evaluate(() => {
     window.showDirectoryPicker = async () => ({ getFileHandle: async () => ({ createWritable: async () => ({ write: async () => {}, close: async () => {} }) }) });
   });
-  const runs = [
+  const runs = process.argv.includes('--glb') ? Array.from({ length: 4 }, () => ['glb', {}]) : [
     ['glb', {}], ['obj-pose', { time: '0.5' }], ['obj-sequence', {}], ['png', { scale: '1' }], ['png', { scale: '2' }],
     ['gif', { fps: '15', scale: '0.5' }], ['webm', { fps: '30', loops: '2', scale: '1' }],
   ];

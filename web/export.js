@@ -41,6 +41,10 @@ export class ExportDialog {
     this.app = app;
     this.job = null; // {cancel()} while an export runs
     this.exportScene = null;
+    // The export worker, kept between exports (and started when the dialog opens): a fresh one
+    // per export instantiated the module again and ran its first bake in V8's baseline tier.
+    // Dropped after an error, a panic or a Cancel it did not answer, so the next is clean.
+    this.worker = null;
     this.el = document.createElement('dialog');
     this.el.id = 'export-dialog';
     this.el.innerHTML = `
@@ -89,11 +93,27 @@ export class ExportDialog {
     this.sync();
     if (!this.job) this.explain();
     if (!this.el.open) this.el.showModal();
+    this.exportWorker(); // its module loads while the user picks the options
+  }
+
+  /** The kept export worker, started if there is none. */
+  exportWorker() {
+    if (!this.worker) this.worker = new Worker(new URL('./worker-export.js', import.meta.url), { type: 'module' });
+    return this.worker;
+  }
+
+  /** Stops the kept export worker; the next export starts another. */
+  dropWorker() {
+    this.worker?.terminate();
+    this.worker = null;
   }
 
   close() {
     if (this.job) return; // Cancel first
     this.el.close();
+    // Its memory (a bake's model and frames) is given back a while after the dialog closes.
+    clearTimeout(this.idleDrop);
+    this.idleDrop = setTimeout(() => { if (!this.job && !this.el.open) this.dropWorker(); }, 120_000);
     // Chromium leaves the focus on the clicked button of the closed dialog when nothing had it
     // before; the shortcuts (Ctrl+E again) would then go nowhere.
     if (this.el.contains(document.activeElement)) document.activeElement.blur();
@@ -198,13 +218,21 @@ export class ExportDialog {
     }
   }
 
-  /** Bakes in a fresh export worker; `share` of the progress bar goes to the bake. */
+  /** Bakes in the export worker; `share` of the progress bar goes to the bake. */
   bake(o, format, share) {
     const job = this.job;
     return new Promise((resolve, reject) => {
-      const worker = new Worker(new URL('./worker-export.js', import.meta.url), { type: 'module' });
+      const worker = this.exportWorker();
       let settled = false;
-      const end = (f) => { if (!settled) { settled = true; worker.terminate(); f(); } };
+      // `keep`: the worker finished cleanly and serves the next export.
+      const end = (f, keep = false) => {
+        if (settled) return;
+        settled = true;
+        worker.onmessage = null;
+        worker.onerror = null;
+        if (!keep && this.worker === worker) this.dropWorker();
+        f();
+      };
       job.onCancel(() => {
         worker.postMessage({ type: 'cancel' });
         // Honoured between slices (tens of ms); the model build before the first slice is one
@@ -216,8 +244,8 @@ export class ExportDialog {
         if (m.type === 'progress') {
           const stage = { model: 'Building the model…', bake: `Baking frame ${m.done} of ${m.total}…`, encode: 'Encoding…' }[m.stage];
           this.setProgress((share * m.done) / Math.max(1, m.total), stage);
-        } else if (m.type === 'done') end(() => { this.workerMs = m.result.ms; resolve(m.result); });
-        else if (m.type === 'cancelled') end(() => reject(new Cancelled()));
+        } else if (m.type === 'done') end(() => { this.workerMs = m.result.ms; resolve(m.result); }, true);
+        else if (m.type === 'cancelled') end(() => reject(new Cancelled()), true);
         else if (m.type === 'error' || m.type === 'panic') end(() => reject(new Error(m.message)));
       };
       worker.onerror = (e) => end(() => reject(new Error(e.message || 'the export worker failed to load')));

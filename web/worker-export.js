@@ -1,7 +1,8 @@
 // The export worker: bakes the project the page sends (the core's deterministic bake, as
 // `mm export`) in slices of SLICE_MS, posting progress after each and yielding to its message
 // queue in between, so a Cancel is honoured within a slice; then encodes the file(s) and posts
-// them back (transferred). One export at a time; the page makes a fresh worker per export.
+// them back (transferred). One export at a time; the page keeps the worker between exports
+// (warm: its module compiled and its hot code tiered up), so each run starts uncancelled.
 import init, { ExportBaker, installPanicHook } from '../dist/pkg/worker/mm_worker.js';
 
 const SLICE_MS = 40;
@@ -43,6 +44,6 @@ async function run(m) {
 
 self.onmessage = (e) => {
   const m = e.data;
-  if (m.type === 'export') run(m);
+  if (m.type === 'export') { cancelled = false; run(m); }
   else if (m.type === 'cancel') cancelled = true;
 };
