@@ -264,6 +264,11 @@ pub struct Baker {
     tracks: Vec<Option<Track>>,
     /// The beat breathing parts count in (s), when a part breathes.
     breath_beat_s: Option<f64>,
+    /// Jiggling parts' springs (committed after each frame), the xy shown with their lags,
+    /// and the frame the capture starts at when the springs settle into the loop there.
+    jiggle: Option<crate::solver::jiggle::BakedSprings>,
+    jiggled_xy: Option<Vec<DVec2>>,
+    jiggle_settle_at: Option<usize>,
 }
 
 /// xy iterations between convergence checks.
@@ -335,6 +340,10 @@ impl Baker {
         b.capture_count = frames;
         b.duration_s = duration_s;
         b.cycles = cycles;
+        // Jiggle: the springs settle into the loop (of every motion) as the capture starts.
+        let loop_frames = (loop_cycles as f64 * cycle_s / step).round() as usize;
+        b.jiggle = crate::solver::jiggle::BakedSprings::new(&b.solver.rest, sketch, loop_frames);
+        b.jiggle_settle_at = Some(preroll);
         Ok(b)
     }
 
@@ -362,6 +371,8 @@ impl Baker {
         b.capture_from = preroll;
         b.capture_count = 1;
         b.duration_s = 0.0;
+        // Jiggle: warmed up over the pre-roll (no loop to settle into).
+        b.jiggle = crate::solver::jiggle::BakedSprings::new(&b.solver.rest, sketch, 0);
         Ok(b)
     }
 
@@ -465,6 +476,9 @@ impl Baker {
             all_pins: sketch.pins.clone(),
             tracks,
             breath_beat_s,
+            jiggle: None,
+            jiggled_xy: None,
+            jiggle_settle_at: None,
         })
     }
 
@@ -518,7 +532,12 @@ impl Baker {
         // not feed back into xy); depth is solved from the first captured frame on.
         self.converge(self.next + 1 >= self.capture_from)?;
         if self.next >= self.capture_from {
-            let p = self.solver.positions();
+            let mut p = self.solver.positions();
+            if let Some(xy) = &self.jiggled_xy {
+                for (q, j) in p.iter_mut().zip(xy) {
+                    (q.x, q.y) = (j.x, j.y);
+                }
+            }
             if self.captured.len() < self.capture_count {
                 self.captured.push(p);
             } else {
@@ -548,6 +567,7 @@ impl Baker {
         }
         let mut frame_xy = 0;
         let mut converged = false;
+        let mut jiggle_next = None;
         for _pass in 0..if full { 8 } else { 1 } {
             let mut xy_iters = 0;
             let mut xy_ok = false;
@@ -563,10 +583,29 @@ impl Baker {
             }
             frame_xy += xy_iters;
             converged = xy_ok;
+            // Jiggle: the lags go between the halves, so depth and layering see them.
+            let jiggled = self.jiggle.as_ref().map(|j| {
+                let dt = match self.next {
+                    0 => 0.0,
+                    k => self
+                        .schedule
+                        .get(k)
+                        .zip(self.schedule.get(k - 1))
+                        .map_or(0.0, |(a, b)| a - b),
+                };
+                let settle = self.jiggle_settle_at == Some(self.next);
+                j.frame(&self.solver.rest.rest_xy, &self.solver.xy.xy, dt, settle)
+            });
+            if let Some((xy, next)) = jiggled {
+                self.jiggled_xy = Some(xy);
+                jiggle_next = Some(next);
+            }
             if !with_depth {
                 break;
             }
-            self.solver.z.set_xy(&self.solver.xy.xy);
+            self.solver
+                .z
+                .set_xy(self.jiggled_xy.as_deref().unwrap_or(&self.solver.xy.xy));
             if full {
                 self.solver
                     .z
@@ -591,6 +630,9 @@ impl Baker {
             if converged && xy_moved < tol * XY_CHUNK as f64 && z_moved < tol {
                 break;
             }
+        }
+        if jiggle_next.is_some() {
+            self.jiggle = jiggle_next;
         }
         if self.history.len() == 2 {
             self.history.remove(0);

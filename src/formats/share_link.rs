@@ -9,7 +9,7 @@
 //! change everything behind it.
 //!
 //! Quantisation: points, pin positions and motion samples to 1/8 canvas px (error ≤ 1/16 px),
-//! inflation, stiffness and breathing amplitude to 1/1000, pen pressure to 1/255, tempo to 1/100 bpm; the view as 32-bit floats.
+//! inflation, stiffness, breathing amplitude and jiggle to 1/1000, pen pressure to 1/255, tempo to 1/100 bpm; the view as 32-bit floats.
 //! Decoding then re-encoding gives the same link.
 //!
 //! A link is data from a stranger. Decoding checks everything before using it: the length of the
@@ -27,6 +27,7 @@ use crate::animation::track::{MAX_ORDER, MAX_SAMPLES, SPEED_LOG2_RANGE};
 use crate::animation::{played, Track, SAMPLE_RATE_HZ};
 use crate::sketch::breathing::Breathing;
 use crate::sketch::format::MIN_LOOP_S;
+use crate::sketch::jiggle::Jiggle;
 use crate::sketch::limits::STIFFNESS_RANGE;
 use crate::sketch::{PartStroke, PinSpec, Side, Sketch};
 use base64::Engine;
@@ -82,6 +83,9 @@ const PART_STIFFNESS: u8 = 2;
 /// The part breathes: its amplitude (a varint of thousandths) and beats (a varint) follow the
 /// stiffness; without it, the part does not breathe.
 const PART_BREATHING: u8 = 4;
+/// The part jiggles: its stiffness and damping (varints of thousandths) follow the breathing;
+/// without it, the part does not jiggle.
+const PART_JIGGLE: u8 = 8;
 const PIN_NAME: u8 = 1;
 const PIN_TO: u8 = 2;
 const PIN_BACK: u8 = 4;
@@ -504,6 +508,15 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         if breathing.is_some() {
             part_flags |= PART_BREATHING;
         }
+        let jiggle = p.jiggle.map(|j| {
+            (
+                (j.stiffness * 1000.0).round() as u64,
+                (j.damping * 1000.0).round() as u64,
+            )
+        });
+        if jiggle.is_some() {
+            part_flags |= PART_JIGGLE;
+        }
         w.0.push(part_flags);
         if stiffness != 1000 {
             w.varint(stiffness);
@@ -511,6 +524,10 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         if let Some((amplitude, beats)) = breathing {
             w.varint(amplitude);
             w.varint(beats);
+        }
+        if let Some((stiffness, damping)) = jiggle {
+            w.varint(stiffness);
+            w.varint(damping);
         }
         let q = p
             .points
@@ -880,7 +897,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         let n = r.count("points", MAX_POINTS - total_points, 2)?;
         total_points += n;
         let part_flags = r.u8("a part")?;
-        if part_flags & !(PART_PRESSURES | PART_STIFFNESS | PART_BREATHING) != 0 {
+        if part_flags & !(PART_PRESSURES | PART_STIFFNESS | PART_BREATHING | PART_JIGGLE) != 0 {
             return Err(ShareLinkError::Invalid(format!(
                 "part {i} has unknown flags {part_flags:#04x}"
             )));
@@ -906,6 +923,16 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         } else {
             None
         };
+        let jiggle = if part_flags & PART_JIGGLE != 0 {
+            let stiffness = r.varint("a part's jiggle")? as f64 / 1000.0;
+            let damping = r.varint("a part's jiggle")? as f64 / 1000.0;
+            Some(
+                Jiggle::new(stiffness, damping)
+                    .map_err(|e| ShareLinkError::Invalid(format!("part {i}: {e}")))?,
+            )
+        } else {
+            None
+        };
         let q = read_curve(&mut r, [0, 0], n, "points", || {
             format!("a point of part {i}")
         })?;
@@ -922,6 +949,7 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
             stiffness,
             pressures,
             breathing,
+            jiggle,
         });
     }
     make_names_unique(&mut parts, &mut notes);

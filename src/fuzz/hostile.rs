@@ -180,7 +180,7 @@ pub fn file_of_kind(kind: &str, seed: u64) -> String {
         "bad-animation" => {
             // Keys, parents, the loop and the per-part fields: one of them at or past its limits
             // (or none), the rest as a user leaves them, so accepted files are played too.
-            let bad = rng.int(0, 7);
+            let bad = rng.int(0, 8);
             let body = circle(DVec2::new(500.0, 400.0), 100.0, 80);
             let pick = |rng: &mut Rng, hostile: bool, worse: &[f64], fine: &[f64]| {
                 let from = if hostile { worse } else { fine };
@@ -221,6 +221,14 @@ pub fn file_of_kind(kind: &str, seed: u64) -> String {
             let amplitude = pick(&mut rng, bad == 5, &[5.0, -1.0, 1e300], &[0.0, 0.2, 0.3]);
             let beats = pick(&mut rng, bad == 5, &[0.0, 1.5, 1e9], &[1.0, 4.0]);
             p["breathing"] = json!({"amplitude": amplitude, "beats": beats});
+            let springy = pick(&mut rng, bad == 7, &[1.5, -0.1, 1e300], &[0.0, 0.5, 1.0]);
+            let damping = pick(
+                &mut rng,
+                bad == 7,
+                &[0.0, 2.0, -1.0, 1e-300],
+                &[0.05, 0.3, 1.0],
+            );
+            p["jiggle"] = json!({"stiffness": springy, "damping": damping});
             let mut f: Value = serde_json::from_str(&file_with(vec![p], pins)).unwrap_or_default();
             let loop_s = pick(
                 &mut rng,

@@ -40,6 +40,12 @@ pub enum FormatError {
         part: usize,
         why: String,
     },
+    /// A part's jiggle is not `{ "stiffness": 0–1, "damping": 0.05–1 }`.
+    Jiggle {
+        part: usize,
+        name: String,
+        why: String,
+    },
 }
 
 impl fmt::Display for FormatError {
@@ -64,6 +70,9 @@ impl fmt::Display for FormatError {
             FormatError::Parent(e) => write!(f, "its pins' parents cannot be played: {e}"),
             FormatError::Breathing { part, why } => {
                 write!(f, "part {part}'s breathing cannot be used: {why}")
+            }
+            FormatError::Jiggle { part, name, why } => {
+                write!(f, "part {part} (\"{name}\")'s jiggle cannot be used: {why}")
             }
         }
     }
@@ -94,6 +103,10 @@ struct FilePart {
     /// breathing with the loop (see [`super::breathing`]). Other readers ignore it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     breathing: Option<serde_json::Value>,
+    /// This app's addition: `{ "stiffness": 0–1, "damping": 0.05–1 }`, the part lagging its
+    /// host as a damped spring (see [`super::jiggle`]). Other readers ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    jiggle: Option<serde_json::Value>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -262,6 +275,17 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
                     .map_err(|why| FormatError::Breathing { part: i, why })?,
             ),
         };
+        let jiggle =
+            match p.jiggle {
+                None | Some(serde_json::Value::Null) => None,
+                Some(v) => Some(super::jiggle::Jiggle::from_json(&v).map_err(|why| {
+                    FormatError::Jiggle {
+                        part: i,
+                        name: name.clone(),
+                        why,
+                    }
+                })?),
+            };
         parts.push(PartStroke {
             name,
             points,
@@ -269,6 +293,7 @@ pub fn from_value(value: serde_json::Value) -> Result<(Sketch, Vec<String>), For
             stiffness,
             pressures,
             breathing,
+            jiggle,
         });
     }
     let pins = file
@@ -336,6 +361,7 @@ fn file_of(sketch: &Sketch) -> FileSketch {
                 stiffness: (p.stiffness != 1.0).then_some(p.stiffness),
                 pressures: p.pressures.clone(),
                 breathing: p.breathing.map(|b| b.to_json()),
+                jiggle: p.jiggle.map(|j| j.to_json()),
             })
             .collect(),
         pins: sketch

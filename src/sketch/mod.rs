@@ -7,6 +7,7 @@ pub mod breathing;
 pub mod cleanup;
 pub mod crossing;
 pub mod format;
+pub mod jiggle;
 pub mod limits;
 pub mod merge;
 
@@ -53,10 +54,13 @@ pub struct PartStroke {
     /// The part's rest shape swelling and shrinking with the loop (see [`breathing`]); `None`:
     /// it does not breathe.
     pub breathing: Option<breathing::Breathing>,
+    /// The part lagging and overshooting its host as a damped spring (see [`jiggle`]);
+    /// `None`: it follows its host exactly.
+    pub jiggle: Option<jiggle::Jiggle>,
 }
 
 impl PartStroke {
-    /// A part with the default inflation and stiffness, no pressures and no breathing.
+    /// A part with the default inflation and stiffness, no pressures, no breathing and no jiggle.
     pub fn new(name: impl Into<String>, points: Vec<DVec2>) -> Self {
         PartStroke {
             name: name.into(),
@@ -65,6 +69,7 @@ impl PartStroke {
             stiffness: 1.0,
             pressures: None,
             breathing: None,
+            jiggle: None,
         }
     }
 }

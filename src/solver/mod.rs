@@ -10,6 +10,7 @@
 pub mod breathing;
 pub mod depth_qp;
 pub mod face_grid;
+pub mod jiggle;
 pub mod layering;
 pub mod pin_set;
 pub mod pinned;
