@@ -37,6 +37,7 @@ function run(json) {
       case 'build': workers.build(e.generation, e.sketch, e.fullRotations); break;
       case 'pins': workers.xy?.postMessage({ type: 'pins', generation: e.generation, pins: e.pins }); break;
       case 'partScales': workers.xy?.postMessage({ type: 'partScales', generation: e.generation, scales: e.scales }); break;
+      case 'jiggle': workers.xy?.postMessage({ type: 'jiggle', generation: e.generation, active: e.active }); break;
       case 'resetPose': workers.xy?.postMessage({ type: 'reset' }); break;
       case 'redraw': requestDraw(); break;
       case 'message': showMessage(e.text, e.ms, e.tone); break;

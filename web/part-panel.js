@@ -1,4 +1,4 @@
-// The part panel: thickness, stiffness and breathing of the selected parts. The editor decides what it
+// The part panel: thickness, stiffness, breathing and jiggle of the selected parts. The editor decides what it
 // shows (the toolbar state's `part`) and makes one undo step of each slider gesture; the page
 // only shows it and hands the slider's values over (`input` while dragging, `change` at the end).
 
@@ -23,7 +23,19 @@ export function attachPartPanel(editor, run, now) {
   // A typed number is one step; Enter or Esc hands the keyboard back to the shortcuts.
   beats.addEventListener('change', () => send('breathingBeats', Number(beats.value), true));
   beats.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === 'Escape') beats.blur(); });
+  // Jiggle: on/off is one step; each slider gesture is one (and turns it on).
+  const jiggle = $('part-jiggle');
+  // A click is one step, and hands the keyboard back to the shortcuts (3 for Animate, …).
+  jiggle.addEventListener('change', () => { send('jiggle', jiggle.checked ? 1 : 0, true); jiggle.blur(); });
+  for (const [id, property] of [['part-jiggle-stiffness', 'jiggleStiffness'], ['part-jiggle-damping', 'jiggleDamping']]) {
+    const slider = $(id);
+    slider.addEventListener('input', () => send(property, Number(slider.value), false));
+    slider.addEventListener('change', () => send(property, Number(slider.value), true));
+  }
 }
+
+/** The jiggle spring's natural frequency (Hz) at a stiffness (0–1): 1 Hz · 12^s, as sketch/jiggle.rs. */
+const jiggleHz = (s) => 12 ** s;
 
 /** Shows the toolbar state's part panel (`t.part`), or hides it. */
 export function syncPartPanel(t) {
@@ -47,6 +59,16 @@ export function syncPartPanel(t) {
   if (document.activeElement !== breathing) breathing.value = String(p.breathingAmplitude);
   if (document.activeElement !== beats) beats.value = String(p.breathingBeats);
   $('part-breathing-value').textContent = p.breathingAmplitude > 0 ? `±${Math.round(p.breathingAmplitude * 100)} %` : 'off';
+  const jiggle = $('part-jiggle');
+  const springiness = $('part-jiggle-stiffness');
+  const damping = $('part-jiggle-damping');
+  jiggle.checked = p.jiggle;
+  [springiness.min, springiness.max] = p.jiggleStiffnessRange.map(String);
+  [damping.min, damping.max] = p.jiggleDampingRange.map(String);
+  if (document.activeElement !== springiness) springiness.value = String(p.jiggleStiffness);
+  if (document.activeElement !== damping) damping.value = String(p.jiggleDamping);
+  $('part-jiggle-stiffness-value').textContent = `${jiggleHz(p.jiggleStiffness).toFixed(1)} Hz`;
+  $('part-jiggle-damping-value').textContent = p.jiggleDamping.toFixed(2);
   $('part-thickness-value').textContent = p.thickness.toFixed(2);
   $('part-stiffness-value').textContent = p.stiffness < 1 ? p.stiffness.toFixed(2) : p.stiffness.toFixed(1);
 }

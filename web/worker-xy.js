@@ -139,6 +139,11 @@ self.onmessage = async (e) => {
       solver.setPartScales(partScales);
       dirty = true;
       kick();
+    } else if (m.type === 'jiggle' && solver && m.generation === generation) {
+      // Jiggle: the springs run while Animate plays (in the solver's step), else rest.
+      solver.setJiggle(m.active === true);
+      dirty = true;
+      kick();
     } else if (m.type === 'reset' && solver) {
       solver.setPins('{}');
       solver.reset();

@@ -222,6 +222,12 @@ pub enum Effect {
         generation: u64,
         scales: Vec<f64>,
     },
+    /// Jiggle: whether worker xy runs the jiggling parts' springs (Animate playing) or holds
+    /// them at rest.
+    Jiggle {
+        generation: u64,
+        active: bool,
+    },
     /// Back to the rest pose.
     ResetPose,
     /// Draw a frame.

@@ -19,6 +19,7 @@ pub mod gallery;
 pub mod history;
 mod inflate;
 pub mod input;
+mod jiggle;
 mod key_poses;
 pub mod keys;
 pub mod layers;
@@ -192,6 +193,8 @@ pub struct Editor {
     breath_sent: (u64, Vec<f64>),
     /// The breath's own clock while no motion sets the loop: (s, host ms of the last frame).
     breath_clock: (f64, Option<f64>),
+    /// Whether worker xy was last told to run the jiggle springs, for which model generation.
+    jiggle_sent: (u64, bool),
     effects: Vec<Effect>,
 }
 
@@ -250,6 +253,7 @@ impl Editor {
             panel_sent: None,
             breath_sent: (0, Vec::new()),
             breath_clock: (0.0, None),
+            jiggle_sent: (0, false),
             effects: Vec::new(),
         };
         e.load_motions();
@@ -369,6 +373,7 @@ impl Editor {
             } => self.set_part_property(property, value, end),
         }
         self.sync_breath();
+        self.sync_jiggle();
         let panel = self.part_panel();
         if panel != self.panel_sent {
             self.panel_sent = panel;

@@ -1,10 +1,12 @@
-//! The part panel: the selected parts' thickness, stiffness and breathing, set by sliders. The editor
+//! The part panel: the selected parts' thickness, stiffness, breathing and jiggle, set by sliders. The editor
 //! decides what it shows (published with the toolbar's state) and makes each slider gesture
 //! one undo step, however many values it passes through.
 
+use super::jiggle::{jiggle_of, DEFAULT_JIGGLE};
 use super::{Editor, Effect, Mode};
 use crate::formats::palette::part_color;
 use crate::sketch::breathing::{Breathing, AMPLITUDE_RANGE, BEATS_RANGE};
+use crate::sketch::jiggle::{self, Jiggle};
 use crate::sketch::limits::{INFLATION_RANGE, STIFFNESS_RANGE};
 use serde::Serialize;
 
@@ -20,6 +22,12 @@ pub enum PartProperty {
     BreathingAmplitude,
     /// `parts[].breathing.beats`: how many beats a breath lasts.
     BreathingBeats,
+    /// Whether the part jiggles (`parts[].jiggle` present): above 0.5 on, else off.
+    Jiggle,
+    /// `parts[].jiggle.stiffness` (0 floppy – 1 stiff); moving it turns jiggle on.
+    JiggleStiffness,
+    /// `parts[].jiggle.damping` (0.05 rings – 1 no overshoot); moving it turns jiggle on.
+    JiggleDamping,
 }
 
 impl PartProperty {
@@ -30,6 +38,9 @@ impl PartProperty {
             "stiffness" => Some(PartProperty::Stiffness),
             "breathingAmplitude" => Some(PartProperty::BreathingAmplitude),
             "breathingBeats" => Some(PartProperty::BreathingBeats),
+            "jiggle" => Some(PartProperty::Jiggle),
+            "jiggleStiffness" => Some(PartProperty::JiggleStiffness),
+            "jiggleDamping" => Some(PartProperty::JiggleDamping),
             _ => None,
         }
     }
@@ -75,6 +86,13 @@ pub struct PartPanel {
     pub breathing_beats: u32,
     pub breathing_amplitude_range: (f64, f64),
     pub breathing_beats_range: (u32, u32),
+    /// Jiggle: whether the part lags its host as a spring, how stiff (0–1) and how damped
+    /// (0.05–1) that spring is (the defaults while it does not jiggle).
+    pub jiggle: bool,
+    pub jiggle_stiffness: f64,
+    pub jiggle_damping: f64,
+    pub jiggle_stiffness_range: (f64, f64),
+    pub jiggle_damping_range: (f64, f64),
     /// The part's colour as drawn and exported (`#rrggbb`). It follows the part's place in
     /// depth order; the file format has no colour of its own, so the panel only shows it.
     pub color: String,
@@ -101,6 +119,11 @@ impl Editor {
             breathing_beats: breath_of(p).1,
             breathing_amplitude_range: AMPLITUDE_RANGE,
             breathing_beats_range: BEATS_RANGE,
+            jiggle: jiggle_of(p).0,
+            jiggle_stiffness: jiggle_of(p).1,
+            jiggle_damping: jiggle_of(p).2,
+            jiggle_stiffness_range: jiggle::STIFFNESS_RANGE,
+            jiggle_damping_range: jiggle::DAMPING_RANGE,
             color: format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]),
         })
     }
@@ -121,11 +144,18 @@ impl Editor {
             PartProperty::Stiffness => STIFFNESS_RANGE,
             PartProperty::BreathingAmplitude => AMPLITUDE_RANGE,
             PartProperty::BreathingBeats => (BEATS_RANGE.0 as f64, BEATS_RANGE.1 as f64),
+            PartProperty::Jiggle => (0.0, 1.0),
+            PartProperty::JiggleStiffness => jiggle::STIFFNESS_RANGE,
+            PartProperty::JiggleDamping => jiggle::DAMPING_RANGE,
         };
         let value = match property {
             // Thousandths, as share links keep it.
             PartProperty::BreathingAmplitude => (value.clamp(lo, hi) * 1000.0).round() / 1000.0,
             PartProperty::BreathingBeats => value.round().clamp(lo, hi),
+            PartProperty::Jiggle => f64::from(u8::from(value > 0.5)),
+            PartProperty::JiggleStiffness | PartProperty::JiggleDamping => {
+                (value.clamp(lo, hi) * 1000.0).round() / 1000.0
+            }
             _ => value.clamp(lo, hi),
         };
         let indices = self.selected_parts();
@@ -136,6 +166,12 @@ impl Editor {
                 PartProperty::Stiffness => p.stiffness,
                 PartProperty::BreathingAmplitude => breath_of(p).0,
                 PartProperty::BreathingBeats => breath_of(p).1 as f64,
+                PartProperty::Jiggle => f64::from(u8::from(jiggle_of(p).0)),
+                // A slider moved on a part without jiggle gives it jiggle.
+                PartProperty::JiggleStiffness if p.jiggle.is_none() => f64::NAN,
+                PartProperty::JiggleDamping if p.jiggle.is_none() => f64::NAN,
+                PartProperty::JiggleStiffness => jiggle_of(p).1,
+                PartProperty::JiggleDamping => jiggle_of(p).2,
             };
             now != value
         });
@@ -153,6 +189,15 @@ impl Editor {
                     PartProperty::BreathingAmplitude => p.breathing = breathing_from(value, beats),
                     PartProperty::BreathingBeats => {
                         p.breathing = breathing_from(amplitude, value as u32)
+                    }
+                    PartProperty::Jiggle => {
+                        p.jiggle = (value > 0.5).then(|| p.jiggle.unwrap_or(DEFAULT_JIGGLE))
+                    }
+                    PartProperty::JiggleStiffness => {
+                        p.jiggle = Jiggle::new(value, jiggle_of(p).2).ok()
+                    }
+                    PartProperty::JiggleDamping => {
+                        p.jiggle = Jiggle::new(jiggle_of(p).1, value).ok()
                     }
                 }
             }

@@ -335,8 +335,9 @@ impl WebEditor {
         self.handle(Input::Tempo(bpm), now)
     }
 
-    /// A part panel slider ("thickness", "stiffness", "breathingAmplitude" or "breathingBeats")
-    /// moved to `value`; `end` when let go.
+    /// A part panel slider ("thickness", "stiffness", "breathingAmplitude", "breathingBeats",
+    /// "jiggle" (0 off, 1 on), "jiggleStiffness" or "jiggleDamping") moved to `value`; `end`
+    /// when let go.
     #[wasm_bindgen(js_name = partProperty)]
     pub fn part_property(&mut self, property: &str, value: f64, end: bool, now: f64) -> String {
         match monster_mash::editor::PartProperty::from_name(property) {
@@ -530,6 +531,7 @@ impl WebEditor {
                     "inflation": p.inflation,
                     "stiffness": p.stiffness,
                     "breathing": p.breathing.map(|b| b.to_json()),
+                    "jiggle": p.jiggle.map(|j| j.to_json()),
                 })
             })
             .collect();

@@ -16,6 +16,8 @@ use mm_bridge::{clock, err};
 use monster_mash::mesh::Model;
 use monster_mash::reconstruct::{reconstruct, ReconstructParams};
 use monster_mash::sketch::format;
+use monster_mash::sketch::jiggle::Jiggle;
+use monster_mash::solver::jiggle::Springs;
 use monster_mash::solver::pin_set::{PinSet, PinsMessage};
 use monster_mash::solver::xy::XySolver;
 use monster_mash::solver::z::ZSolver;
@@ -27,7 +29,10 @@ fn set(o: &js_sys::Object, k: &str, v: impl Into<JsValue>) {
     let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), &v.into());
 }
 
-fn build(sketch_json: &str, density: f64) -> Result<(Model, Vec<String>, f64), JsValue> {
+/// A built model, its warnings, the build's ms and each model part's jiggle.
+type Built = (Model, Vec<String>, f64, Vec<Option<Jiggle>>);
+
+fn build(sketch_json: &str, density: f64) -> Result<Built, JsValue> {
     mm_bridge::install();
     let t0 = mm_bridge::now_ms();
     let sketch = format::parse(sketch_json).map_err(err)?;
@@ -42,7 +47,8 @@ fn build(sketch_json: &str, density: f64) -> Result<(Model, Vec<String>, f64), J
         .iter()
         .map(|w| format!("{} ({}): {}", w.part, w.index, w.message))
         .collect();
-    Ok((rec.model, warnings, mm_bridge::now_ms() - t0))
+    let jiggle = monster_mash::solver::jiggle::of_sketch(&rec.model, &sketch);
+    Ok((rec.model, warnings, mm_bridge::now_ms() - t0, jiggle))
 }
 
 fn report(r: &StepReport) -> JsValue {
@@ -105,6 +111,14 @@ pub struct XyWorker {
     settled_z: Vec<f64>,
     /// The depth xy fits full rotations on (px): the newest from worker z.
     depth: Vec<f64>,
+    /// Jiggling parts' springs (`None`: no part jiggles), whether they run (the editor's
+    /// `jiggle` effect), the `performance.now()` of their last step, and the jiggled xy of it.
+    springs: Option<Springs>,
+    /// Rest xy (px), what the springs' drivers are measured from.
+    rest_xy: Vec<DVec2>,
+    jiggle_on: bool,
+    jiggle_ms: Option<f64>,
+    jiggled: Option<Vec<DVec2>>,
 }
 
 #[wasm_bindgen]
@@ -113,15 +127,22 @@ impl XyWorker {
     /// full 3D rotations (`full_rotations`) or rotations about the view axis.
     #[wasm_bindgen(constructor)]
     pub fn new(sketch_json: &str, density: f64, full_rotations: bool) -> Result<XyWorker, JsValue> {
-        let (model, warnings, build_ms) = build(sketch_json, density)?;
+        let (model, warnings, build_ms, jiggle) = build(sketch_json, density)?;
         let params = SolverParams {
             full_rotations,
             ..SolverParams::default()
         };
         let rest = Arc::new(RestModel::new(model.clone(), params));
         let symbolic = rest.analyse().map_err(err)?;
+        let springs = Springs::new(&rest, &jiggle);
+        let rest_xy = rest.rest_xy.clone();
         let solver = XySolver::new(rest, &symbolic).map_err(err)?;
         Ok(XyWorker {
+            springs,
+            rest_xy,
+            jiggle_on: false,
+            jiggle_ms: None,
+            jiggled: None,
             settled_z: model.positions.iter().map(|p| p.z).collect(),
             depth: model.positions.iter().map(|p| p.z).collect(),
             model,
@@ -200,6 +221,11 @@ impl XyWorker {
 
     pub fn reset(&mut self) {
         self.solver.reset();
+        if let Some(s) = self.springs.as_mut() {
+            s.reset();
+        }
+        self.jiggle_ms = None;
+        self.jiggled = None;
         self.depth.clone_from(&self.settled_z);
         if self.full {
             self.solver.set_z(&self.depth);
@@ -254,19 +280,56 @@ impl XyWorker {
             ms: budget_ms,
             iterations: Some(XY_ITERATIONS_PER_STEP),
         };
-        let r = self.solver.step(budget, &clock()).map_err(err)?;
+        let mut r = self.solver.step(budget, &clock()).map_err(err)?;
+        self.step_springs(&mut r);
         Ok(report(&r))
     }
 
-    /// A copy of the current xy (px), interleaved.
+    /// Jiggle: whether the springs run (Animate playing) or rest (nothing jiggles).
+    #[wasm_bindgen(js_name = setJiggle)]
+    pub fn set_jiggle(&mut self, active: bool) {
+        self.jiggle_on = active;
+        if !active {
+            if let Some(s) = self.springs.as_mut() {
+                s.reset();
+            }
+            self.jiggle_ms = None;
+            self.jiggled = None;
+        }
+    }
+
+    /// A copy of the current xy (px), interleaved: jiggled while the springs run.
     pub fn xy(&self) -> js_sys::Float32Array {
         let v: Vec<f32> = self
-            .solver
-            .xy
+            .jiggled
+            .as_ref()
+            .unwrap_or(&self.solver.xy)
             .iter()
             .flat_map(|p| [p.x as f32, p.y as f32])
             .collect();
         js_sys::Float32Array::from(&v[..])
+    }
+}
+
+impl XyWorker {
+    /// Steps the springs by the time since their last step, on the xy just solved; while they
+    /// swing, the step's displacement counts their motion so the worker does not sleep.
+    fn step_springs(&mut self, r: &mut StepReport) {
+        let Some(springs) = self.springs.as_mut().filter(|_| self.jiggle_on) else {
+            return;
+        };
+        let now = mm_bridge::now_ms();
+        let dt = self.jiggle_ms.map_or(0.0, |t| (now - t) / 1000.0);
+        self.jiggle_ms = Some(now);
+        springs.advance(&springs.drivers(&self.rest_xy, &self.solver.xy), dt);
+        let jiggled = springs.jiggled(&self.solver.xy);
+        if let Some(before) = &self.jiggled {
+            r.displacement += monster_mash::solver::xy::mean_displacement(before, &jiggled);
+        }
+        if !springs.resting() {
+            r.displacement = r.displacement.max(0.02);
+        }
+        self.jiggled = Some(jiggled);
     }
 }
 
