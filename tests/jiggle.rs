@@ -433,3 +433,98 @@ fn a_bad_jiggle_gets_a_message_naming_the_part() {
         .to_string();
     assert!(e.contains("part 1") && e.contains("jiggle damping"), "{e}");
 }
+
+/// The mean position (export units) of the vertices of the GLB's nodes named `part/…` at each
+/// keyframe of its animation.
+fn glb_part_centroids(bytes: &[u8], part: &str) -> Vec<DVec3> {
+    // Without validation, as tests/breathing.rs: gltf 1.4 refuses sparse accessors with no
+    // dense buffer view, which the exporter writes (and the validator passes).
+    let g = gltf::Gltf::from_slice_without_validation(bytes).expect("a GLB");
+    let blob = g.blob.as_deref().expect("a binary chunk");
+    let anim = g.animations().next().expect("an animation");
+    let r = anim
+        .channels()
+        .next()
+        .expect("a channel")
+        .reader(|_| Some(blob));
+    let keys = r.read_inputs().expect("key times").count();
+    let weights: Vec<f32> = match r.read_outputs().expect("weights") {
+        gltf::animation::util::ReadOutputs::MorphTargetWeights(w) => w.into_f32().collect(),
+        _ => panic!("not morph weights"),
+    };
+    let (mut sum, mut count) = (vec![DVec3::ZERO; keys], 0usize);
+    for node in g.nodes() {
+        let Some(mesh) = node.mesh() else { continue };
+        if !node.name().unwrap_or("").starts_with(&format!("{part}/")) {
+            continue;
+        }
+        let matrix =
+            glam::DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+        for prim in mesh.primitives() {
+            let r = prim.reader(|_| Some(blob));
+            let v3 = |p: [f32; 3]| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+            let base: Vec<DVec3> = r.read_positions().expect("positions").map(v3).collect();
+            let targets: Vec<Vec<DVec3>> = r
+                .read_morph_targets()
+                .map(|(p, _, _)| p.expect("position target").map(v3).collect())
+                .collect();
+            let k = targets.len();
+            for (key, s) in sum.iter_mut().enumerate() {
+                for (v, b) in base.iter().enumerate() {
+                    let mut p = *b;
+                    for (t, target) in targets.iter().enumerate() {
+                        p += target[v] * weights[key * k + t] as f64;
+                    }
+                    *s += matrix.transform_point3(p);
+                }
+            }
+            count += base.len();
+        }
+    }
+    sum.iter().map(|s| *s / count.max(1) as f64).collect()
+}
+
+#[test]
+fn mm_export_writes_a_glb_whose_jiggling_tail_follows_another_path() {
+    let dir = std::env::temp_dir().join(format!("mm-jiggle-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let export = |s: &Sketch, name: &str| {
+        let path = dir.join(format!("{name}.json"));
+        std::fs::write(&path, format::to_json(s)).unwrap();
+        let out = dir.join(format!("{name}.glb"));
+        let (code, _, stderr) = mm(&[
+            "export",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--density",
+            "20",
+            "--fps",
+            "20",
+            "--float",
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        glb_part_centroids(&std::fs::read(&out).unwrap(), "tail")
+    };
+    let plain = export(&with_motion(body_and_tail(None)), "plain");
+    let jiggly = export(
+        &with_motion(body_and_tail(Some(Jiggle::new(0.2, 0.15).unwrap()))),
+        "jiggly",
+    );
+    assert_eq!(plain.len(), jiggly.len());
+    assert!(jiggly.iter().all(|p| p.is_finite()));
+    let travel = plain.iter().map(|p| p.x).fold(f64::MIN, f64::max)
+        - plain.iter().map(|p| p.x).fold(f64::MAX, f64::min);
+    let apart = plain
+        .iter()
+        .zip(&jiggly)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    println!(
+        "GLB tail centroid: travels {travel:.4}, jiggle moves it up to {apart:.4} (export units)"
+    );
+    assert!(apart > 0.05 * travel, "{apart} vs travel {travel}");
+    // The clip still closes: the first and last keyframes are one pose.
+    assert!(jiggly[0].distance(jiggly[jiggly.len() - 1]) < 1e-9);
+    let _ = std::fs::remove_dir_all(&dir);
+}
