@@ -59,6 +59,40 @@ fn generated_characters_model_cleanly_at_the_default_density() {
 }
 
 #[test]
+fn a_body_whose_loops_touch_keeps_its_largest_loop_instead_of_going_missing() {
+    // Character 2317's body, drawn by hand-like jitter, crosses itself into two loops that
+    // meet along a stretch drawn twice. It used to be skipped whole (and the character with
+    // it: the body is missing); now its largest loop is kept, with a note.
+    let c = character(2317);
+    let params = ReconstructParams::default();
+    match check_sketch(&c.sketch, &params, Some(c.body), &NoClock) {
+        Outcome::Warnings(_) => {}
+        other => panic!("character 2317: {other:?}"),
+    }
+    let rec = reconstruct(&c.sketch, &params, &NoClock).expect("models");
+    assert!(
+        rec.warnings
+            .iter()
+            .any(|w| w.part == "body" && w.message.contains("largest loop was kept")),
+        "{:?}",
+        rec.warnings
+    );
+    let body = rec
+        .model
+        .parts
+        .iter()
+        .position(|p| p.name == "body")
+        .expect("the body is in the model");
+    let body_vertices = rec
+        .model
+        .vertex_part
+        .iter()
+        .filter(|&&p| p as usize == body)
+        .count();
+    assert!(body_vertices > 500, "the body has {body_vertices} vertices");
+}
+
+#[test]
 fn the_generator_draws_what_it_promises() {
     let mut parts = 0;
     let (mut open, mut small, mut thin_or_tail, mut behind) = (0, 0, 0, 0);

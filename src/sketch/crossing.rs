@@ -117,7 +117,28 @@ pub fn resolve(ring: Loop, notes: &mut Vec<String>) -> Result<Vec<Loop>, String>
         return Err("its loops cancel out (zero winding everywhere)".into());
     }
     if !loops_are_simple(&kept, 0.0) {
-        return Err("it retraces itself along a line".into());
+        // The loops touch each other (a stretch drawn twice): rather than lose the whole part,
+        // keep its largest loop when that one is simple on its own.
+        let largest = kept
+            .iter()
+            .max_by(|a, b| {
+                signed_area(&a.points)
+                    .abs()
+                    .total_cmp(&signed_area(&b.points).abs())
+            })
+            .cloned();
+        return match largest {
+            Some(l) if kept.len() > 1 && loops_are_simple(std::slice::from_ref(&l), 0.0) => {
+                notes.push(format!(
+                    "the stroke retraces itself where its loops meet; its largest loop was kept \
+                     and {} smaller one{} left out",
+                    kept.len() - 1,
+                    if kept.len() == 2 { "" } else { "s" }
+                ));
+                Ok(vec![l])
+            }
+            _ => Err("it retraces itself along a line".into()),
+        };
     }
     if kept.len() > 1 {
         notes.push(format!(
