@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::mm;
+use common::mm_export_glb;
 use glam::{DVec2, DVec3};
 use monster_mash::animation::keys::{self, Key};
 use monster_mash::animation::played::{self, validate_parents};
@@ -349,23 +349,7 @@ fn the_bake_plays_keys_at_their_times_and_carries_the_riding_pin() {
 
 #[test]
 fn mm_export_exports_a_keyed_project() {
-    let dir = std::env::temp_dir().join(format!("mm-keys-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let input = dir.join("keyed.json");
-    std::fs::write(&input, format::to_json(&keyed_walk())).unwrap();
-    let out = dir.join("keyed.glb");
-    let (code, stdout, stderr) = mm(&[
-        "export",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--fps",
-        "15",
-        "--density",
-        "30",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let stats: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let (_, stats) = mm_export_glb("keyed", &format::to_json(&keyed_walk()));
     assert_eq!(stats["frames"], 30, "a 2 s loop at 15 fps: {stats}");
     assert_eq!(stats["warnings"], serde_json::Value::Array(vec![]));
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{ellipse, mm, part, sketch, Raster};
+use common::{ellipse, mm_export_glb, part, sketch, Raster};
 use glam::DVec2;
 use monster_mash::animation::layer_keys::LayerKey;
 use monster_mash::animation::Track;
@@ -200,27 +200,10 @@ fn the_file_and_the_share_link_carry_layer_keys_and_refuse_bad_ones() {
 
 #[test]
 fn mm_export_honours_layer_keys() {
-    let dir = std::env::temp_dir().join(format!("mm-layer-keys-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let input = dir.join("swing.json");
-    std::fs::write(
-        &input,
-        format::to_json(&swing(vec![ball_in_front(0.8, 1.4)])),
-    )
-    .unwrap();
-    let out = dir.join("swing.glb");
-    let (code, stdout, stderr) = mm(&[
-        "export",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--fps",
-        "15",
-        "--density",
-        "30",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let stats: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let (out, stats) = mm_export_glb(
+        "layer-keys",
+        &format::to_json(&swing(vec![ball_in_front(0.8, 1.4)])),
+    );
     assert_eq!(stats["frames"], 30, "{stats}");
     assert!(
         stats["warnings"].as_array().is_none_or(|w| w.is_empty()),

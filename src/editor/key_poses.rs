@@ -240,6 +240,14 @@ impl Editor {
         if end {
             let p = &mut self.doc.project.sketch.pins[pin];
             p.keys = keys::normalized(&p.keys);
+        }
+        self.drag_on_bar(end);
+    }
+
+    /// A drag on the loop bar (a key, a layer key) moved on: let go (`end`), the whole drag
+    /// becomes one undo step (none if nothing changed); else the motion is told to redraw.
+    pub(super) fn drag_on_bar(&mut self, end: bool) {
+        if end {
             if let Some(before) = self.key_drag.take() {
                 if before.project.sketch != self.doc.project.sketch {
                     self.history.push(before);

@@ -225,16 +225,7 @@ impl Editor {
             key.from = new_from.max(0.0);
             key.to = new_to.max(0.0);
         }
-        if end {
-            if let Some(before) = self.key_drag.take() {
-                if before.project.sketch != self.doc.project.sketch {
-                    self.history.push(before);
-                }
-            }
-            self.after_edit();
-        } else {
-            self.motion.touch();
-        }
+        self.drag_on_bar(end);
     }
 
     /// Deletes layer key `index` (from the loop bar).

@@ -248,23 +248,37 @@ impl ModelView {
         self.face_side.get(face as usize).copied()
     }
 
-    /// The part a pin pressed at `at` (canvas px) on the settled model is bound to: the
-    /// front-most surface there at rest (the back-most for a back pin), as the solver binds it.
-    pub fn part_at_rest(&self, at: DVec2, side: Side) -> Option<&str> {
-        let mut best: Option<(f64, u32)> = None;
-        for (f, face) in self.faces.iter().enumerate() {
-            let [a, b, c] = face.map(|v| self.rest[v as usize].truncate());
-            let Some(w) = barycentric(at, a, b, c) else {
-                continue;
-            };
-            if w.iter().any(|&x| x < -1e-9) {
-                continue;
+    /// The faces `keep` takes whose rest triangle holds `at` (canvas px): (face, its weights
+    /// there, the rest depth there), for the lookups on the rest pose. `keep` is asked first, so
+    /// the faces it drops cost no point test.
+    fn rest_hits<'a>(
+        &'a self,
+        at: DVec2,
+        keep: impl Fn(usize) -> bool + 'a,
+    ) -> impl Iterator<Item = (usize, [f64; 3], f64)> + 'a {
+        self.faces.iter().enumerate().filter_map(move |(f, face)| {
+            if !keep(f) {
+                return None;
             }
-            let z: f64 = face
+            let [a, b, c] = face.map(|v| self.rest[v as usize].truncate());
+            let w = barycentric(at, a, b, c)?;
+            if w.iter().any(|&x| x < -1e-9) {
+                return None;
+            }
+            let z = face
                 .iter()
                 .zip(w)
                 .map(|(&v, w)| self.rest[v as usize].z * w)
                 .sum();
+            Some((f, w, z))
+        })
+    }
+
+    /// The part a pin pressed at `at` (canvas px) on the settled model is bound to: the
+    /// front-most surface there at rest (the back-most for a back pin), as the solver binds it.
+    pub fn part_at_rest(&self, at: DVec2, side: Side) -> Option<&str> {
+        let mut best: Option<(f64, u32)> = None;
+        for (f, _, z) in self.rest_hits(at, |_| true) {
             let better = best.is_none_or(|(bz, _)| match side {
                 Side::Front => z < bz,
                 Side::Back => z > bz,
@@ -284,23 +298,9 @@ impl ModelView {
             None => None,
         };
         let mut best: Option<(f64, f64)> = None;
-        for (f, face) in self.faces.iter().enumerate() {
-            if self.face_side[f] != side || p.is_some_and(|p| self.face_part[f] != p) {
-                continue;
-            }
-            let [a, b, c] = face.map(|v| self.rest[v as usize].truncate());
-            let Some(w) = barycentric(at, a, b, c) else {
-                continue;
-            };
-            if w.iter().any(|&x| x < -1e-9) {
-                continue;
-            }
-            let rest_z: f64 = face
-                .iter()
-                .zip(w)
-                .map(|(&v, w)| self.rest[v as usize].z * w)
-                .sum();
-            let now: f64 = face
+        let keep = |f: usize| self.face_side[f] == side && p.is_none_or(|p| self.face_part[f] == p);
+        for (f, w, rest_z) in self.rest_hits(at, keep) {
+            let now: f64 = self.faces[f]
                 .iter()
                 .zip(w)
                 .map(|(&v, w)| self.z[v as usize] * w)

@@ -209,6 +209,29 @@ impl Rng {
     }
 }
 
+/// `mm export` of `sketch` (interchange JSON) to a GLB at 15 fps and density 30, in a
+/// directory of its own named after `name`: the GLB's path and the stats `mm` prints. Panics
+/// when `mm` fails.
+pub fn mm_export_glb(name: &str, sketch: &str) -> (std::path::PathBuf, serde_json::Value) {
+    let dir = std::env::temp_dir().join(format!("mm-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join(format!("{name}.json"));
+    std::fs::write(&input, sketch).unwrap();
+    let out = dir.join(format!("{name}.glb"));
+    let (code, stdout, stderr) = mm(&[
+        "export",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--fps",
+        "15",
+        "--density",
+        "30",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    (out, serde_json::from_str(stdout.trim()).unwrap())
+}
+
 /// The `mm` binary run with `args`: its exit code (-1 when killed), stdout and stderr.
 pub fn mm(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_mm"))
