@@ -29,11 +29,27 @@ let timelineBar = null;
 let exportDialog = null;
 let lastError = null;
 let pageWasm = null; // the page module's exports (its memory is in the test hook's memory figures)
-const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0, xyWasmBytes: 0, zWasmBytes: 0 };
+const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0, xyWasmBytes: 0, zWasmBytes: 0, xyResults: 0, zResults: 0, framesDrawn: 0 };
 const shown = []; // times of frames drawn in the last second
 let xyToAck = false; // an xy result came in since the last frame: tell worker xy it was drawn
 
 // ---------------------------------------------------------------- the editor's effects
+/** Holds the model while the Export dialog is open: a playing loop pauses and the solver workers
+ *  stop converging the pose shown (worker xy steps again when released). On a machine whose CPU is
+ *  the limit, the playing model's two solver workers and its drawing take the cores the bake
+ *  needs (measured: up to 1.7× the GLB bake's time). Returns the function that lets go (playing
+ *  again if it was, and nothing else paused or resumed it meanwhile). */
+function holdPlayback() {
+  if (!editor) return null;
+  const wasPlaying = JSON.parse(editor.toolbarJson()).playing;
+  if (wasPlaying) run(editor.command('play', now()));
+  workers.xy?.postMessage({ type: 'hold', on: true });
+  return () => {
+    workers.xy?.postMessage({ type: 'hold', on: false });
+    if (wasPlaying && editor && !JSON.parse(editor.toolbarJson()).playing) run(editor.command('play', now()));
+  };
+}
+
 function run(json) {
   for (const e of JSON.parse(json)) {
     switch (e.type) {
@@ -168,12 +184,14 @@ function onWorker(name, m) {
     case 'xy':
       stats.xyFps = m.stats.fps; stats.xyMs = m.stats.msMedian; stats.xyWasmBytes = m.stats.wasmBytes;
       xyToAck = true;
+      stats.xyResults++;
       run(editor.xy(m.generation, m.xy, t));
       break;
     case 'z':
       stats.zFps = m.stats.fps; stats.maxViolation = m.report.maxViolation ?? 0; stats.zWasmBytes = m.stats.wasmBytes;
       // Worker clocks have their own origins: compare absolute times.
       stats.zStaleness = performance.timeOrigin + t - m.xyTime;
+      stats.zResults++;
       run(editor.z(m.generation, m.z, t));
       break;
     default: break;
@@ -262,6 +280,7 @@ function frame() {
     showMessage(`Drawing failed: ${err}`, 6000, 'error');
   }
   shown.push(t);
+  stats.framesDrawn++;
   while (shown.length && shown[0] < t - 1000) shown.shift();
   if (xyToAck) {
     // The solver is paced to what is shown: one more solution per frame drawn.
@@ -340,7 +359,7 @@ async function start() {
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
-  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, image: decodedImage, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2') });
+  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, image: decodedImage, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2'), holdPlayback });
   if (TEST) installTestHook();
   try {
     if (NO_GRAPHICS) throw new Error('graphics disabled for this test');
@@ -395,6 +414,8 @@ function installTestHook() {
       get frameStats() {
         return { solverMsMedian: stats.xyMs, solverFps: stats.xyFps, zFps: stats.zFps, zStalenessMs: stats.zStaleness, maxViolationPx: stats.maxViolation, mainGapP99Ms: gapP99(), framesShown: shown.length };
       },
+      /** Totals since the page opened: frames drawn, and results from each solver worker. */
+      get activity() { return { framesDrawn: stats.framesDrawn, xyResults: stats.xyResults, zResults: stats.zResults }; },
       /** wasm memory of the page and of each solver worker (bytes; a module's memory only grows). */
       get wasmBytes() { return { page: pageWasm?.memory.buffer.byteLength ?? 0, xy: stats.xyWasmBytes, z: stats.zWasmBytes }; },
       get backend() { return scene ? scene.backend : null; },

@@ -29,11 +29,26 @@ const ready = init().then((w) => { wasm = w; installPanicHook(); });
 const loop = new MessageChannel();
 loop.port1.onmessage = tick;
 
+// The last step moved nothing and nothing has changed since: only a change (pins, depth, a
+// build…) wakes the solver again, not the page's acknowledgement of that last result — else each
+// drawn result asked for another step, and a model at rest was solved and drawn for ever.
+let resting = false;
+
+// An export is baking on the page: no steps until it ends (changes still mark the model dirty).
+let held = false;
+
 function kick() {
-  if (!running && solver && credits > 0) {
+  if (!running && solver && credits > 0 && !resting && !held) {
     running = true;
     loop.port2.postMessage(0);
   }
+}
+
+/** Something changed: solve until the model is at rest again. */
+function wake() {
+  dirty = true;
+  resting = false;
+  kick();
 }
 
 function stats(now) {
@@ -47,7 +62,7 @@ function lost(ids) {
 }
 
 function tick() {
-  if (!solver || credits <= 0) { running = false; return; }
+  if (!solver || credits <= 0 || held) { running = false; return; }
   let report;
   try {
     report = solver.step(budgetMs);
@@ -72,6 +87,7 @@ function tick() {
   }
   self.postMessage({ type: 'xy', generation, xy, time: now, report, stats: stats(now), atRest }, [xy.buffer]);
   credits--;
+  if (atRest) resting = true;
   if (atRest || credits <= 0) { running = false; return; }
   loop.port2.postMessage(0);
 }
@@ -80,8 +96,7 @@ function settle(m) {
   if (!solver || m.generation !== generation) { settledLater = m; return; }
   settledLater = null;
   lost(solver.settled(m.z));
-  dirty = true;
-  kick();
+  wake();
 }
 
 // Full rotations: worker z's newest depth, which the next steps fit their rotations on.
@@ -93,7 +108,7 @@ function depth(m) {
     self.postMessage({ type: 'solverError', worker: 'xy', message: String(err?.message ?? err) });
     return;
   }
-  if (m.moved >= 0.01) { dirty = true; kick(); }
+  if (m.moved >= 0.01) wake();
 }
 
 self.onmessage = async (e) => {
@@ -121,8 +136,7 @@ self.onmessage = async (e) => {
       self.postMessage({ type: 'built', generation, mesh },
         [mesh.positions.buffer, mesh.indices.buffer, mesh.facePart.buffer, mesh.faceSide.buffer]);
       if (settledLater?.generation === generation) settle(settledLater);
-      dirty = true;
-      kick();
+      wake();
     } else if (m.type === 'frame') {
       // The page drew a frame with our last result: one more may be solved, with most of a
       // frame's time (the page draws at `intervalMs`).
@@ -131,24 +145,23 @@ self.onmessage = async (e) => {
       kick();
     } else if (m.type === 'pins' && solver && m.generation === generation) {
       lost(solver.setPins(m.pins));
-      dirty = true;
-      kick();
+      wake();
     } else if (m.type === 'partScales' && solver && m.generation === generation) {
       // Breathing: the editor's factors for this moment; an empty list is the rest size.
       partScales = Float64Array.from(m.scales);
       solver.setPartScales(partScales);
-      dirty = true;
-      kick();
+      wake();
     } else if (m.type === 'jiggle' && solver && m.generation === generation) {
       // Jiggle: the springs run while Animate plays (in the solver's step), else rest.
       solver.setJiggle(m.active === true);
-      dirty = true;
+      wake();
+    } else if (m.type === 'hold') {
+      held = m.on === true;
       kick();
     } else if (m.type === 'reset' && solver) {
       solver.setPins('{}');
       solver.reset();
-      dirty = true;
-      kick();
+      wake();
     } else if (m.type === 'panic') {
       injectPanic('xy');
     }

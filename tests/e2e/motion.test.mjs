@@ -94,6 +94,17 @@ for (const backend of ['webgpu', 'webgl2']) {
       await page.waitForTimeout(300);
       const p1 = (await mm(() => window.__mm.pins))[head].to;
       assert.ok(Math.hypot(p1[0] - p0[0], p1[1] - p0[1]) < 1e-6, 'paused');
+      // And once the solver has come to rest, nothing more is solved or drawn: a paused model
+      // costs no CPU (each drawn result used to ask for another step, for ever).
+      let quiet = null;
+      for (let i = 0; i < 10 && !quiet; i++) {
+        const a = await mm(() => window.__mm.activity);
+        await page.waitForTimeout(1000);
+        const b = await mm(() => window.__mm.activity);
+        if (b.xyResults === a.xyResults) quiet = [a, b];
+      }
+      assert.ok(quiet, 'the xy worker comes to rest within 10 s of pausing');
+      assert.deepEqual(quiet[1], quiet[0], 'at rest: no frames drawn, no xy or z results for a second');
 
       // The trajectory is drawn (the master's green) away from the pin; H hides it.
       const far = [Math.PI / 2, Math.PI, 1.5 * Math.PI].map(onCircle).sort((u, v) => Math.hypot(v[0] - p1[0], v[1] - p1[1]) - Math.hypot(u[0] - p1[0], u[1] - p1[1]))[0];
