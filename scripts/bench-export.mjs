@@ -33,6 +33,7 @@ try {
     if (opts.scale) await page.selectOption('#export-dialog select[name=scale]', opts.scale);
     const size = await page.textContent('#export-dialog output[name=size]');
     page.on('download', () => {});
+    const before = await page.evaluate(() => ({ ...window.__mm.activity, t: performance.now() }));
     await page.click('#export-dialog button[value=export]');
     const samples = [];
     while (await page.evaluate(() => window.__mm.lastExport?.pending)) {
@@ -40,11 +41,15 @@ try {
       await new Promise((r) => setTimeout(r, 250));
     }
     const r = await page.evaluate(() => window.__mm.lastExport);
+    const after = await page.evaluate(() => ({ ...window.__mm.activity, t: performance.now() }));
+    const during = (k) => after[k] - before[k];
     const fps = samples.map((s) => s.framesShown);
     const gaps = samples.map((s) => s.mainGapP99Ms);
     console.log(JSON.stringify({
       format, size: ['png', 'gif', 'webm'].includes(format) ? size : undefined, ...r,
       framesShownPerS: fps.length ? [Math.min(...fps), Math.max(...fps)] : null,
+      // Totals over the export (the per-second window above is only renewed by a drawn frame).
+      during: { s: +((after.t - before.t) / 1000).toFixed(2), framesDrawn: during('framesDrawn'), xyResults: during('xyResults'), zResults: during('zResults') },
       mainGapP99Ms: gaps.length ? Math.round(Math.max(...gaps)) : null,
     }));
     await page.click('#export-dialog button[value=close]');

@@ -279,12 +279,61 @@ const XY_CHUNK: usize = 2;
 /// Depth solves allowed per frame (the QP warm-starts, so a second carries on from the first).
 const MAX_DEPTH_SOLVES: usize = 8;
 
+/// A sketch's model built, settled and bound: the slow first part of every bake. It depends on
+/// the sketch and on the model's parameters (reconstruction, solver, tempo), not on the bake's
+/// own (frame rate, cycles, pre-roll, tolerance, time), so the app builds it while the user is
+/// still choosing an export's options. Everything is deterministic, so a bake started from it
+/// gives the same file, bit for bit, as one started from the sketch.
+pub struct Prepared {
+    baker: Baker,
+    sketch: Sketch,
+}
+
+impl Prepared {
+    pub fn new(sketch: &Sketch, params: &BakeParams) -> Result<Prepared, BakeError> {
+        check_params(params)?;
+        Ok(Prepared {
+            baker: Baker::prepare(sketch, params)?,
+            sketch: sketch.clone(),
+        })
+    }
+
+    /// Whether a bake of `sketch` with `params` may start from this: the same sketch and the
+    /// same model parameters.
+    pub fn fits(&self, sketch: &Sketch, params: &BakeParams) -> bool {
+        let made = &self.baker.params;
+        made.reconstruct == params.reconstruct
+            && made.solver == params.solver
+            && made.tempo_bpm == params.tempo_bpm
+            && self.sketch == *sketch
+    }
+
+    /// Takes the bake's own parameters (after checking that the model's are the ones it was
+    /// built with).
+    fn into_baker(self, params: &BakeParams) -> Result<(Baker, Sketch), BakeError> {
+        check_params(params)?;
+        if !self.fits(&self.sketch, params) {
+            return Err(BakeError::BadParameter(
+                "the model was prepared with other reconstruction, solver or tempo settings".into(),
+            ));
+        }
+        let mut b = self.baker;
+        b.params = params.clone();
+        Ok((b, self.sketch))
+    }
+}
+
 impl Baker {
     /// Builds the model, settles it and binds the pins, ready to bake the loop (`BakeError::
     /// NoMotion` when nothing moves).
     pub fn new_loop(sketch: &Sketch, params: &BakeParams) -> Result<Baker, BakeError> {
-        check_params(params)?;
-        let mut b = Baker::prepare(sketch, params)?;
+        Baker::loop_from(Prepared::new(sketch, params)?, params)
+    }
+
+    /// [`Baker::new_loop`] from a model already prepared.
+    pub fn loop_from(prepared: Prepared, params: &BakeParams) -> Result<Baker, BakeError> {
+        let (mut b, sketch) = prepared.into_baker(params)?;
+        let sketch = &sketch;
         let cycle_s = b.cycle_s;
         if cycle_s <= 0.0 {
             return Err(BakeError::NoMotion);
@@ -354,13 +403,22 @@ impl Baker {
     /// motion time (after a pre-roll of whole loops ending there). Without motions it is the
     /// model with the pins held where they are.
     pub fn new_pose(sketch: &Sketch, params: &BakeParams, time_s: f64) -> Result<Baker, BakeError> {
-        check_params(params)?;
+        Baker::pose_from(Prepared::new(sketch, params)?, params, time_s)
+    }
+
+    /// [`Baker::new_pose`] from a model already prepared.
+    pub fn pose_from(
+        prepared: Prepared,
+        params: &BakeParams,
+        time_s: f64,
+    ) -> Result<Baker, BakeError> {
         if !time_s.is_finite() {
             return Err(BakeError::BadParameter(format!(
                 "the time must be a finite number of seconds, not {time_s}"
             )));
         }
-        let mut b = Baker::prepare(sketch, params)?;
+        let (mut b, sketch) = prepared.into_baker(params)?;
+        let sketch = &sketch;
         let step = 1.0 / params.fps;
         let preroll = if b.cycle_s > 0.0 {
             ((params.preroll_loops as f64 * b.cycle_s / step).round() as usize)

@@ -6,7 +6,7 @@ mod common;
 
 use common::mm;
 use glam::{DVec2, DVec3};
-use monster_mash::bake::{bake_loop, bake_pose, BakeError, BakeParams, BakedClip};
+use monster_mash::bake::{bake_loop, bake_pose, BakeError, BakeParams, BakedClip, Baker, Prepared};
 use monster_mash::formats::animated_glb::{write_animated_glb, AnimatedGlbOptions};
 use monster_mash::formats::obj::read_obj;
 use monster_mash::formats::space::{space_from_model, Space};
@@ -164,6 +164,51 @@ fn the_same_input_bakes_to_the_same_bits_and_a_cancel_stops_it() {
     assert!(seen.windows(2).all(|w| w[1].done == w[0].done + 1));
     assert_eq!(seen.last().unwrap().done, 5);
     assert!(seen[0].total > 60);
+}
+
+#[test]
+fn a_bake_from_a_model_prepared_ahead_is_the_same_bits_and_only_fits_its_sketch() {
+    // The app builds the model when the Export dialog opens, before the options are chosen:
+    // a bake at another frame rate from it must equal one from the sketch.
+    let p = params(20.0);
+    let prepared = Prepared::new(&walk(), &params(30.0)).unwrap();
+    assert!(
+        prepared.fits(&walk(), &p),
+        "frame rate is the bake's, not the model's"
+    );
+    let from_prepared = Baker::loop_from(prepared, &p)
+        .unwrap()
+        .finish_loop()
+        .unwrap();
+    let direct = bake_loop(&walk(), &p, &mut |_| true).unwrap();
+    assert_eq!(from_prepared.frames, direct.frames);
+    assert_eq!(
+        from_prepared.frames.len(),
+        41,
+        "2 s at 20 fps, and the first frame again"
+    );
+    // The pose too.
+    let prepared = Prepared::new(&walk(), &p).unwrap();
+    let pose = Baker::pose_from(prepared, &p, 0.5)
+        .unwrap()
+        .finish_pose()
+        .unwrap();
+    let direct = bake_pose(&walk(), &p, 0.5, &mut |_| true).unwrap();
+    assert_eq!(pose.model.positions, direct.model.positions);
+    // Another sketch, or other model settings, do not fit, and a bake refuses them.
+    let prepared = Prepared::new(&walk(), &p).unwrap();
+    let mut moved = walk();
+    moved.pins[0].at.x += 1.0;
+    assert!(!prepared.fits(&moved, &p));
+    let denser = BakeParams {
+        reconstruct: ReconstructParams::with_density(20.0),
+        ..p.clone()
+    };
+    assert!(!prepared.fits(&walk(), &denser));
+    assert!(matches!(
+        Baker::loop_from(prepared, &denser),
+        Err(BakeError::BadParameter(_))
+    ));
 }
 
 /// A tiny glTF reader for what the writer emits: accessors (dense, sparse, no view; float,

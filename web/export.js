@@ -93,7 +93,18 @@ export class ExportDialog {
     this.sync();
     if (!this.job) this.explain();
     if (!this.el.open) this.el.showModal();
-    this.exportWorker(); // its module loads while the user picks the options
+    // The model holds still while the dialog is open (a playing loop pauses, the solver workers
+    // wait): what is exported is the project as it was when the dialog opened, and the bakes get
+    // the cores that the playing model would take. Its module loads and the model is built while
+    // the user picks the options.
+    this.resume ??= this.app.holdPlayback?.() ?? null;
+    if (this.job) this.exportWorker(); else this.prepare();
+  }
+
+  /** Has the export worker build the open project's model ahead of the export (the slow first
+   *  part of every bake, which the options do not change). */
+  prepare() {
+    this.exportWorker().postMessage({ type: 'prepare', project: this.app.editor().projectBytes() });
   }
 
   /** The kept export worker, started if there is none. */
@@ -111,6 +122,8 @@ export class ExportDialog {
   close() {
     if (this.job) return; // Cancel first
     this.el.close();
+    this.resume?.();
+    this.resume = null;
     // Its memory (a bake's model and frames) is given back a while after the dialog closes.
     clearTimeout(this.idleDrop);
     this.idleDrop = setTimeout(() => { if (!this.job && !this.el.open) this.dropWorker(); }, 120_000);
@@ -244,7 +257,10 @@ export class ExportDialog {
         if (m.type === 'progress') {
           const stage = { model: 'Building the model…', bake: `Baking frame ${m.done} of ${m.total}…`, encode: 'Encoding…' }[m.stage];
           this.setProgress((share * m.done) / Math.max(1, m.total), stage);
-        } else if (m.type === 'done') end(() => { this.workerMs = m.result.ms; resolve(m.result); }, true);
+        } else if (m.type === 'done') {
+          end(() => { this.workerMs = m.result.ms; resolve(m.result); }, true);
+          if (this.el.open) this.prepare(); // for another export from the dialog
+        }
         else if (m.type === 'cancelled') end(() => reject(new Cancelled()), true);
         else if (m.type === 'error' || m.type === 'panic') end(() => reject(new Error(m.message)));
       };

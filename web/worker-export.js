@@ -1,9 +1,10 @@
 // The export worker: bakes the project the page sends (the core's deterministic bake, as
 // `mm export`) in slices of SLICE_MS, posting progress after each and yielding to its message
 // queue in between, so a Cancel is honoured within a slice; then encodes the file(s) and posts
-// them back (transferred). One export at a time; the page keeps the worker between exports
+// them back (transferred). The model itself is built ahead, when the dialog opens ('prepare').
+// One export at a time; the page keeps the worker between exports
 // (warm: its module compiled and its hot code tiered up), so each run starts uncancelled.
-import init, { ExportBaker, installPanicHook } from '../dist/pkg/worker/mm_worker.js';
+import init, { ExportBaker, installPanicHook, prepareExport } from '../dist/pkg/worker/mm_worker.js';
 
 const SLICE_MS = 40;
 let cancelled = false;
@@ -44,6 +45,9 @@ async function run(m) {
 
 self.onmessage = (e) => {
   const m = e.data;
-  if (m.type === 'export') { cancelled = false; run(m); }
+  // The dialog opened (or an export ended) on this project: its model is built now, while the
+  // user picks the options; an export of the same project starts from it.
+  if (m.type === 'prepare') ready.then(() => prepareExport(m.project));
+  else if (m.type === 'export') { cancelled = false; run(m); }
   else if (m.type === 'cancel') cancelled = true;
 };

@@ -10,13 +10,14 @@
 //! toward the viewer) like `mm export`'s default. With `texture`, the GLB carries the tracing
 //! image and UVs, and the OBJs `vt`s, a material file and the image beside them.
 
-use monster_mash::bake::{BakeParams, BakedClip, Baker};
+use monster_mash::bake::{BakeParams, BakedClip, Baker, Prepared};
 use monster_mash::editor::BuiltModel;
 use monster_mash::formats::animated_glb::{write_animated_glb, AnimatedGlbOptions};
 use monster_mash::formats::obj::{write_mtl, write_obj_with, ObjTexture};
 use monster_mash::formats::project::{self, Rotations};
 use monster_mash::formats::space::{space_from_model, Space};
 use monster_mash::formats::texture::Texture;
+use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
 fn set(o: &js_sys::Object, k: &str, v: impl Into<JsValue>) {
@@ -49,6 +50,36 @@ impl Format {
             _ => None,
         }
     }
+}
+
+thread_local! {
+    /// The model [`prepare_export`] built for the project the Export dialog has open.
+    static PREPARED: RefCell<Option<Prepared>> = const { RefCell::new(None) };
+}
+
+/// The parameters of the model a project's bake uses (its rotations and tempo), before the
+/// export's own options.
+fn model_params(project: &project::Project) -> BakeParams {
+    let mut params = BakeParams::default();
+    params.solver.full_rotations = project.settings.rotations == Rotations::Full;
+    params.tempo_bpm = project.settings.clamp_tempo(project.settings.tempo_bpm);
+    params
+}
+
+/// Builds, settles and binds the model of `project_bytes` (as the next export's first part) and
+/// keeps it for the next [`ExportBaker`] of the same project, which then starts from it: the
+/// Export dialog calls this when it opens, so the build runs while the user picks the options
+/// (and the worker's code is warm when the export starts). `false` when the project cannot be
+/// prepared: the export itself then says why.
+#[wasm_bindgen(js_name = prepareExport)]
+pub fn prepare_export(project_bytes: &[u8]) -> bool {
+    mm_bridge::install();
+    let prepared = project::open(project_bytes)
+        .ok()
+        .and_then(|(project, _)| Prepared::new(&project.sketch, &model_params(&project)).ok());
+    let ok = prepared.is_some();
+    PREPARED.with(|p| *p.borrow_mut() = prepared);
+    ok
 }
 
 /// One export in progress.
@@ -89,9 +120,7 @@ impl ExportBaker {
         } else {
             None
         };
-        let mut params = BakeParams::default();
-        params.solver.full_rotations = project.settings.rotations == Rotations::Full;
-        params.tempo_bpm = project.settings.clamp_tempo(project.settings.tempo_bpm);
+        let mut params = model_params(&project);
         if fps.is_finite() && fps > 0.0 {
             params.fps = fps;
         }
@@ -103,15 +132,23 @@ impl ExportBaker {
             }
             params.cycles = Some(cycles.min(u32::MAX as f64) as u32);
         }
+        // The model prepared when the dialog opened, when it is this project's.
+        let prepared = PREPARED
+            .with(|p| p.borrow_mut().take())
+            .filter(|p| p.fits(&project.sketch, &params));
+        let prepared = match prepared {
+            Some(p) => p,
+            None => Prepared::new(&project.sketch, &params).map_err(mm_bridge::err)?,
+        };
         let baker = if format == Format::ObjPose {
             let t = if time_s.is_finite() && time_s >= 0.0 {
                 time_s
             } else {
                 0.0
             };
-            Baker::new_pose(&project.sketch, &params, t)
+            Baker::pose_from(prepared, &params, t)
         } else {
-            Baker::new_loop(&project.sketch, &params)
+            Baker::loop_from(prepared, &params)
         }
         .map_err(mm_bridge::err)?;
         let title = file_stem(&project.title);
