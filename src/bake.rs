@@ -274,8 +274,6 @@ pub struct Baker {
     jiggle_settle_at: Option<usize>,
 }
 
-/// xy iterations between convergence checks.
-const XY_CHUNK: usize = 2;
 /// Depth solves allowed per frame (the QP warm-starts, so a second carries on from the first).
 const MAX_DEPTH_SOLVES: usize = 8;
 
@@ -617,9 +615,9 @@ impl Baker {
         Ok(self.is_done())
     }
 
-    /// Iterates the current frame to convergence. xy: local/global iterations (in pairs, so
-    /// the energy is not evaluated every iteration) until one moves the vertices less than the
-    /// tolerance on average. Depth: solves until the QP converges (one, nearly always: depth's
+    /// Iterates the current frame to convergence. xy: local/global iterations until one moves
+    /// the vertices less than the tolerance on average (checked after every iteration: checking
+    /// after pairs took 8 % more iterations on the quadruped's walk, 604 against 558). Depth: solves until the QP converges (one, nearly always: depth's
     /// proximal weight is tiny, so one solve reaches the constrained optimum; a second changes
     /// it by < 0.001 px on the quadruped). With planar rotations xy does not depend on depth, so
     /// one pass suffices and `with_depth: false` (the pre-roll) skips depth altogether; full
@@ -642,10 +640,10 @@ impl Baker {
             let mut xy_ok = false;
             let mut xy_moved = 0.0;
             while xy_iters < cap {
-                let moved = self.solver.xy.iterate_for_displacement(XY_CHUNK)?;
-                xy_iters += XY_CHUNK;
+                let moved = self.solver.xy.iterate_for_displacement(1)?;
+                xy_iters += 1;
                 xy_moved += moved;
-                if moved < tol * XY_CHUNK as f64 {
+                if moved < tol {
                     xy_ok = true;
                     break;
                 }
@@ -696,7 +694,7 @@ impl Baker {
                 break;
             }
             self.solver.xy.set_z(&self.solver.z.z);
-            if converged && xy_moved < tol * XY_CHUNK as f64 && z_moved < tol {
+            if converged && xy_moved < tol && z_moved < tol {
                 break;
             }
         }

@@ -360,14 +360,21 @@ pub fn decode_error(
     frames: &[Vec<DVec3>],
     normals: &[Vec<DVec3>],
 ) -> (f64, f64) {
-    let (mut pe, mut ne): (f64, f64) = (0.0, 0.0);
     let (Some(base), Some(base_n)) = (frames.first(), normals.first()) else {
         return (0.0, 0.0);
     };
     let base: Vec<glam::Vec3> = base.iter().map(|p| p.as_vec3()).collect();
     let base_n: Vec<glam::Vec3> = base_n.iter().map(|p| p.as_vec3()).collect();
+    // Targets whose normals were left out (all zero) add nothing to the normals: skipped.
+    let has_normals: Vec<bool> = basis
+        .normals
+        .iter()
+        .map(|t| t.iter().any(|n| *n != [0.0; 3]))
+        .collect();
     let mut p = base.clone();
     let mut n = base_n.clone();
+    // Squared distance and cosine per vertex: one square root and one arccosine at the end.
+    let (mut pe2, mut cos_min): (f64, f64) = (0.0, 1.0);
     for (j, (frame, fnormals)) in frames.iter().zip(normals).enumerate() {
         p.copy_from_slice(&base);
         n.copy_from_slice(&base_n);
@@ -375,18 +382,23 @@ pub fn decode_error(
             return (f64::INFINITY, 180.0);
         };
         for (k, &wk) in w.iter().enumerate() {
+            if wk == 0.0 {
+                continue;
+            }
             for (a, b) in p.iter_mut().zip(&basis.positions[k]) {
                 *a += glam::Vec3::from(*b) * wk;
             }
-            for (a, b) in n.iter_mut().zip(&basis.normals[k]) {
-                *a += glam::Vec3::from(*b) * wk;
+            if has_normals[k] {
+                for (a, b) in n.iter_mut().zip(&basis.normals[k]) {
+                    *a += glam::Vec3::from(*b) * wk;
+                }
             }
         }
         for i in 0..base.len().min(frame.len()) {
-            pe = pe.max(p[i].as_dvec3().distance(frame[i]));
+            pe2 = pe2.max(p[i].as_dvec3().distance_squared(frame[i]));
             let cos = n[i].normalize_or_zero().as_dvec3().dot(fnormals[i]);
-            ne = ne.max(cos.clamp(-1.0, 1.0).acos().to_degrees());
+            cos_min = cos_min.min(cos);
         }
     }
-    (pe, ne)
+    (pe2.sqrt(), cos_min.clamp(-1.0, 1.0).acos().to_degrees())
 }
