@@ -11,6 +11,7 @@ node --test tests/formats/
 echo "== wasm build"
 bash scripts/build-web.sh
 echo "== wasm-bindgen tests in headless Chromium"
-cargo test --profile web --target wasm32-unknown-unknown -p mm-page --test wasm
+# With the WebGL2 renderer: the offscreen render draws with it (the runner's Chromium has no WebGPU).
+cargo test --profile web --target wasm32-unknown-unknown -p mm-page --features webgl --test wasm
 echo "== end-to-end tests in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/

@@ -63,7 +63,7 @@ const list = (dir, exts) => readdirSync(dir).filter((f) => exts.includes(extname
 const shell = [
   'index.html', 'web/manifest.webmanifest',
   ...list('web', ['.js', '.css']).filter((f) => f !== 'web/sw.js'), ...list('web/vendor', ['.js', '.mjs']),
-  ...list('dist/pkg/page', ['.js', '.wasm']), ...list('dist/pkg/worker', ['.js', '.wasm']),
+  ...list('dist/pkg/page', ['.js', '.wasm']), ...list('dist/pkg/page-gl', ['.js', '.wasm']), ...list('dist/pkg/worker', ['.js', '.wasm']),
   ...list('dist/icons', ['.png']),
 ];
 const files = {};

@@ -2,8 +2,7 @@
 // (Rust, `src/editor`), which decides everything; carries out what it asks (post to the
 // workers, show a message, store the document, draw); runs the workers, the DOM, audio and the
 // renderer. No document, geometry or input rule lives here.
-import init, { WebEditor, Scene, installPanicHook } from '../dist/pkg/page/mm_page.js';
-import { Metronome } from './metronome.js';
+import { Metronome, useMetronomeModule } from './metronome.js';
 import { TimelineBar } from './timeline-bar.js';
 import { Gallery, gallerySeen } from './gallery.js';
 import { openStore, attachWork, restoreAtStart, autosave, share, showImage, showBackground, showProjects, linkUrl, decodedImage, decodedBackground, whenStored, storedProjects } from './work.js';
@@ -15,6 +14,8 @@ const TEST = params.has('test');
 const FORCE_WEBGL = params.get('backend') === 'webgl2';
 const PANIC = params.get('panic');
 const NO_GRAPHICS = TEST && params.get('graphics') === 'fail'; // tests: as if set-up failed
+// Tests: the WebGPU renderer's start fails after it took the canvas's webgpu context.
+const FAIL_WEBGPU = TEST && params.get('webgpu') === 'fail';
 // A first visit shows the example and the gallery; tests (`?test`) start empty unless they ask
 // for a visitor's start (`&firstvisit`).
 const AS_VISITOR = !TEST || params.has('firstvisit');
@@ -29,6 +30,9 @@ let timelineBar = null;
 let exportDialog = null;
 let lastError = null;
 let pageWasm = null; // the page module's exports (its memory is in the test hook's memory figures)
+let mm = null; // the page module chosen (pageModule): its JS bindings
+let pageModule = null; // 'page' (WebGPU only) or 'page-gl' (WebGL2 too): which dist/pkg/… it is
+let fellBack = null; // why WebGPU did not start, when the page fell back to WebGL2 after trying it
 const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0, xyWasmBytes: 0, zWasmBytes: 0 };
 const shown = []; // times of frames drawn in the last second
 let xyToAck = false; // an xy result came in since the last frame: tell worker xy it was drawn
@@ -114,7 +118,7 @@ function syncToolbar() {
 }
 function buildSheet() {
   const table = $('sheet').querySelector('table');
-  for (const s of JSON.parse(WebEditor.shortcutsJson())) {
+  for (const s of JSON.parse(mm.WebEditor.shortcutsJson())) {
     const row = table.insertRow();
     const keys = row.insertCell();
     s.keys.forEach((k, i) => {
@@ -217,7 +221,7 @@ window.addEventListener('keydown', (e) => {
   if (!editor || e.target instanceof HTMLInputElement) return;
   if (e.target.closest?.('[role=dialog]')) return;
   const ctrl = e.ctrlKey || e.metaKey;
-  if (WebEditor.isShortcut(e.key, e.shiftKey, ctrl, e.altKey)) e.preventDefault();
+  if (mm.WebEditor.isShortcut(e.key, e.shiftKey, ctrl, e.altKey)) e.preventDefault();
   run(editor.keyDown(e.key, e.shiftKey, ctrl, e.altKey, e.repeat, now()));
 });
 window.addEventListener('keyup', (e) => { if (editor && !(e.target instanceof HTMLInputElement)) run(editor.keyUp(e.key, now())); });
@@ -273,20 +277,18 @@ function frame() {
 }
 let recovering = false;
 /** After a lost GPU device: a fresh <canvas> (one that handed out a webgpu context can never give
- *  a webgl2 one) and a WebGL2 scene; the model and image come back with it. */
+ *  a webgl2 one) and a new scene — WebGL2 where the module has it, else a new WebGPU device (the
+ *  editor lives in the module, so the module stays); the model and image come back with it. */
 async function recoverFromDeviceLoss() {
   if (recovering) return;
   recovering = true;
   run(editor.command('deselect', now())); // the old canvas will never see these pointers' release
   const old = scene;
   scene = null;
-  const fresh = canvas.cloneNode(false);
-  canvas.replaceWith(fresh);
-  canvas = fresh;
-  attachCanvasListeners();
+  freshCanvas();
   canvas.width = 1; canvas.height = 1;
   try {
-    scene = await Scene.create(canvas, true);
+    scene = await mm.Scene.create(canvas, pageModule === 'page-gl');
   } catch (err) {
     showMessage(`The graphics device was lost and could not be restored: ${err}`, 10000, 'error');
     return;
@@ -297,7 +299,7 @@ async function recoverFromDeviceLoss() {
   const bg = decodedBackground();
   if (bg) scene.setBackground(bg.w, bg.h, bg.rgba);
   resize();
-  showMessage('The graphics device was reset; drawing continues with WebGL2.');
+  showMessage(`The graphics device was reset; drawing continues with ${scene.backend === 'webgl2' ? 'WebGL2' : 'WebGPU'}.`);
   recovering = false;
   requestDraw();
 }
@@ -325,13 +327,69 @@ window.addEventListener('error', (e) => { lastError = String(e.message); });
 window.addEventListener('unhandledrejection', (e) => { lastError = String(e.reason?.message ?? e.reason); });
 window.addEventListener('resize', () => requestDraw());
 
-async function start() {
-  pageWasm = await init();
+/** Replaces the canvas element with a fresh one (same attributes, the page's listeners). */
+function freshCanvas() {
+  const fresh = canvas.cloneNode(false);
+  canvas.replaceWith(fresh);
+  canvas = fresh;
+  attachCanvasListeners();
+}
+
+/** Loads and starts one of the page's two modules (dist/pkg/page: WebGPU only, a third of the
+ *  size; dist/pkg/page-gl: WebGL2 too). The editor lives in it, so it is chosen once, before the
+ *  editor exists. */
+async function loadPageModule(name) {
+  mm = await import(`../dist/pkg/${name}/mm_page.js`);
+  pageWasm = await mm.default();
+  pageModule = name;
+  useMetronomeModule(mm);
+}
+
+/** Whether WebGPU gives this page an adapter, asked before any canvas context is taken. */
+async function webgpuAdapter() {
+  if (!navigator.gpu) return false;
+  try { return (await navigator.gpu.requestAdapter()) !== null; } catch (_) { return false; }
+}
+
+/** Chooses the page module and creates the scene on `canvas`: WebGPU where the browser gives an
+ *  adapter (and `?backend=webgl2` does not ask otherwise), else WebGL2; if the WebGPU renderer
+ *  fails to start all the same, a fresh canvas (one that handed out a webgpu context can never
+ *  give a webgl2 one) and the WebGL2 module. Resolves to null, or an error when neither draws. */
+async function startRenderer() {
+  const webgpu = !FORCE_WEBGL && await webgpuAdapter();
+  await loadPageModule(webgpu ? 'page' : 'page-gl');
   performance.mark('mm:module'); // startup phases, for the browser benchmark
-  installPanicHook();
+  if (NO_GRAPHICS) return new Error('graphics disabled for this test');
+  try {
+    if (FAIL_WEBGPU && webgpu) {
+      canvas.getContext('webgpu');
+      throw new Error('WebGPU start failed (test)');
+    }
+    scene = await mm.Scene.create(canvas, !webgpu);
+    return null;
+  } catch (err) {
+    if (!webgpu) return err;
+    fellBack = String(err?.message ?? err);
+    $('status').textContent = 'WebGPU could not start: loading the WebGL2 renderer…';
+    freshCanvas();
+  }
+  try {
+    await loadPageModule('page-gl');
+    scene = await mm.Scene.create(canvas, true);
+  } catch (err) {
+    return err;
+  }
+  $('status').textContent = 'WebGPU could not start: drawing with WebGL2.';
+  return null;
+}
+
+async function start() {
+  const failed = await startRenderer();
+  if (!failed) performance.mark('mm:renderer');
+  mm.installPanicHook();
   window.__mmPanic = (m) => crashed('page', m);
   const { saved, legacy } = await openStore();
-  editor = new WebEditor(!saved && !legacy && AS_VISITOR);
+  editor = new mm.WebEditor(!saved && !legacy && AS_VISITOR);
   attachWork({ editor, run, showMessage, requestDraw, syncToolbar, scene: () => scene, projectsEl: $('projects') });
   const welcome = () => showMessage('Welcome! Draw over the example, or open Examples… for characters that already move.', 8000);
   const gallery = new Gallery($('gallery'), { editor: () => editor, run, now, opened: () => { syncToolbar(); requestDraw(); }, startDrawing: welcome });
@@ -340,15 +398,11 @@ async function start() {
   metronome = new Metronome((t) => editor.metronomeClock(t), () => run(editor.metronomeStarted(now())));
   timelineBar = new TimelineBar($('timeline'), editor, (json) => run(json), requestDraw);
   buildSheet();
-  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, image: decodedImage, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => Scene.create(c, scene?.backend === 'webgl2') });
+  exportDialog = new ExportDialog({ editor: () => editor, scene: () => scene, canvas: () => canvas, image: decodedImage, requestDraw, download: (name, blob) => download(name, blob, blob.type), createScene: (c) => mm.Scene.create(c, scene?.backend === 'webgl2') });
   if (TEST) installTestHook();
-  try {
-    if (NO_GRAPHICS) throw new Error('graphics disabled for this test');
-    performance.mark('mm:editor');
-    scene = await Scene.create(canvas, FORCE_WEBGL);
-    performance.mark('mm:renderer');
-  } catch (err) {
-    showMessage(`This browser cannot draw the model: ${err}`, 60000, 'error');
+  performance.mark('mm:editor');
+  if (failed) {
+    showMessage(`This browser cannot draw the model: ${failed}`, 60000, 'error');
     return;
   }
   workers.start();
@@ -363,6 +417,7 @@ async function start() {
   run(editor.wake(now())); // builds the model ahead of time
   probeSent = now(); probe.port2.postMessage(0);
   if (PANIC === 'xy' || PANIC === 'z') setTimeout(() => workers[PANIC].postMessage({ type: 'panic' }), 50);
+  if (fellBack) showMessage(`WebGPU could not start (${fellBack}): drawing with WebGL2.`, 10000);
   requestDraw();
 }
 
@@ -398,6 +453,8 @@ function installTestHook() {
       /** wasm memory of the page and of each solver worker (bytes; a module's memory only grows). */
       get wasmBytes() { return { page: pageWasm?.memory.buffer.byteLength ?? 0, xy: stats.xyWasmBytes, z: stats.zWasmBytes }; },
       get backend() { return scene ? scene.backend : null; },
+      /** Which page module was loaded: 'page' (WebGPU only) or 'page-gl' (WebGL2 too). */
+      get pageModule() { return pageModule; },
       get lastError() { return lastError ?? st().lastError; },
       get canUndo() { return st().canUndo; },
       get undoDepth() { return st().undoDepth; },

@@ -2,7 +2,12 @@
 // the times the core's metronome gives (src/animation/metronome.rs) on the clock the editor
 // keeps — free at the tempo before any motion exists, fitted to the master loop after. A timer,
 // not the frame loop, drives it, so it keeps time while nothing moves on screen.
-import { metronomeNextBeat } from '../dist/pkg/page/mm_page.js';
+// The page module main.js chose (its two builds share this API): set before the first click.
+let metronomeNextBeat = null;
+/** Gives the metronome the page module's bindings (`metronomeNextBeat`). */
+export function useMetronomeModule(mod) {
+  metronomeNextBeat = mod.metronomeNextBeat;
+}
 
 const LOOKAHEAD_MS = 120;
 const TICK_MS = 25;

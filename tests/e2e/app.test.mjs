@@ -249,7 +249,8 @@ test('two fingers drag two pins at once; redraw keeps a part\'s depth', { timeou
   }
 });
 
-test('webgpu: a lost GPU device falls back to WebGL2 on a fresh canvas and keeps the model', { timeout: 300_000 }, async () => {
+// The WebGPU-only page module holds the editor, so it stays: a new WebGPU device on a fresh canvas.
+test('webgpu: a lost GPU device comes back on a fresh canvas and keeps the model', { timeout: 300_000 }, async () => {
   const { browser, page, errors } = await openApp(base, '');
   try {
     assert.equal(await page.evaluate(() => window.__mm.backend), 'webgpu');
@@ -258,11 +259,13 @@ test('webgpu: a lost GPU device falls back to WebGL2 on a fresh canvas and keeps
     await page.keyboard.press('3');
     await waitSettled(page, 6000);
     await page.evaluate(() => window.__mm.loseDevice());
-    await page.waitForFunction(() => window.__mm.backend === 'webgl2', null, { timeout: 60_000 });
+    await page.waitForFunction(() => /graphics device was reset/.test(document.getElementById('message').textContent) && window.__mm.backend, null, { timeout: 60_000 });
+    assert.equal(await page.evaluate(() => window.__mm.backend), 'webgpu');
+    assert.equal(await page.evaluate(() => window.__mm.pageModule), 'page');
     await page.waitForTimeout(800);
     const [body] = await colorsAt(page, [[500, 330]]);
     assert.ok(body[2] > body[0] + 20, `the body is drawn again: ${body}`);
-    assert.match(await page.textContent('#message'), /graphics device was reset/);
+    assert.match(await page.textContent('#message'), /graphics device was reset; drawing continues with WebGPU/);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

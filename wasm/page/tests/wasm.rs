@@ -1,7 +1,9 @@
 //! wasm-bindgen tests, run in headless Chromium (`cargo test --target wasm32-unknown-unknown
 //! --test wasm`): the core gives the same mesh in wasm as natively, the worker objects'
 //! protocol (pins bound on the settled model, xy → z exchange) round-trips, the editor takes
-//! pointer events across the boundary, and an offscreen render returns the expected pixels.
+//! pointer events across the boundary, and an offscreen render returns the expected pixels (on
+//! WebGL2: `--features webgl`, as scripts/test.sh runs them; without it, the WebGPU-only module
+//! refuses WebGL2 before it touches the canvas).
 #![cfg(target_arch = "wasm32")]
 
 use mm_worker::workers::{XyWorker, ZWorker};
@@ -188,8 +190,7 @@ fn the_editor_takes_pointer_events_and_hands_back_effects() {
     assert!(!WebEditor::is_shortcut("q", false, false, false));
 }
 
-#[wasm_bindgen_test]
-async fn offscreen_render_returns_the_expected_pixels() {
+fn new_canvas() -> web_sys::HtmlCanvasElement {
     use wasm_bindgen::JsCast;
     let document = web_sys::window().unwrap().document().unwrap();
     let canvas: web_sys::HtmlCanvasElement = document
@@ -200,6 +201,26 @@ async fn offscreen_render_returns_the_expected_pixels() {
     canvas.set_width(64);
     canvas.set_height(64);
     document.body().unwrap().append_child(&canvas).unwrap();
+    canvas
+}
+
+#[cfg(not(feature = "webgl"))]
+#[wasm_bindgen_test]
+async fn the_webgpu_only_module_refuses_webgl2_and_leaves_the_canvas_free() {
+    let canvas = new_canvas();
+    let err = match mm_page::scene::Scene::create(canvas.clone(), true).await {
+        Ok(_) => panic!("a WebGL2 scene from the WebGPU-only module"),
+        Err(e) => e.as_string().unwrap(),
+    };
+    assert!(err.contains("page-gl"), "{err}");
+    // The canvas handed out no context: the WebGL2 module can still take it.
+    assert!(canvas.get_context("webgl2").unwrap().is_some());
+}
+
+#[cfg(feature = "webgl")]
+#[wasm_bindgen_test]
+async fn offscreen_render_returns_the_expected_pixels() {
+    let canvas = new_canvas();
     let mut scene = mm_page::scene::Scene::create(canvas, true).await.unwrap();
     // A 60 × 60 px square facing the viewer (front: normals toward −z), part 0, in a 100 px view.
     let positions = [

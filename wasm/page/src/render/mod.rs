@@ -155,10 +155,16 @@ impl Renderer {
     ) -> Result<Renderer, String> {
         let (w, h) = (canvas.width().max(1), canvas.height().max(1));
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = if force_webgl {
-            wgpu::Backends::GL
-        } else {
-            wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL
+        desc.backends = match (force_webgl, cfg!(feature = "webgl")) {
+            (true, true) => wgpu::Backends::GL,
+            (false, true) => wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL,
+            (false, false) => wgpu::Backends::BROWSER_WEBGPU,
+            // Asked for before the canvas is touched, so the page can still load the other module.
+            (true, false) => {
+                return Err(
+                    "this page module has no WebGL2 renderer (it is in dist/pkg/page-gl)".into(),
+                )
+            }
         };
         // Probes WebGPU without touching the canvas: a canvas that handed out a webgpu context
         // can never give a webgl2 one.
