@@ -167,8 +167,12 @@ impl Renderer {
             }
         };
         // Probes WebGPU without touching the canvas: a canvas that handed out a webgpu context
-        // can never give a webgl2 one.
+        // can never give a webgl2 one. The WebGPU-only module has nothing to fall back to (the
+        // page asked for an adapter before loading it), so it spares the probe's extra adapter.
+        #[cfg(feature = "webgl")]
         let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+        #[cfg(not(feature = "webgl"))]
+        let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
             .map_err(|e| format!("no drawing surface: {e}"))?;
