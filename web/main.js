@@ -335,7 +335,7 @@ function freshCanvas() {
   attachCanvasListeners();
 }
 
-/** Loads and starts one of the page's two modules (dist/pkg/page: WebGPU only, a third of the
+/** Loads and starts one of the page's two modules (dist/pkg/page: WebGPU only, 38 % of the
  *  size; dist/pkg/page-gl: WebGL2 too). The editor lives in it, so it is chosen once, before the
  *  editor exists. */
 async function loadPageModule(name) {
