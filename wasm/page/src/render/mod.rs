@@ -155,14 +155,24 @@ impl Renderer {
     ) -> Result<Renderer, String> {
         let (w, h) = (canvas.width().max(1), canvas.height().max(1));
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = if force_webgl {
-            wgpu::Backends::GL
-        } else {
-            wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL
+        desc.backends = match (force_webgl, cfg!(feature = "webgl")) {
+            (true, true) => wgpu::Backends::GL,
+            (false, true) => wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL,
+            (false, false) => wgpu::Backends::BROWSER_WEBGPU,
+            // Asked for before the canvas is touched, so the page can still load the other module.
+            (true, false) => {
+                return Err(
+                    "this page module has no WebGL2 renderer (it is in dist/pkg/page-gl)".into(),
+                )
+            }
         };
         // Probes WebGPU without touching the canvas: a canvas that handed out a webgpu context
-        // can never give a webgl2 one.
+        // can never give a webgl2 one. The WebGPU-only module has nothing to fall back to (the
+        // page asked for an adapter before loading it), so it spares the probe's extra adapter.
+        #[cfg(feature = "webgl")]
         let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+        #[cfg(not(feature = "webgl"))]
+        let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
             .map_err(|e| format!("no drawing surface: {e}"))?;
