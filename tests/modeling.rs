@@ -730,3 +730,18 @@ fn joints_are_not_creased_after_the_depth_settle() {
         assert!(c.all.p99_deg < p99_max, "{what}: creased: {c:?}");
     }
 }
+
+/// Issue 9, "smooth joints", at the silhouette: the first ring of interior vertices is pulled
+/// towards the drawn contour (`mesh::rim`), where the square-root profile turns fastest. A lone
+/// ellipse of 180 × 120 px at rest had silhouette p99 21.8° (all edges 20.9°) with the ring
+/// where refinement left it; graded, 18.3° (19.0°). Also the pillow's volume, which the
+/// coarse rim cut short, comes closer to the analytic value (`disk_inflates_to_…` checks that).
+#[test]
+fn a_lone_part_has_a_rounded_silhouette() {
+    let m = model(&blob()).model;
+    assert_clean(&m, "blob");
+    let c = monster_mash::mesh::crease::crease_report(&m);
+    assert!(c.silhouette.p99_deg < 20.0, "{c:?}");
+    assert!(c.all.p99_deg < 20.0, "{c:?}");
+    assert!(c.all.max_deg < 45.0, "{c:?}");
+}

@@ -5,6 +5,7 @@
 
 pub mod crease;
 pub mod packet;
+pub mod rim;
 pub mod stitch;
 pub mod topology;
 pub mod triangulate;

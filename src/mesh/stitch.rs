@@ -24,6 +24,7 @@
 //! surface is dimpled towards the end point (held at 0), and a layering row holding the contour
 //! in front of that dimple dragged the child's other side through lip B.
 
+use super::rim::grade_towards_silhouette;
 use super::triangulate::{triangulate_side, Density, TriangulateError, DEFAULT_INTERIOR_EDGE};
 use super::{Seam, Surface, VertexRole};
 use crate::clock::Clock;
@@ -199,12 +200,22 @@ pub fn assemble(
         };
         let loops: Vec<&[DVec2]> = o.loops.iter().map(|l| l.points.as_slice()).collect();
         let (front_runs, back_runs) = (hosted(Side::Front), hosted(Side::Back));
+        let loop_lengths: Vec<usize> = o.loops.iter().map(|l| l.len()).collect();
+        // Not the joining contour next to a seam end: that is where the part grows out of its host.
+        let silhouette: Vec<bool> = shared[p]
+            .iter()
+            .flatten()
+            .map(|id| id.is_some_and(|id| ids.a.vertex_role[id as usize] == VertexRole::Contour))
+            .collect();
         let triangulate = |rs: &[usize]| {
             let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
-            triangulate_side(&loops, &seams, density).map_err(|e| match e {
+            let mut mesh = triangulate_side(&loops, &seams, density).map_err(|e| match e {
                 TriangulateError::Outline => StitchError::Part(p),
                 TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
-            })
+            })?;
+            let first_steiner = mesh.own + seams.iter().map(|s| s.len()).sum::<usize>();
+            grade_towards_silhouette(&mut mesh, &loop_lengths, &silhouette, first_steiner);
+            Ok(mesh)
         };
         let t0 = clock.now_ms();
         let front = triangulate(&front_runs)?;
