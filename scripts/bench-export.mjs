@@ -1,9 +1,10 @@
 // Times the page's exports in headless Chromium (the quadruped's recorded walk, 1200 × 900
 // viewport): each format through the Export dialog, its total time, the export worker's share
 // (setup: model, settle, bind; bake: and the solver frames) and the file size; and while the GLB
-// bakes, the frames the page draws per second and its main-thread gaps (the model playing).
-// `node scripts/bench-export.mjs [webgl2] [--glb]` (`--glb`: four GLB exports in a row, through
-// the one export worker the dialog keeps); numbers go to docs/PERFORMANCE.md.
+// bakes, the frames the page draws per second and its main-thread gaps (with --play, the model playing).
+// `node scripts/bench-export.mjs [webgl2] [--glb] [--play]` (`--glb`: four GLB exports in a row,
+// through the one export worker the dialog keeps; `--play`: with the dialog's Keep the model
+// playing ticked, so the model plays on beside the bake); numbers go to docs/PERFORMANCE.md.
 import { readFileSync } from 'node:fs';
 import { openApp, startServer, waitSettled } from '../tests/e2e/browser.mjs';
 import { WALK } from '../tests/formats/mm.mjs';
@@ -31,6 +32,7 @@ try {
     if (opts.loops) await page.fill('#export-dialog input[name=loops]', opts.loops);
     if (opts.time) await page.fill('#export-dialog input[name=time]', opts.time);
     if (opts.scale) await page.selectOption('#export-dialog select[name=scale]', opts.scale);
+    await page.setChecked('#export-dialog input[name=play]', process.argv.includes('--play'));
     const size = await page.textContent('#export-dialog output[name=size]');
     page.on('download', () => {});
     const before = await page.evaluate(() => ({ ...window.__mm.activity, t: performance.now() }));

@@ -59,6 +59,7 @@ export class ExportDialog {
         <label data-for="glb obj-sequence obj-pose"><input name="texture" type="checkbox"> Texture: the tracing image, projected front and back</label>
         <label data-for="png"><input name="transparent" type="checkbox"> Transparent background</label>
         <label data-for="webm"><input name="click" type="checkbox"> Metronome click in the sound track</label>
+        <label title="Off: the model holds still while this dialog is open, and the export has the processor to itself"><input name="play" type="checkbox"> Keep the model playing (the export takes longer)</label>
         <progress value="0" max="1" hidden></progress>
         <p class="export-note" role="status"></p>
         <menu>
@@ -74,6 +75,7 @@ export class ExportDialog {
     this.button = (v) => this.el.querySelector(`button[value="${v}"]`);
     this.form.format.addEventListener('change', () => { this.sync(); this.explain(); });
     this.form.scale.addEventListener('change', () => this.sync());
+    this.form.play.addEventListener('change', () => this.holdOrPlay());
     this.button('export').addEventListener('click', () => this.start());
     this.button('cancel').addEventListener('click', () => this.job?.cancel());
     this.button('close').addEventListener('click', () => this.close());
@@ -93,12 +95,22 @@ export class ExportDialog {
     this.sync();
     if (!this.job) this.explain();
     if (!this.el.open) this.el.showModal();
-    // The model holds still while the dialog is open (a playing loop pauses, the solver workers
-    // wait): what is exported is the project as it was when the dialog opened, and the bakes get
-    // the cores that the playing model would take. Its module loads and the model is built while
-    // the user picks the options.
-    this.resume ??= this.app.holdPlayback?.() ?? null;
+    // Its module loads and the model is built while the user picks the options.
+    this.holdOrPlay();
     if (this.job) this.exportWorker(); else this.prepare();
+  }
+
+  /** Unless Keep playing is ticked, the model holds still while the dialog is open (a playing
+   *  loop pauses, the solver workers wait), so that the bakes get the cores the playing model
+   *  would take (measured in docs/PERFORMANCE.md, "Exports from the page"). What is
+   *  exported is the project either way: playing changes the pose shown, not the project. */
+  holdOrPlay() {
+    if (this.form.play.checked) {
+      this.resume?.();
+      this.resume = null;
+    } else {
+      this.resume ??= this.app.holdPlayback?.() ?? null;
+    }
   }
 
   /** Has the export worker build the open project's model ahead of the export (the slow first

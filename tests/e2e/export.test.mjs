@@ -5,7 +5,8 @@
 // expected size and duration (± 1 frame); the GIF has the expected frame count and length; the
 // PNG has the chosen size and a transparent background; with a tracing image, Texture embeds it
 // in the GLB (UVs on every side) and writes it beside the OBJ with its .mtl, and a GIF of the
-// textured view shows it; Cancel stops a long
+// textured view shows it; the model holds still while the dialog is open and, with Keep the
+// model playing ticked, plays on (drawn and solved) through an export; Cancel stops a long
 // export while the page keeps taking keys. Every test runs on WebGPU and on the WebGL2 fallback.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -290,6 +291,44 @@ for (const backend of ['webgpu', 'webgl2']) {
       const textured = await pureColours(page, gif, 'image/gif');
       assert.ok(textured.red > 500 && textured.blue > 500, `the GIF's first frame: ${JSON.stringify(textured)}`);
       await page.keyboard.press('x');
+    });
+
+    test('the model holds still while the dialog is open, and plays on through an export with Keep playing', { timeout: 180_000 }, async () => {
+      const { page } = app;
+      const activity = () => page.evaluate(() => window.__mm.activity);
+      const playButton = async (text, why) => {
+        await page.waitForFunction((t) => document.querySelector('#play').textContent === t, text, { timeout: 5_000 })
+          .catch(async () => assert.fail(`${why}: the Play button says ${await page.textContent('#play')}`));
+      };
+      await page.keyboard.press('3');
+      if ((await page.textContent('#play')) !== 'Pause') await page.click('#play');
+      await playButton('Pause', 'the loop plays');
+      await page.keyboard.press('Control+e');
+      await page.waitForSelector('#export-dialog[open]');
+      await playButton('Play', 'the loop pauses while the dialog is open');
+      await page.waitForTimeout(1500); // a step under way when the hold came is still answered
+      const a = await activity();
+      await page.waitForTimeout(1000);
+      const b = await activity();
+      assert.equal(b.xyResults, a.xyResults, 'no solver steps while the model is held');
+      await page.setChecked('#export-dialog input[name=play]', true);
+      await playButton('Pause', 'Keep playing plays the loop again');
+      await page.selectOption('#export-dialog select[name=format]', 'glb');
+      await page.fill('#export-dialog input[name=cycles]', '0');
+      const c = await activity();
+      await page.click('#export-dialog button[value=export]');
+      await page.waitForFunction(() => window.__mm.lastExport && !window.__mm.lastExport.pending, null, { timeout: 180_000 });
+      const d = await activity();
+      const r = await page.evaluate(() => window.__mm.lastExport);
+      assert.ok(!r.error && !r.cancelled && r.bytes > 100_000, JSON.stringify(r));
+      const drawn = d.framesDrawn - c.framesDrawn;
+      const solved = d.xyResults - c.xyResults;
+      assert.ok(drawn >= 3 && solved >= 3, `while the GLB baked the page drew ${drawn} frames and had ${solved} solver results`);
+      // Back to the default for the next test; the loop plays on after the dialog closes.
+      await page.setChecked('#export-dialog input[name=play]', false);
+      await playButton('Play', 'unticked, the model holds again');
+      await page.click('#export-dialog button[value=close]');
+      await playButton('Pause', 'closing the dialog plays the loop again');
     });
 
     test('Cancel stops a long export and the page keeps taking keys meanwhile', { timeout: 120_000 }, async () => {
