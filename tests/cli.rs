@@ -360,6 +360,38 @@ fn fuzz_prints_one_line_of_counts() {
         "hostile files include refusals: {v}"
     );
     assert_eq!(v["hostile_kinds"].as_object().unwrap().len(), 18);
+    assert!(v.get("crease").is_none(), "only with --crease: {v}");
+    let (code, stdout, stderr) = mm(&[
+        "fuzz",
+        "--count",
+        "8",
+        "--seed",
+        "40",
+        "--hostile",
+        "0",
+        "--density",
+        "30",
+        "--crease",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let c = &v["crease"];
+    let built = ["models", "warnings"]
+        .iter()
+        .map(|k| v[k].as_u64().unwrap())
+        .sum::<u64>();
+    assert_eq!(c["models"].as_u64(), Some(built), "{v}");
+    let (median, worst) = (
+        c["p99_deg_median"].as_f64().unwrap(),
+        c["p99_deg_worst"].as_f64().unwrap(),
+    );
+    assert!(
+        0.0 < median && median <= worst && worst <= c["max_deg_worst"].as_f64().unwrap(),
+        "{c}"
+    );
+    assert!(c["max_deg_worst"].as_f64().unwrap() <= 180.0, "{c}");
+    let seed = c["p99_deg_worst_seed"].as_u64().unwrap();
+    assert!((40..48).contains(&seed), "{c}");
     let (code, _, stderr) = mm(&["fuzz", "--count", "x"]);
     assert_ne!(code, 0);
     assert!(

@@ -2,8 +2,10 @@
 //! JSON line of counts.
 //!
 //! ```text
-//! mm fuzz [--count N] [--seed S] [--density PX] [--hostile H] [--jobs J] [--dump DIR]
+//! mm fuzz [--count N] [--seed S] [--density PX] [--hostile H] [--jobs J] [--dump DIR] [--crease]
 //! ```
+//! `--crease` also reports the generated characters' dihedral statistics at rest (each model's
+//! crease p99 and maximum, see [`crate::mesh::crease`]): their median and worst, with seeds.
 //! Characters use seeds `S, S+1, …, S+N−1`; hostile files (default `H = N/20`) seeds
 //! `S, …, S+H−1`, their kind chosen by the seed. A case fails when a character gives no model
 //! or loses its body, any model is not closed, oriented, manifold and finite, anything
@@ -39,6 +41,8 @@ struct Tally {
     max_seed: u64,
     failed: Vec<Value>,
     by_kind: BTreeMap<String, ([usize; 3], f64)>,
+    /// With `--crease`: (seed, p99°, max°) of each generated character's model at rest.
+    creases: Vec<(u64, f64, f64)>,
 }
 
 #[derive(Clone, Copy)]
@@ -79,8 +83,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let a = Args::parse(
         args,
         &["count", "seed", "density", "hostile", "jobs", "dump"],
-        &[],
+        &["crease"],
     )?;
+    let crease = a.has("crease");
     let int = |name: &str, default: u64| -> Result<u64, String> {
         match a.value(name) {
             None => Ok(default),
@@ -120,6 +125,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
                         Case::Character(s) => (s, false),
                         Case::Hostile(s) => (s, true),
                     };
+                    // Outside the timing and the lock: a second build, for its creases.
+                    let crease_of = match (crease, case) {
+                        (true, Case::Character(s)) if result.is_ok() => {
+                            catch_unwind(AssertUnwindSafe(|| character_creases(s, &params, &clock)))
+                                .ok()
+                                .flatten()
+                        }
+                        _ => None,
+                    };
                     let mut t = match tally.lock() {
                         Ok(t) => t,
                         Err(p) => p.into_inner(),
@@ -128,6 +142,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
                     if ms > t.max_ms {
                         t.max_ms = ms;
                         t.max_seed = case_seed;
+                    }
+                    if let Some((p99, max)) = crease_of {
+                        t.creases.push((case_seed, p99, max));
                     }
                     let (failure, kind) = match result {
                         Err(_) => {
@@ -193,7 +210,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             (k.clone(), counts)
         })
         .collect();
-    let line = json!({
+    let mut line = json!({
         "characters": count,
         "hostile": hostile_count,
         "seed": seed,
@@ -211,6 +228,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "failed": t.failed,
         "hostile_kinds": by_kind,
     });
+    if crease {
+        line["crease"] = crease_summary(t.creases);
+    }
     super::emit(&line.to_string())?;
     if t.failures + t.panics + t.slow > 0 {
         Err(format!(
@@ -227,4 +247,42 @@ fn return_failure(t: &mut Tally, seed: u64, hostile: bool, why: &str) {
         t.failed
             .push(json!({"seed": seed, "hostile": hostile, "why": why}));
     }
+}
+
+/// The crease p99 and maximum (degrees) of a generated character's model at rest, if it builds.
+fn character_creases(
+    seed: u64,
+    params: &ReconstructParams,
+    clock: &dyn Clock,
+) -> Option<(f64, f64)> {
+    let c = characters::character(seed);
+    let rec = crate::reconstruct::reconstruct(&c.sketch, params, clock).ok()?;
+    let r = crate::mesh::crease::crease_report(&rec.model);
+    Some((r.all.p99_deg, r.all.max_deg))
+}
+
+/// Median and worst of the characters' crease figures, with the worst ones' seeds.
+fn crease_summary(mut c: Vec<(u64, f64, f64)>) -> Value {
+    if c.is_empty() {
+        return json!({"models": 0});
+    }
+    c.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    let worst_p99 = c[c.len() - 1];
+    let worst_max = c
+        .iter()
+        .copied()
+        .max_by(|a, b| a.2.total_cmp(&b.2).then(b.0.cmp(&a.0)))
+        .unwrap_or(worst_p99);
+    let mut maxes: Vec<f64> = c.iter().map(|x| x.2).collect();
+    maxes.sort_by(f64::total_cmp);
+    json!({
+        "models": c.len(),
+        "p99_deg_median": c[c.len() / 2].1,
+        "p99_deg_worst": worst_p99.1,
+        "p99_deg_worst_seed": worst_p99.0,
+        "max_deg_median": maxes[maxes.len() / 2],
+        "max_deg_worst": worst_max.2,
+        "max_deg_worst_seed": worst_max.0,
+        "folded_over_150_deg": c.iter().filter(|x| x.2 > 150.0).count(),
+    })
 }
