@@ -18,6 +18,7 @@ const MAX_CREDITS = 2;
 let credits = MAX_CREDITS;
 // Milliseconds a step may take: a share of the page's frame interval (it tells us).
 let budgetMs = 6;
+let intervalMs = 16.7; // the page's frame interval, passed on to worker z
 let partScales = null; // breathing: each part's rest-shape factor now (Float64Array), or null at rest
 let settledLater = null; // worker z's settled depths for a build this worker has not finished
 const stepTimes = [];
@@ -79,7 +80,7 @@ function tick() {
   dirty = false;
   if (zPort) {
     const copy = xy.slice();
-    const msg = { type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs };
+    const msg = { type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs, intervalMs };
     const transfer = [copy.buffer];
     if (solver.fullRotations) { msg.rot = solver.rotations(); transfer.push(msg.rot.buffer); }
     if (partScales) msg.scales = partScales.slice();
@@ -141,7 +142,10 @@ self.onmessage = async (e) => {
       // The page drew a frame with our last result: one more may be solved, with most of a
       // frame's time (the page draws at `intervalMs`).
       credits = Math.min(MAX_CREDITS, credits + 1);
-      if (Number.isFinite(m.intervalMs)) budgetMs = Math.min(30, Math.max(6, 0.6 * m.intervalMs));
+      if (Number.isFinite(m.intervalMs)) {
+        intervalMs = m.intervalMs;
+        budgetMs = Math.min(30, Math.max(6, 0.6 * m.intervalMs));
+      }
       kick();
     } else if (m.type === 'pins' && solver && m.generation === generation) {
       lost(solver.setPins(m.pins));
