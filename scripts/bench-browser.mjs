@@ -15,7 +15,7 @@
 // - switching to Animate after a pause in drawing (the model built ahead of time).
 // Prints one JSON object per line, then a summary table.
 // Usage: node scripts/bench-browser.mjs [--backend webgpu|webgl2] [--sizes] [--big] (--sizes: ×0.5 and
-// ×1.4 too; --big: ×2, about 25,000 vertices)
+// ×1.4 too; --big: ×2 and ×2.4, about 18,700 and 25,000 vertices)
 import { readFileSync, statSync } from 'node:fs';
 import { brotliCompressSync, constants, gzipSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
@@ -26,8 +26,9 @@ const fixture = JSON.parse(readFileSync(new URL('../tests/fixtures/quadruped.jso
 const arg = (name) => (process.argv.includes(name) ? process.argv[process.argv.indexOf(name) + 1] : null);
 const backends = arg('--backend') ? [arg('--backend')] : ['webgpu', 'webgl2'];
 const sizes = process.argv.includes('--sizes') ? [['x0.5', 0.5], ['default', 1.0], ['x1.4', 1.4]] : [['default', 1.0]];
-// The big character of issue 10: the quadruped at ×2 (≈ 25,000 vertices).
-if (process.argv.includes('--big')) sizes.push(['x2', 2.0]);
+// The big characters of issue 10: the quadruped at ×2 (18,677 vertices at the default density)
+// and at ×2.4 (≈ 25,000, the issue's size).
+if (process.argv.includes('--big')) sizes.push(['x2', 2.0], ['x2.4', 2.4]);
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length ? s[s.length >> 1] : 0; };
 const round = (x, d = 2) => +x.toFixed(d);
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));

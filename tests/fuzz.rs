@@ -93,6 +93,32 @@ fn a_body_whose_loops_touch_keeps_its_largest_loop_instead_of_going_missing() {
 }
 
 #[test]
+fn bodies_that_run_back_over_themselves_keep_their_simple_pieces() {
+    // `mm fuzz --count 100000 --seed 200000` found these 11 characters' bodies skipped whole
+    // ("it runs back along itself and could not be separated": after the pinches were cut, two
+    // pieces still lay across each other), and the character failed with its body missing. The
+    // simple pieces, largest first, are kept now, with a note naming the part.
+    let params = ReconstructParams::default();
+    for seed in [
+        200045, 218532, 227255, 242294, 247389, 264414, 273726, 280721, 286499, 294538, 297223,
+    ] {
+        let c = character(seed);
+        match check_sketch(&c.sketch, &params, Some(c.body), &NoClock) {
+            Outcome::Warnings(_) => {}
+            other => panic!("character {seed}: {other:?}"),
+        }
+        let rec = reconstruct(&c.sketch, &params, &NoClock).expect("models");
+        assert!(
+            rec.warnings
+                .iter()
+                .any(|w| w.part == "body" && w.message.contains("runs back along itself")),
+            "character {seed}: {:?}",
+            rec.warnings
+        );
+    }
+}
+
+#[test]
 fn the_generator_draws_what_it_promises() {
     let mut parts = 0;
     let (mut open, mut small, mut thin_or_tail, mut behind) = (0, 0, 0, 0);

@@ -226,9 +226,21 @@ pub fn clean_stroke(raw: &[DVec2], params: &CleanupParams) -> Result<Cleaned, Pa
     loops = crossing::separate_near_touches(loops, NEAR_TOUCH * spacing)
         .map_err(PartProblem::Tangled)?;
     if !crossing::loops_are_simple(&loops, 1e-7 * spacing) {
-        return Err(PartProblem::Tangled(
-            "it runs back along itself and could not be separated".into(),
+        // Separated pinches can leave pieces lying across each other (a stretch drawn back
+        // over another lobe): keep what is simple, largest first (mm fuzz found 11 bodies in
+        // 100,000 generated characters lost whole to this).
+        let (kept, left_out) = crossing::largest_simple_subset(loops, 1e-7 * spacing);
+        if kept.is_empty() {
+            return Err(PartProblem::Tangled(
+                "it runs back along itself and could not be separated".into(),
+            ));
+        }
+        notes.push(format!(
+            "the stroke runs back along itself; {left_out} piece{} lying across the rest {} left out",
+            if left_out == 1 { "" } else { "s" },
+            if left_out == 1 { "was" } else { "were" }
         ));
+        loops = kept;
     }
     let before = loops.len();
     let total: f64 = loops.iter().map(|l| signed_area(&l.points).abs()).sum();

@@ -149,6 +149,28 @@ pub fn resolve(ring: Loop, notes: &mut Vec<String>) -> Result<Vec<Loop>, String>
     Ok(kept)
 }
 
+/// The loops to keep when separating pinches left some touching each other: largest first,
+/// each kept when it is simple and clear of those kept before it (by `tol` px). Returns them
+/// with how many were left out. Losing a small lobe is better than losing the whole part.
+pub fn largest_simple_subset(loops: Vec<Loop>, tol: f64) -> (Vec<Loop>, usize) {
+    let mut by_area = loops;
+    by_area.sort_by(|a, b| {
+        signed_area(&b.points)
+            .abs()
+            .total_cmp(&signed_area(&a.points).abs())
+    });
+    let total = by_area.len();
+    let mut kept: Vec<Loop> = Vec::new();
+    for l in by_area {
+        kept.push(l);
+        if !loops_are_simple(&kept, tol) {
+            kept.pop();
+        }
+    }
+    let left_out = total - kept.len();
+    (kept, left_out)
+}
+
 /// Most slivers and pinches one stroke may have removed before it is called tangled.
 const MAX_NEAR_TOUCHES: usize = 64;
 
