@@ -299,18 +299,21 @@ impl Prepared {
     /// Whether a bake of `sketch` with `params` may start from this: the same sketch and the
     /// same model parameters.
     pub fn fits(&self, sketch: &Sketch, params: &BakeParams) -> bool {
+        self.same_model_params(params) && self.sketch == *sketch
+    }
+
+    fn same_model_params(&self, params: &BakeParams) -> bool {
         let made = &self.baker.params;
         made.reconstruct == params.reconstruct
             && made.solver == params.solver
             && made.tempo_bpm == params.tempo_bpm
-            && self.sketch == *sketch
     }
 
     /// Takes the bake's own parameters (after checking that the model's are the ones it was
     /// built with).
     fn into_baker(self, params: &BakeParams) -> Result<(Baker, Sketch), BakeError> {
         check_params(params)?;
-        if !self.fits(&self.sketch, params) {
+        if !self.same_model_params(params) {
             return Err(BakeError::BadParameter(
                 "the model was prepared with other reconstruction, solver or tempo settings".into(),
             ));

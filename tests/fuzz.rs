@@ -63,20 +63,7 @@ fn a_body_whose_loops_touch_keeps_its_largest_loop_instead_of_going_missing() {
     // Character 2317's body, drawn by hand-like jitter, crosses itself into two loops that
     // meet along a stretch drawn twice. It used to be skipped whole (and the character with
     // it: the body is missing); now its largest loop is kept, with a note.
-    let c = character(2317);
-    let params = ReconstructParams::default();
-    match check_sketch(&c.sketch, &params, Some(c.body), &NoClock) {
-        Outcome::Warnings(_) => {}
-        other => panic!("character 2317: {other:?}"),
-    }
-    let rec = reconstruct(&c.sketch, &params, &NoClock).expect("models");
-    assert!(
-        rec.warnings
-            .iter()
-            .any(|w| w.part == "body" && w.message.contains("largest loop was kept")),
-        "{:?}",
-        rec.warnings
-    );
+    let rec = body_kept_with_a_note(2317, "largest loop was kept");
     let body = rec
         .model
         .parts
@@ -98,24 +85,31 @@ fn bodies_that_run_back_over_themselves_keep_their_simple_pieces() {
     // ("it runs back along itself and could not be separated": after the pinches were cut, two
     // pieces still lay across each other), and the character failed with its body missing. The
     // simple pieces, largest first, are kept now, with a note naming the part.
-    let params = ReconstructParams::default();
     for seed in [
         200045, 218532, 227255, 242294, 247389, 264414, 273726, 280721, 286499, 294538, 297223,
     ] {
-        let c = character(seed);
-        match check_sketch(&c.sketch, &params, Some(c.body), &NoClock) {
-            Outcome::Warnings(_) => {}
-            other => panic!("character {seed}: {other:?}"),
-        }
-        let rec = reconstruct(&c.sketch, &params, &NoClock).expect("models");
-        assert!(
-            rec.warnings
-                .iter()
-                .any(|w| w.part == "body" && w.message.contains("runs back along itself")),
-            "character {seed}: {:?}",
-            rec.warnings
-        );
+        body_kept_with_a_note(seed, "runs back along itself");
     }
+}
+
+/// Character `seed` at the default density models with warnings (its body kept), one of them
+/// on the body and containing `note`; returns the reconstruction.
+fn body_kept_with_a_note(seed: u64, note: &str) -> monster_mash::reconstruct::Reconstruction {
+    let c = character(seed);
+    let params = ReconstructParams::default();
+    match check_sketch(&c.sketch, &params, Some(c.body), &NoClock) {
+        Outcome::Warnings(_) => {}
+        other => panic!("character {seed}: {other:?}"),
+    }
+    let rec = reconstruct(&c.sketch, &params, &NoClock).expect("models");
+    assert!(
+        rec.warnings
+            .iter()
+            .any(|w| w.part == "body" && w.message.contains(note)),
+        "character {seed}: {:?}",
+        rec.warnings
+    );
+    rec
 }
 
 #[test]

@@ -80,7 +80,7 @@ function tick() {
   dirty = false;
   if (zPort) {
     const copy = xy.slice();
-    const msg = { type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, budgetMs, intervalMs };
+    const msg = { type: 'xy', generation, xy: copy, time: performance.timeOrigin + now, intervalMs };
     const transfer = [copy.buffer];
     if (solver.fullRotations) { msg.rot = solver.rotations(); transfer.push(msg.rot.buffer); }
     if (partScales) msg.scales = partScales.slice();

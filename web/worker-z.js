@@ -49,8 +49,9 @@ function tick() {
     // depth QP of a big character needs more than xy's share when frames come slowly (measured
     // at 18,700 vertices and 6 frames a second: cut at 30 ms, violations of 1–4 px), and worker
     // z has the whole interval until the next xy: up to 0.8 of it, at most 100 ms.
-    const share = Number.isFinite(m.intervalMs) ? Math.min(100, 0.8 * m.intervalMs) : 0;
-    const report = solver.step(Math.max(12, m.budgetMs ?? 12, share));
+    // (xy's own budget, 0.6 of the interval and at most 30 ms, is never more than this.)
+    const interval = Number.isFinite(m.intervalMs) ? m.intervalMs : 0;
+    const report = solver.step(Math.max(12, Math.min(100, 0.8 * interval)));
     stepTimes.push(performance.now());
     if (full) {
       const back = solver.z();

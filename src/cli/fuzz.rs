@@ -5,7 +5,8 @@
 //! mm fuzz [--count N] [--seed S] [--density PX] [--hostile H] [--jobs J] [--dump DIR] [--crease]
 //! ```
 //! `--crease` also reports the generated characters' dihedral statistics at rest (each model's
-//! crease p99 and maximum, see [`crate::mesh::crease`]): their median and worst, with seeds.
+//! crease p99 and maximum, see [`crate::mesh::crease`], measured inside the case's timing):
+//! their median and worst, with seeds.
 //! Characters use seeds `S, S+1, …, S+N−1`; hostile files (default `H = N/20`) seeds
 //! `S, …, S+H−1`, their kind chosen by the seed. A case fails when a character gives no model
 //! or loses its body, any model is not closed, oriented, manifold and finite, anything
@@ -14,7 +15,7 @@
 
 use super::Args;
 use crate::clock::{Clock, SystemClock};
-use crate::fuzz::{characters, check_file, check_sketch, hostile, Outcome};
+use crate::fuzz::{characters, check_file, check_sketch_then, hostile, Outcome};
 use crate::reconstruct::ReconstructParams;
 use crate::sketch::format;
 use serde_json::{json, Map, Value};
@@ -51,18 +52,28 @@ enum Case {
     Hostile(u64),
 }
 
-fn run_case(case: Case, params: &ReconstructParams, clock: &dyn Clock) -> (Outcome, String) {
+/// Runs one case; with `crease`, a character's model's crease p99 and maximum (degrees) too.
+fn run_case(
+    case: Case,
+    params: &ReconstructParams,
+    clock: &dyn Clock,
+    crease: bool,
+) -> (Outcome, String, Option<(f64, f64)>) {
     match case {
         Case::Character(seed) => {
             let c = characters::character(seed);
-            (
-                check_sketch(&c.sketch, params, Some(c.body), clock),
-                "character".into(),
-            )
+            let mut creases = None;
+            let outcome = check_sketch_then(&c.sketch, params, Some(c.body), clock, &mut |m| {
+                if crease {
+                    let r = crate::mesh::crease::crease_report(m);
+                    creases = Some((r.all.p99_deg, r.all.max_deg));
+                }
+            });
+            (outcome, "character".into(), creases)
         }
         Case::Hostile(seed) => {
             let (text, kind) = hostile::file(seed);
-            (check_file(&text, params, clock), kind.to_string())
+            (check_file(&text, params, clock), kind.to_string(), None)
         }
     }
 }
@@ -119,20 +130,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&case) = cases.get(i) else { break };
                     let t0 = clock.now_ms();
-                    let result = catch_unwind(AssertUnwindSafe(|| run_case(case, &params, &clock)));
+                    let result =
+                        catch_unwind(AssertUnwindSafe(|| run_case(case, &params, &clock, crease)));
                     let ms = clock.now_ms() - t0;
                     let (case_seed, hostile) = match case {
                         Case::Character(s) => (s, false),
                         Case::Hostile(s) => (s, true),
-                    };
-                    // Outside the timing and the lock: a second build, for its creases.
-                    let crease_of = match (crease, case) {
-                        (true, Case::Character(s)) if result.is_ok() => {
-                            catch_unwind(AssertUnwindSafe(|| character_creases(s, &params, &clock)))
-                                .ok()
-                                .flatten()
-                        }
-                        _ => None,
                     };
                     let mut t = match tally.lock() {
                         Ok(t) => t,
@@ -143,15 +146,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
                         t.max_ms = ms;
                         t.max_seed = case_seed;
                     }
-                    if let Some((p99, max)) = crease_of {
-                        t.creases.push((case_seed, p99, max));
-                    }
                     let (failure, kind) = match result {
                         Err(_) => {
                             t.panics += 1;
                             (Some("panic".to_string()), None)
                         }
-                        Ok((outcome, kind)) => {
+                        Ok((outcome, kind, creases)) => {
+                            if let Some((p99, max)) = creases {
+                                t.creases.push((case_seed, p99, max));
+                            }
                             let slot = match &outcome {
                                 Outcome::Model | Outcome::Warnings(_) => 0,
                                 Outcome::Message(_) => 1,
@@ -247,18 +250,6 @@ fn return_failure(t: &mut Tally, seed: u64, hostile: bool, why: &str) {
         t.failed
             .push(json!({"seed": seed, "hostile": hostile, "why": why}));
     }
-}
-
-/// The crease p99 and maximum (degrees) of a generated character's model at rest, if it builds.
-fn character_creases(
-    seed: u64,
-    params: &ReconstructParams,
-    clock: &dyn Clock,
-) -> Option<(f64, f64)> {
-    let c = characters::character(seed);
-    let rec = crate::reconstruct::reconstruct(&c.sketch, params, clock).ok()?;
-    let r = crate::mesh::crease::crease_report(&rec.model);
-    Some((r.all.p99_deg, r.all.max_deg))
 }
 
 /// Median and worst of the characters' crease figures, with the worst ones' seeds.

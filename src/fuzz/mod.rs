@@ -72,9 +72,22 @@ pub fn check_sketch(
     body: Option<usize>,
     clock: &dyn Clock,
 ) -> Outcome {
+    check_sketch_then(sketch, params, body, clock, &mut |_| {})
+}
+
+/// [`check_sketch`], handing the model (when there is one) to `inspect` first, so a caller
+/// measuring it (`mm fuzz --crease`) does not build it again.
+pub fn check_sketch_then(
+    sketch: &Sketch,
+    params: &ReconstructParams,
+    body: Option<usize>,
+    clock: &dyn Clock,
+    inspect: &mut dyn FnMut(&crate::mesh::Model),
+) -> Outcome {
     match reconstruct(sketch, params, clock) {
         Ok(rec) => {
             let m = &rec.model;
+            inspect(m);
             if let Some(p) = m.positions.iter().find(|p| !p.is_finite()) {
                 return Outcome::Failure(format!("non-finite vertex {p}"));
             }

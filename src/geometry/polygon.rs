@@ -51,6 +51,11 @@ pub fn point_in_polygon(p: DVec2, points: &[DVec2]) -> bool {
 
 /// Distance from `p` to the segment `a`–`b`.
 pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    closest_on_segment(p, a, b).distance(p)
+}
+
+/// The point of segment `ab` nearest to `p` (`a` for a segment of zero length).
+pub fn closest_on_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
     let ab = b - a;
     let len2 = ab.length_squared();
     let t = if len2 > 0.0 {
@@ -58,7 +63,7 @@ pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     } else {
         0.0
     };
-    (a + ab * t).distance(p)
+    a + ab * t
 }
 
 /// Distance from `p` to a closed polygon's boundary.

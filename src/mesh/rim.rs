@@ -16,7 +16,7 @@
 //! star inverted or sharper than [`MIN_ANGLE_DEG`].
 
 use super::triangulate::SideMesh;
-use crate::geometry::polygon::orient;
+use crate::geometry::polygon::{closest_on_segment, orient};
 use glam::DVec2;
 
 /// Where the first interior ring ends up, as a share of its distance to the contour. Measured
@@ -118,15 +118,6 @@ pub fn grade_towards_silhouette(
             }
         }
     }
-}
-
-fn closest_on_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
-    let ab = b - a;
-    let l2 = ab.length_squared();
-    if l2 <= 0.0 {
-        return a;
-    }
-    a + ab * ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
 }
 
 /// Whether face `f`, with vertex `v` at `at`, keeps its orientation and every angle's sine
