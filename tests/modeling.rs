@@ -731,6 +731,23 @@ fn joints_are_not_creased_after_the_depth_settle() {
     }
 }
 
+/// Issue 9, "no folded triangles anywhere": where a part's region runs within a triangle of a
+/// seam (a child's strip between its contour and its seam, or a host's front and back strips
+/// between its contour and seams on both sides), the triangles there had all three corners at
+/// height 0, and two of them on the same side of an edge lay on each other: a fin folded
+/// through 180°. These generated characters all had one (rest max 180.0° each); with the fins
+/// split (`mesh::stitch`), 128–147°.
+#[test]
+fn a_strip_along_a_seam_does_not_fold_into_a_fin() {
+    for seed in [8, 32, 34, 50, 80, 104, 112, 134] {
+        let c = monster_mash::fuzz::characters::character(seed);
+        let m = model(&c.sketch).model;
+        assert_clean(&m, &format!("character {seed}"));
+        let r = monster_mash::mesh::crease::crease_report(&m);
+        assert!(r.all.max_deg < 150.0, "character {seed}: folded: {r:?}");
+    }
+}
+
 /// Issue 9, "smooth joints", at the silhouette: the first ring of interior vertices is pulled
 /// towards the drawn contour (`mesh::rim`), where the square-root profile turns fastest. A lone
 /// ellipse of 180 × 120 px at rest had silhouette p99 21.8° (all edges 20.9°) with the ring

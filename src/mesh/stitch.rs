@@ -317,5 +317,68 @@ pub fn assemble(
             closed: with(&lips[r][2]),
         });
     }
+    split_fins(&mut ids.a);
     Ok(ids.a)
+}
+
+/// Two triangles held flat at height 0 that meet on the same side of their common edge — one on
+/// either sheet of a crotch (the host's under the child and the child's other side), or a front
+/// and a back strip between a contour and a seam that runs within a triangle of it — lie on
+/// each other once inflated: a fin folded through 180°. Each gets a free vertex at its
+/// centroid, so inflation lifts the two apart like a rim.
+fn split_fins(a: &mut Assembly) {
+    use crate::geometry::polygon::orient;
+    use std::collections::HashMap;
+    let mut canon: Vec<u32> = (0..a.positions.len() as u32).collect();
+    for &(o, b) in &a.closure_pairs {
+        canon[o as usize] = b;
+    }
+    let flat = |f: &[u32; 3]| f.iter().all(|&v| a.dirichlet[v as usize]);
+    // Canonical edge → (face, its third corner).
+    let mut by_edge: HashMap<(u32, u32), Vec<(usize, u32)>> = HashMap::new();
+    for (fi, f) in a.faces.iter().enumerate() {
+        if !flat(f) {
+            continue;
+        }
+        for k in 0..3 {
+            let (x, y) = (canon[f[k] as usize], canon[f[(k + 1) % 3] as usize]);
+            by_edge
+                .entry((x.min(y), x.max(y)))
+                .or_default()
+                .push((fi, f[(k + 2) % 3]));
+        }
+    }
+    let mut split = Vec::new();
+    for ((x, y), fs) in by_edge {
+        let (px, py) = (a.positions[x as usize], a.positions[y as usize]);
+        for (i, &(f, p)) in fs.iter().enumerate() {
+            for &(g, q) in &fs[i + 1..] {
+                let side = |v: u32| orient(px, py, a.positions[v as usize]);
+                if side(p) * side(q) > 0.0 {
+                    split.push(f);
+                    split.push(g);
+                }
+            }
+        }
+    }
+    split.sort_unstable();
+    split.dedup();
+    for fi in split {
+        let f = a.faces[fi];
+        let c =
+            (a.positions[f[0] as usize] + a.positions[f[1] as usize] + a.positions[f[2] as usize])
+                / 3.0;
+        let surface = a.face_surface[fi];
+        let part = a.surfaces[surface as usize].part;
+        let v = a.positions.len() as u32;
+        a.positions.push(c);
+        a.dirichlet.push(false);
+        a.vertex_part.push(part as u32);
+        a.vertex_role.push(VertexRole::Interior);
+        a.faces[fi] = [f[0], f[1], v];
+        a.faces.push([f[1], f[2], v]);
+        a.faces.push([f[2], f[0], v]);
+        a.face_surface.push(surface);
+        a.face_surface.push(surface);
+    }
 }
