@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the wasm modules with the `web` profile (Cargo.toml): the page's (editor and renderer)
-# twice — WebGPU only into dist/pkg/page, and with the WebGL2 renderer too (mm-page's `webgl`
-# feature) into dist/pkg/page-gl, which the page loads only where WebGPU gives it no renderer —
+# twice — WebGPU only into dist/pkg/page, and WebGL2 only (mm-page without its default `webgpu`
+# feature, with `webgl`) into dist/pkg/page-gl, which the page loads only where WebGPU gives it no renderer —
 # and the workers' (solver) once, into dist/pkg/worker; shrinks them with wasm-opt (npm `binaryen`,
 # pinned in package.json: the page's for size, the workers' for speed); then writes the icons, the
 # build's file list, the service worker (sw.js) and gzip/brotli copies (scripts/web-dist.mjs). The
@@ -19,7 +19,7 @@ rm -rf dist/pkg
 cargo build --profile web --target wasm32-unknown-unknown -p mm-page -p mm-worker
 wasm-bindgen --target web --out-dir dist/pkg/page "$out/mm_page.wasm"
 wasm-bindgen --target web --out-dir dist/pkg/worker "$out/mm_worker.wasm"
-cargo build --profile web --target wasm32-unknown-unknown -p mm-page --features webgl
+cargo build --profile web --target wasm32-unknown-unknown -p mm-page --no-default-features --features webgl
 wasm-bindgen --target web --out-dir dist/pkg/page-gl "$out/mm_page.wasm"
 # The features rustc's wasm32 output uses (some crates compile SIMD functions with target_feature
 # even without +simd128); wasm-opt must be told, or it refuses the module.

@@ -13,7 +13,7 @@ bash scripts/build-web.sh
 echo "== wasm-bindgen tests in headless Chromium"
 # Both page variants: with the WebGL2 renderer the offscreen render draws with it (the runner's
 # Chromium has no WebGPU); the WebGPU-only one refuses WebGL2 before it touches the canvas.
-cargo test --profile web --target wasm32-unknown-unknown -p mm-page --features webgl --test wasm
+cargo test --profile web --target wasm32-unknown-unknown -p mm-page --no-default-features --features webgl --test wasm
 cargo test --profile web --target wasm32-unknown-unknown -p mm-page --test wasm
 echo "== end-to-end tests in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/

@@ -31,7 +31,7 @@ let exportDialog = null;
 let lastError = null;
 let pageWasm = null; // the page module's exports (its memory is in the test hook's memory figures)
 let mm = null; // the page module chosen (pageModule): its JS bindings
-let pageModule = null; // 'page' (WebGPU only) or 'page-gl' (WebGL2 too): which dist/pkg/… it is
+let pageModule = null; // 'page' (WebGPU only) or 'page-gl' (WebGL2 only): which dist/pkg/… it is
 let fellBack = null; // why WebGPU did not start, when the page fell back to WebGL2 after trying it
 const stats = { xyFps: 0, zFps: 0, xyMs: 0, maxViolation: 0, zStaleness: 0, xyWasmBytes: 0, zWasmBytes: 0, xyResults: 0, zResults: 0, framesDrawn: 0 };
 const shown = []; // times of frames drawn in the last second
@@ -355,7 +355,7 @@ function freshCanvas() {
 }
 
 /** Loads and starts one of the page's two modules (dist/pkg/page: WebGPU only, 38 % of the
- *  size; dist/pkg/page-gl: WebGL2 too). The editor lives in it, so it is chosen once, before the
+ *  size; dist/pkg/page-gl: WebGL2 only). The editor lives in it, so it is chosen once, before the
  *  editor exists. */
 async function loadPageModule(name) {
   mm = await import(`../dist/pkg/${name}/mm_page.js`);
@@ -474,7 +474,7 @@ function installTestHook() {
       /** wasm memory of the page and of each solver worker (bytes; a module's memory only grows). */
       get wasmBytes() { return { page: pageWasm?.memory.buffer.byteLength ?? 0, xy: stats.xyWasmBytes, z: stats.zWasmBytes }; },
       get backend() { return scene ? scene.backend : null; },
-      /** Which page module was loaded: 'page' (WebGPU only) or 'page-gl' (WebGL2 too). */
+      /** Which page module was loaded: 'page' (WebGPU only) or 'page-gl' (WebGL2 only). */
       get pageModule() { return pageModule; },
       get lastError() { return lastError ?? st().lastError; },
       get canUndo() { return st().canUndo; },

@@ -155,7 +155,8 @@ impl Renderer {
     ) -> Result<Renderer, String> {
         let (w, h) = (canvas.width().max(1), canvas.height().max(1));
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = match (force_webgl, cfg!(feature = "webgl")) {
+        let (webgpu, webgl) = (cfg!(feature = "webgpu"), cfg!(feature = "webgl"));
+        desc.backends = match (force_webgl || !webgpu, webgl) {
             (true, true) => wgpu::Backends::GL,
             (false, true) => wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL,
             (false, false) => wgpu::Backends::BROWSER_WEBGPU,
@@ -166,12 +167,13 @@ impl Renderer {
                 )
             }
         };
-        // Probes WebGPU without touching the canvas: a canvas that handed out a webgpu context
-        // can never give a webgl2 one. The WebGPU-only module has nothing to fall back to (the
-        // page asked for an adapter before loading it), so it spares the probe's extra adapter.
-        #[cfg(feature = "webgl")]
+        // With both backends, probes WebGPU without touching the canvas: a canvas that handed
+        // out a webgpu context can never give a webgl2 one. A module with one backend has nothing
+        // to choose (the page asked for an adapter before loading the WebGPU one), so it spares
+        // the probe's extra adapter.
+        #[cfg(all(feature = "webgl", feature = "webgpu"))]
         let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
-        #[cfg(not(feature = "webgl"))]
+        #[cfg(not(all(feature = "webgl", feature = "webgpu")))]
         let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
