@@ -331,13 +331,20 @@ fn budgeted(
         params.cleanup.spacing,
         params.density.interior_edge,
     );
+    let mut scaled = if s <= 1.0 { *params } else { params.scaled(s) };
+    scaled.density.rim_rings &= limits::rings_fit(
+        length,
+        area,
+        scaled.cleanup.spacing,
+        scaled.density.interior_edge,
+        crate::mesh::rim::RING_POINTS_PER_SAMPLE,
+    );
     if s <= 1.0 {
-        return *params;
+        return scaled;
     }
     let largest = (0..extents.len())
         .max_by(|&a, &b| extents[a].1.total_cmp(&extents[b].1))
         .unwrap_or(0);
-    let scaled = params.scaled(s);
     if let Some(p) = sketch.parts.get(largest) {
         warnings.push(PartWarning {
             part: p.name.clone(),

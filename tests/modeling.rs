@@ -762,3 +762,32 @@ fn a_lone_part_has_a_rounded_silhouette() {
     assert!(c.all.p99_deg < 20.0, "{c:?}");
     assert!(c.all.max_deg < 45.0, "{c:?}");
 }
+
+/// Issue 9, "smooth joints", at a thin part's rim: refinement alone puts the first interior
+/// vertex about a third of the way across a part a few pixels wide, so its rim was a 70–120°
+/// crease; rings graded to the local width (`mesh::rim::ring_points`) round it. Ellipses of
+/// half-width 5 / 9 / 14 px, p99 / max without rings: 116.6° / 121.2°, 86.9° / 114.8°, 69.4° /
+/// 83.4°; with them 44.0° / 78.9°, 45.4° / 45.4°, 36.1° / 40.6°.
+#[test]
+fn a_thin_part_has_a_rounded_rim() {
+    for (a, b) in [(70.0, 5.0), (60.0, 9.0), (50.0, 14.0)] {
+        let s = sketch(vec![part(
+            "sliver",
+            ellipse(DVec2::new(300.0, 300.0), DVec2::new(a, b), 160),
+        )]);
+        let creases = |rings: bool| {
+            let mut params = ReconstructParams::default();
+            params.density.rim_rings = rings;
+            let m = reconstruct(&s, &params, &NoClock).unwrap().model;
+            assert_clean(&m, "thin ellipse");
+            monster_mash::mesh::crease::crease_report(&m)
+        };
+        let (with, without) = (creases(true), creases(false));
+        assert!(with.all.p99_deg < 50.0, "{a} x {b}: {with:?}");
+        assert!(with.all.max_deg < 85.0, "{a} x {b}: {with:?}");
+        assert!(
+            with.all.p99_deg < without.all.p99_deg - 20.0,
+            "{a} x {b}: with rings {with:?}, without {without:?}"
+        );
+    }
+}

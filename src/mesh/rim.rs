@@ -1,5 +1,7 @@
-//! Grading a side's mesh towards its silhouette: the interior vertices next to a drawn contour
-//! are moved closer to it, before inflation.
+//! Grading a side's mesh towards its silhouette, before inflation: in thin parts, rings of
+//! points parallel to the drawn contour go in before refinement ([`ring_points`]); after it, the
+//! interior vertices next to a drawn contour are moved closer to it
+//! ([`grade_towards_silhouette`]).
 //!
 //! Why: the inflated profile is a square root of the height field, so its slope is vertical at
 //! the contour and turns fastest there (for a part of half-width w the profile near the rim is
@@ -16,8 +18,115 @@
 //! star inverted or sharper than [`MIN_ANGLE_DEG`].
 
 use super::triangulate::SideMesh;
-use crate::geometry::polygon::{closest_on_segment, orient};
+use crate::geometry::polygon::{closest_on_segment, orient, point_in_polygon, signed_area};
 use glam::DVec2;
+
+/// The first ring's distance from the contour as a share of the local half-width w. The rim's
+/// dihedral angle is `2·atan(sqrt(d₁ / 2w))` for a square-root profile, 30° at d₁ = 0.144·w;
+/// rings at k²·d₁ then turn the profile by less than that at each ring.
+pub const RING_SHARE: f64 = 0.12;
+
+/// Parts narrower than this half-width (px) get rings. Measured (200 generated characters at
+/// rest; the quadruped settled): no rings p99 median 87.3°, quadruped 6,364 vertices, settled
+/// max 116.0°; under 12 px 61.1°, 6,410, 116.0°; under 16 px 59.7°, 6,441, 106.1°; under 24 px
+/// 57.4°, 6,786, 115.9° — wider parts gain little for their vertices.
+pub const RING_MAX_HALF_WIDTH: f64 = 16.0;
+
+/// Most ring points per contour sample, both sides together (ring 1 at every sample, ring 2 at
+/// every other, on front and back: k²·RING_SHARE ≤ RING_REACH allows k ≤ 2).
+pub const RING_POINTS_PER_SAMPLE: f64 = 3.0;
+
+/// Rings stop short of this share of the half-width: refinement fills the middle.
+const RING_REACH: f64 = 0.55;
+
+/// Points of rings inside a thin part, parallel to its drawn contour, at `k²·RING_SHARE·w` from
+/// it (k = 1, 2, …; every k-th contour point on ring k), where the local half-width `w` is under
+/// [`RING_MAX_HALF_WIDTH`].
+///
+/// Why: a part a few pixels wide is meshed by refinement with its first interior vertex about a
+/// third of the way across, so its rim (where front meets back) is a 60–100° crease however
+/// the rest of the model is meshed; the grading of [`grade_towards_silhouette`] cannot move a
+/// vertex that refinement did not make. Rings spaced quadratically follow the square-root
+/// profile, which turns fastest at the contour.
+///
+/// - `loops`: the part's outline loops (px), even–odd;
+/// - `rim`: per own loop point (loops concatenated), whether it is a drawn contour at height 0;
+/// - `half_width`: per own loop point, the local half-width estimate (px);
+/// - `seams`: seam chains on this side: no ring comes within two contour spacings of them.
+pub fn ring_points(
+    loops: &[&[DVec2]],
+    rim: &[bool],
+    half_width: &[f64],
+    seams: &[&[DVec2]],
+) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (li, l) in loops.iter().enumerate() {
+        let n = l.len();
+        if n < 3 || start + n > rim.len() || start + n > half_width.len() {
+            start += n;
+            continue;
+        }
+        // Inward is to the left of a counter-clockwise loop at even depth, to the right inside a
+        // hole.
+        let depth = loops
+            .iter()
+            .enumerate()
+            .filter(|&(lj, o)| lj != li && point_in_polygon(l[0], o))
+            .count();
+        let left = (signed_area(l) > 0.0) == (depth % 2 == 0);
+        let mut last_on_ring: Vec<Option<DVec2>> = Vec::new();
+        for i in 0..n {
+            let w = half_width[start + i];
+            let thin = w.is_finite() && w > 0.0 && w < RING_MAX_HALF_WIDTH;
+            if !rim[start + i] || !thin {
+                continue;
+            }
+            let (prev, next) = (l[(i + n - 1) % n], l[(i + 1) % n]);
+            let spacing = 0.5 * (prev.distance(l[i]) + next.distance(l[i]));
+            let t = (next - prev).normalize_or_zero();
+            if t == DVec2::ZERO || spacing <= 0.0 {
+                continue;
+            }
+            let normal = if left {
+                DVec2::new(-t.y, t.x)
+            } else {
+                DVec2::new(t.y, -t.x)
+            };
+            let keep_off = 2.0 * spacing;
+            let near_seam = seams.iter().any(|s| {
+                s.iter()
+                    .any(|&q| q.distance_squared(l[i]) < keep_off * keep_off)
+            });
+            if near_seam {
+                continue;
+            }
+            let d1 = RING_SHARE * w;
+            for k in 1usize.. {
+                let d = (k * k) as f64 * d1;
+                if d > RING_REACH * w {
+                    break;
+                }
+                if i % k != 0 {
+                    continue;
+                }
+                let p = l[i] + d * normal;
+                if last_on_ring.len() < k {
+                    last_on_ring.resize(k, None);
+                }
+                // Where rings converge (a concave bend) keep them apart.
+                let min_gap = 0.5 * k as f64 * spacing;
+                if last_on_ring[k - 1].is_some_and(|q| q.distance(p) < min_gap) {
+                    continue;
+                }
+                last_on_ring[k - 1] = Some(p);
+                out.push(p);
+            }
+        }
+        start += n;
+    }
+    out
+}
 
 /// Where the first interior ring ends up, as a share of its distance to the contour. Measured
 /// (p99 dihedral at rest, all edges; 1.0 = no pull): an ellipse of 180 × 120 px 20.9° at 1.0,
@@ -227,6 +336,47 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn rings_lie_inside_at_their_graded_distances_and_keep_off_seams() {
+        let outline = ellipse(60.0, 6.0, 160);
+        let n = outline.len();
+        let w = 6.0;
+        let rings = ring_points(&[&outline], &vec![true; n], &vec![w; n], &[]);
+        assert!(
+            rings.len() > n,
+            "{} ring points for {n} samples",
+            rings.len()
+        );
+        let dist = |p: DVec2| {
+            (0..n)
+                .map(|k| p.distance(closest_on_segment(p, outline[k], outline[(k + 1) % n])))
+                .fold(f64::INFINITY, f64::min)
+        };
+        for &p in &rings {
+            assert!(point_in_polygon(p, &outline), "{p} outside");
+            let d = dist(p);
+            assert!(
+                d <= 4.0 * RING_SHARE * w + 0.05,
+                "{p} at {d} px: past the last ring"
+            );
+            // Along the flat middle (not the tips, where the sides close in) each point is on
+            // its ring: k²·RING_SHARE·w from the contour.
+            if p.x.abs() < 30.0 {
+                let on_ring = [1.0, 4.0]
+                    .iter()
+                    .any(|k| (d - k * RING_SHARE * w).abs() < 0.1 * k * RING_SHARE * w + 0.05);
+                assert!(on_ring, "{p} at {d} px from the contour");
+            }
+        }
+        // No ring where the contour is not a silhouette, nor next to a seam.
+        assert!(ring_points(&[&outline], &vec![false; n], &vec![w; n], &[]).is_empty());
+        let seam: Vec<DVec2> = outline.clone();
+        assert!(ring_points(&[&outline], &vec![true; n], &vec![w; n], &[&seam]).is_empty());
+        // Wide parts get none.
+        let wide = vec![RING_MAX_HALF_WIDTH + 1.0; n];
+        assert!(ring_points(&[&outline], &vec![true; n], &wide, &[]).is_empty());
     }
 
     #[test]

@@ -25,7 +25,9 @@
 //! in front of that dimple dragged the child's other side through lip B.
 
 use super::rim::grade_towards_silhouette;
-use super::triangulate::{triangulate_side, Density, TriangulateError, DEFAULT_INTERIOR_EDGE};
+use super::triangulate::{
+    triangulate_side_with_rims, Density, TriangulateError, DEFAULT_INTERIOR_EDGE,
+};
 use super::{Seam, Surface, VertexRole};
 use crate::clock::Clock;
 use crate::sketch::cleanup::Outline;
@@ -209,11 +211,15 @@ pub fn assemble(
             .collect();
         let triangulate = |rs: &[usize]| {
             let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
-            let mut mesh = triangulate_side(&loops, &seams, density).map_err(|e| match e {
-                TriangulateError::Outline => StitchError::Part(p),
-                TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
-            })?;
-            let first_steiner = mesh.own + seams.iter().map(|s| s.len()).sum::<usize>();
+            let rim = density.rim_rings.then_some(silhouette.as_slice());
+            let mut mesh =
+                triangulate_side_with_rims(&loops, &seams, density, rim).map_err(|e| match e {
+                    TriangulateError::Outline => StitchError::Part(p),
+                    TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
+                })?;
+            // Rim rings are fixed points to the grading, like the seams.
+            let first_steiner =
+                mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;
             grade_towards_silhouette(&mut mesh, &loop_lengths, &silhouette, first_steiner);
             Ok(mesh)
         };

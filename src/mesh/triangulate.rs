@@ -21,6 +21,9 @@ pub struct Density {
     pub interior_edge: f64,
     /// Minimum angle the refinement aims for (degrees).
     pub min_angle_deg: f64,
+    /// Whether thin parts get rim rings ([`super::rim::ring_points`]); off where the vertex
+    /// budget has no room for them.
+    pub rim_rings: bool,
 }
 
 impl Default for Density {
@@ -28,6 +31,7 @@ impl Default for Density {
         Density {
             interior_edge: DEFAULT_INTERIOR_EDGE,
             min_angle_deg: 20.0,
+            rim_rings: true,
         }
     }
 }
@@ -52,6 +56,9 @@ pub struct SideMesh {
     pub own: usize,
     /// Local index of the first point of each hosted seam, in the order given.
     pub seam_offsets: Vec<usize>,
+    /// Number of rim ring points ([`super::rim::ring_points`]), right after the seam points:
+    /// Steiner points are from `own + Σ seam lengths + rings` on.
+    pub rings: usize,
 }
 
 /// Why a side could not be triangulated.
@@ -90,6 +97,18 @@ pub fn triangulate_side(
     seams: &[&[DVec2]],
     density: &Density,
 ) -> Result<SideMesh, TriangulateError> {
+    triangulate_side_with_rims(loops, seams, density, None)
+}
+
+/// As [`triangulate_side`]; where `rim` says so (per own loop point: a drawn contour at height
+/// 0 on this side), rings of points graded to the part's local width go in before refinement
+/// ([`super::rim::ring_points`]).
+pub fn triangulate_side_with_rims(
+    loops: &[&[DVec2]],
+    seams: &[&[DVec2]],
+    density: &Density,
+    rim: Option<&[bool]>,
+) -> Result<SideMesh, TriangulateError> {
     let mut cdt = Cdt::new();
     let mut hint = None;
     let mut insert = |cdt: &mut Cdt, p: DVec2| -> Option<usize> {
@@ -114,6 +133,26 @@ pub fn triangulate_side(
         }
     }
     let own = cdt.num_vertices();
+    let rings = match rim {
+        Some(rim) if rim.len() == own => {
+            let inner = inner_faces(&cdt);
+            let widths = local_half_widths(&cdt, &inner, own);
+            let mut inside = vec![false; cdt.num_all_faces()];
+            for f in &inner {
+                inside[f.index()] = true;
+            }
+            // Only points strictly inside a triangle of the region (a ring cut short by a tight
+            // bend could leave it).
+            super::rim::ring_points(loops, rim, &widths, seams)
+                .into_iter()
+                .filter(|&p| match cdt.locate(p2(p)) {
+                    spade::PositionInTriangulation::OnFace(f) => inside[f.index()],
+                    _ => false,
+                })
+                .collect()
+        }
+        _ => Vec::new(),
+    };
     // Seam points go in as plain vertices first: spade's outer-face detection (used to keep
     // refinement inside the region) counts constraint crossings and misreads open chains. The
     // seam edges are added after refinement, which has already shaped triangles around them.
@@ -125,6 +164,12 @@ pub fn triangulate_side(
         }
     }
     let seam_end = cdt.num_vertices();
+    for &p in &rings {
+        // A ring point on an existing vertex adds nothing; the count says what went in.
+        let _ = insert(&mut cdt, p);
+    }
+    let ring_count = cdt.num_vertices() - seam_end;
+    let steiner_start = cdt.num_vertices();
     let expected_vertices = (3.0 * polygon_area(loops) / density.max_area()) as usize + 64;
     let params = RefinementParameters::<f64>::new()
         .with_max_allowed_area(density.max_area())
@@ -134,7 +179,7 @@ pub fn triangulate_side(
         .with_max_additional_vertices(expected_vertices * 4);
     cdt.refine(params);
     if !seams.is_empty() {
-        remove_steiner_near_seams(&mut cdt, seams, seam_end);
+        remove_steiner_near_seams(&mut cdt, seams, steiner_start);
         for (si, seam) in seams.iter().enumerate() {
             if !add_chain(&mut cdt, seam_offsets[si], seam.len(), false) {
                 return Err(TriangulateError::Seam(si));
@@ -209,7 +254,41 @@ pub fn triangulate_side(
         faces,
         own,
         seam_offsets,
+        rings: ring_count,
     })
+}
+
+/// Per own loop point, an estimate of the part's half-width there (px): the largest
+/// circumradius of the region's triangles at that point in the triangulation of the outline
+/// alone. Those triangles' circumcircles are near-medial disks: across a thin part they span it
+/// (radius ≈ half its width), in a wide one they reach far.
+fn local_half_widths(cdt: &Cdt, inner: &[FixedFaceHandle<InnerTag>], own: usize) -> Vec<f64> {
+    let mut w = vec![0.0f64; own];
+    for &f in inner {
+        let v = cdt.face(f).vertices();
+        let p = v.map(|v| {
+            let q = v.position();
+            DVec2::new(q.x, q.y)
+        });
+        let (a, b, c) = (
+            p[1].distance(p[2]),
+            p[0].distance(p[2]),
+            p[0].distance(p[1]),
+        );
+        let twice_area = orient(p[0], p[1], p[2]).abs();
+        let r = if twice_area > 0.0 {
+            a * b * c / (2.0 * twice_area)
+        } else {
+            f64::INFINITY
+        };
+        for h in v {
+            let i = h.fix().index();
+            if i < own {
+                w[i] = w[i].max(r);
+            }
+        }
+    }
+    w
 }
 
 /// Refinement may drop a Steiner point on or right next to a seam line; the seam's constraint

@@ -170,6 +170,30 @@ pub fn stroke_extent(points: &[DVec2]) -> (f64, f64) {
     (length, 0.5 * fan)
 }
 
+/// (interior, boundary) terms of the vertex estimate of [`density_scale`].
+fn vertex_estimate(total_length: f64, total_area: f64, spacing: f64, edge: f64) -> (f64, f64) {
+    const GRADING: f64 = 2.0;
+    const AREA_PER_VERTEX: f64 = 0.56;
+    let b = GRADING * total_length / spacing.max(1e-9);
+    let a = 2.0 * total_area / (AREA_PER_VERTEX * edge.max(1e-9).powi(2));
+    (a, b)
+}
+
+/// Whether the rim rings of thin parts fit the vertex budget beside the estimate of
+/// [`density_scale`] at these (already scaled) lengths: at most `per_sample` ring points per
+/// boundary sample (all of it thin, the worst case).
+pub fn rings_fit(
+    total_length: f64,
+    total_area: f64,
+    spacing: f64,
+    edge: f64,
+    per_sample: f64,
+) -> bool {
+    let (a, b) = vertex_estimate(total_length, total_area, spacing, edge);
+    let rings = per_sample * total_length / spacing.max(1e-9);
+    (a + b + rings).is_finite() && a + b + rings <= VERTEX_BUDGET as f64
+}
+
 /// The factor `s ≥ 1` by which every length of the modelling parameters is to be scaled so
 /// that a sketch with this total stroke length and area (px, px²) stays under
 /// [`VERTEX_BUDGET`] when sampled at `spacing` px on its boundary with interior edges of
@@ -181,11 +205,8 @@ pub fn stroke_extent(points: &[DVec2]) -> (f64, f64) {
 /// smaller than its area limit). Both terms shrink with `s` (as `1/s` and `1/s²`), so `s` is
 /// the positive root of a quadratic.
 pub fn density_scale(total_length: f64, total_area: f64, spacing: f64, edge: f64) -> f64 {
-    const GRADING: f64 = 2.0;
-    const AREA_PER_VERTEX: f64 = 0.56;
     let budget = VERTEX_BUDGET as f64;
-    let b = GRADING * total_length / spacing.max(1e-9);
-    let a = 2.0 * total_area / (AREA_PER_VERTEX * edge.max(1e-9).powi(2));
+    let (a, b) = vertex_estimate(total_length, total_area, spacing, edge);
     if !(a.is_finite() && b.is_finite()) {
         return f64::MAX;
     }
