@@ -970,9 +970,9 @@ fn dragging_a_pin_poses_the_model_and_is_one_undo_step() {
         .unwrap()
         .surface_point_now("head", monster_mash::sketch::Side::Front, p(300.0, 250.0))
         .unwrap();
-    // The surface vertex that rested nearest the pressed point (within half an edge of it).
+    // The surface point that rested at the pressed point: the pin's own point.
     assert!(
-        now.distance(p(240.0, 200.0)) < 8.0,
+        now.distance(p(240.0, 200.0)) < 0.5,
         "the head followed: {now}"
     );
     assert!(

@@ -274,20 +274,34 @@ impl ModelView {
         })
     }
 
-    /// The part a pin pressed at `at` (canvas px) on the settled model is bound to: the
-    /// front-most surface there at rest (the back-most for a back pin), as the solver binds it.
-    pub fn part_at_rest(&self, at: DVec2, side: Side) -> Option<&str> {
-        let mut best: Option<(f64, u32)> = None;
-        for (f, _, z) in self.rest_hits(at, |_| true) {
-            let better = best.is_none_or(|(bz, _)| match side {
+    /// Of the triangles kept by `keep` that rested under `at` (canvas px), the front-most at rest
+    /// for `side` front (the viewer's nearest), the back-most for back: (face, barycentric weights).
+    fn outermost_rest_hit(
+        &self,
+        at: DVec2,
+        side: Side,
+        keep: impl Fn(usize) -> bool,
+    ) -> Option<(usize, [f64; 3])> {
+        let mut best: Option<(f64, usize, [f64; 3])> = None;
+        for (f, w, z) in self.rest_hits(at, keep) {
+            let better = best.is_none_or(|(bz, _, _)| match side {
                 Side::Front => z < bz,
                 Side::Back => z > bz,
             });
             if better {
-                best = Some((z, self.face_part[f]));
+                best = Some((z, f, w));
             }
         }
-        best.and_then(|(_, p)| self.part_names.get(p as usize).map(String::as_str))
+        best.map(|(_, f, w)| (f, w))
+    }
+
+    /// The part a pin pressed at `at` (canvas px) on the settled model is bound to: the
+    /// front-most surface there at rest (the back-most for a back pin), as the solver binds it.
+    pub fn part_at_rest(&self, at: DVec2, side: Side) -> Option<&str> {
+        let (f, _) = self.outermost_rest_hit(at, side, |_| true)?;
+        self.part_names
+            .get(self.face_part[f] as usize)
+            .map(String::as_str)
     }
 
     /// The current depth (px) of the surface point of `part`'s `side` (any part if `None`) that
@@ -297,30 +311,34 @@ impl ModelView {
             Some(name) => Some(self.part_names.iter().position(|n| n == name)? as u32),
             None => None,
         };
-        let mut best: Option<(f64, f64)> = None;
         let keep = |f: usize| self.face_side[f] == side && p.is_none_or(|p| self.face_part[f] == p);
-        for (f, w, rest_z) in self.rest_hits(at, keep) {
-            let now: f64 = self.faces[f]
+        let (f, w) = self.outermost_rest_hit(at, side, keep)?;
+        Some(
+            self.faces[f]
                 .iter()
                 .zip(w)
                 .map(|(&v, w)| self.z[v as usize] * w)
-                .sum();
-            // Front surfaces face the viewer: the nearest one at rest, the back the farthest.
-            let better = best.is_none_or(|(z, _)| match side {
-                Side::Front => rest_z < z,
-                Side::Back => rest_z > z,
-            });
-            if better {
-                best = Some((rest_z, now));
-            }
-        }
-        best.map(|(_, now)| now)
+                .sum(),
+        )
     }
 
-    /// Where the surface point of `part`'s `side` that rested nearest `near` (canvas px) is now:
-    /// tests sample pixels on the posed model instead of assuming where it went.
+    /// Where the surface point of `part`'s `side` that rested at `near` (canvas px) is now — the
+    /// point itself, interpolated in its rest triangle (the front-most such triangle for the front,
+    /// the back-most for the back), or where no triangle of that side rested under it, the vertex
+    /// that rested nearest: tests sample pixels on the posed model instead of assuming where it
+    /// went, and check that a pin's point followed it exactly.
     pub fn surface_point_now(&self, part: &str, side: Side, near: DVec2) -> Option<DVec2> {
         let p = self.part_names.iter().position(|n| n == part)? as u32;
+        let keep = |f: usize| self.face_side[f] == side && self.face_part[f] == p;
+        if let Some((f, w)) = self.outermost_rest_hit(near, side, keep) {
+            return Some(
+                self.faces[f]
+                    .iter()
+                    .zip(w)
+                    .map(|(&v, w)| self.xy[v as usize] * w)
+                    .sum(),
+            );
+        }
         let mut best: Option<(u32, f64)> = None;
         for (f, face) in self.faces.iter().enumerate() {
             if self.face_part[f] != p || self.face_side[f] != side {

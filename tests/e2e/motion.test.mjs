@@ -95,16 +95,19 @@ for (const backend of ['webgpu', 'webgl2']) {
       const p1 = (await mm(() => window.__mm.pins))[head].to;
       assert.ok(Math.hypot(p1[0] - p0[0], p1[1] - p0[1]) < 1e-6, 'paused');
       // And once the solver has come to rest, nothing more is solved or drawn: a paused model
-      // costs no CPU (each drawn result used to ask for another step, for ever).
+      // costs no CPU (each drawn result used to ask for another step, for ever). Worker z's last
+      // result (and the frame that draws it) may land in the second after xy's last, so the
+      // quiet second is looked for on all three counts.
       let quiet = null;
+      const counts = [];
       for (let i = 0; i < 10 && !quiet; i++) {
         const a = await mm(() => window.__mm.activity);
         await page.waitForTimeout(1000);
         const b = await mm(() => window.__mm.activity);
-        if (b.xyResults === a.xyResults) quiet = [a, b];
+        counts.push(b);
+        if (b.xyResults === a.xyResults && b.zResults === a.zResults && b.framesDrawn === a.framesDrawn) quiet = [a, b];
       }
-      assert.ok(quiet, 'the xy worker comes to rest within 10 s of pausing');
-      assert.deepEqual(quiet[1], quiet[0], 'at rest: no frames drawn, no xy or z results for a second');
+      assert.ok(quiet, `at rest within 10 s of pausing: no frames drawn, no xy or z results for a second (${JSON.stringify(counts)})`);
 
       // The trajectory is drawn (the master's green) away from the pin; H hides it.
       const far = [Math.PI / 2, Math.PI, 1.5 * Math.PI].map(onCircle).sort((u, v) => Math.hypot(v[0] - p1[0], v[1] - p1[1]) - Math.hypot(u[0] - p1[0], u[1] - p1[1]))[0];
