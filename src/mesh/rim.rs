@@ -32,9 +32,18 @@ pub const RING_SHARE: f64 = 0.12;
 /// 57.4°, 6,786, 115.9° — wider parts gain little for their vertices.
 pub const RING_MAX_HALF_WIDTH: f64 = 16.0;
 
-/// Most ring points per contour sample, both sides together (ring 1 at every sample, ring 2 at
-/// every other, on front and back: k²·RING_SHARE ≤ RING_REACH allows k ≤ 2).
-pub const RING_POINTS_PER_SAMPLE: f64 = 3.0;
+/// Most ring points per contour sample, both sides together: ring k (k²·RING_SHARE ≤
+/// RING_REACH) takes every k-th sample, on front and back — 3 with today's constants.
+pub const RING_POINTS_PER_SAMPLE: f64 = ring_points_per_sample();
+
+const fn ring_points_per_sample() -> f64 {
+    let (mut k, mut per_side) = (1u32, 0.0);
+    while (k * k) as f64 * RING_SHARE <= RING_REACH {
+        per_side += 1.0 / k as f64;
+        k += 1;
+    }
+    2.0 * per_side
+}
 
 /// Rings stop short of this share of the half-width: refinement fills the middle.
 const RING_REACH: f64 = 0.55;

@@ -211,12 +211,11 @@ pub fn assemble(
             .collect();
         let triangulate = |rs: &[usize]| {
             let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
-            let rim = density.rim_rings.then_some(silhouette.as_slice());
-            let mut mesh =
-                triangulate_side_with_rims(&loops, &seams, density, rim).map_err(|e| match e {
-                    TriangulateError::Outline => StitchError::Part(p),
-                    TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
-                })?;
+            let mut mesh = triangulate_side_with_rims(&loops, &seams, density, Some(&silhouette))
+                .map_err(|e| match e {
+                TriangulateError::Outline => StitchError::Part(p),
+                TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
+            })?;
             // Rim rings are fixed points to the grading, like the seams.
             let first_steiner =
                 mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;

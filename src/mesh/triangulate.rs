@@ -101,8 +101,8 @@ pub fn triangulate_side(
 }
 
 /// As [`triangulate_side`]; where `rim` says so (per own loop point: a drawn contour at height
-/// 0 on this side), rings of points graded to the part's local width go in before refinement
-/// ([`super::rim::ring_points`]).
+/// 0 on this side) and `density.rim_rings` allows, rings of points graded to the part's local
+/// width go in before refinement ([`super::rim::ring_points`]).
 pub fn triangulate_side_with_rims(
     loops: &[&[DVec2]],
     seams: &[&[DVec2]],
@@ -134,7 +134,7 @@ pub fn triangulate_side_with_rims(
     }
     let own = cdt.num_vertices();
     let rings = match rim {
-        Some(rim) if rim.len() == own => {
+        Some(rim) if density.rim_rings && rim.len() == own => {
             let inner = inner_faces(&cdt);
             let widths = local_half_widths(&cdt, &inner, own);
             let mut inside = vec![false; cdt.num_all_faces()];
@@ -169,7 +169,6 @@ pub fn triangulate_side_with_rims(
         let _ = insert(&mut cdt, p);
     }
     let ring_count = cdt.num_vertices() - seam_end;
-    let steiner_start = cdt.num_vertices();
     let expected_vertices = (3.0 * polygon_area(loops) / density.max_area()) as usize + 64;
     let params = RefinementParameters::<f64>::new()
         .with_max_allowed_area(density.max_area())
@@ -179,7 +178,7 @@ pub fn triangulate_side_with_rims(
         .with_max_additional_vertices(expected_vertices * 4);
     cdt.refine(params);
     if !seams.is_empty() {
-        remove_steiner_near_seams(&mut cdt, seams, steiner_start);
+        remove_steiner_near_seams(&mut cdt, seams, seam_end + ring_count);
         for (si, seam) in seams.iter().enumerate() {
             if !add_chain(&mut cdt, seam_offsets[si], seam.len(), false) {
                 return Err(TriangulateError::Seam(si));
