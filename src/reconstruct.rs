@@ -564,6 +564,12 @@ fn build_model(
     }
     let remap = |v: &u32| merged_of[*v as usize];
     let faces: Vec<[u32; 3]> = a.faces.iter().map(|f| f.map(|v| remap(&v))).collect();
+    // Where fixed points crowd free ones the inflated surface can fold; eased in depth only.
+    let mut movable = vec![false; m];
+    for v in (0..n).filter(|&v| !merged_away[v]) {
+        movable[merged_of[v] as usize] = !a.dirichlet[v];
+    }
+    crate::mesh::unfold::relieve_folds(&mut positions, &faces, &movable);
     let seams = a
         .seams
         .iter()

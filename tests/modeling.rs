@@ -748,6 +748,23 @@ fn a_strip_along_a_seam_does_not_fold_into_a_fin() {
     }
 }
 
+/// Issue 9, "smooth joints": no fold anywhere. Where fixed points crowd free ones — two
+/// children's seam ends 2–4 px apart with the host's lip between them, the two ends of one
+/// narrow child over the host's rising surface, a sliver's tip — the inflated surface stood up
+/// as a tent or a trench 6–30 px deep within 1–8 px (rest max 150.9–161.5° on these generated
+/// characters, the only six of the first 200 over 150°). `mesh::unfold` eases each in depth:
+/// all six now peak under 150°.
+#[test]
+fn crowded_seam_ends_do_not_fold_the_surface() {
+    for seed in [7, 14, 66, 96, 146, 186] {
+        let c = monster_mash::fuzz::characters::character(seed);
+        let m = model(&c.sketch).model;
+        assert_clean(&m, &format!("character {seed}"));
+        let r = monster_mash::mesh::crease::crease_report(&m);
+        assert!(r.all.max_deg < 150.0, "character {seed}: folded: {r:?}");
+    }
+}
+
 /// Issue 9, "smooth joints", at the silhouette: the first ring of interior vertices is pulled
 /// towards the drawn contour (`mesh::rim`), where the square-root profile turns fastest. A lone
 /// ellipse of 180 × 120 px at rest had silhouette p99 21.8° (all edges 20.9°) with the ring

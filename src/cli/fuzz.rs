@@ -275,5 +275,6 @@ fn crease_summary(mut c: Vec<(u64, f64, f64)>) -> Value {
         "max_deg_worst": worst_max.2,
         "max_deg_worst_seed": worst_max.0,
         "folded_over_150_deg": c.iter().filter(|x| x.2 > 150.0).count(),
+        "folded_seeds": c.iter().filter(|x| x.2 > 150.0).map(|x| x.0).collect::<Vec<_>>(),
     })
 }

@@ -9,6 +9,7 @@ pub mod rim;
 pub mod stitch;
 pub mod topology;
 pub mod triangulate;
+pub mod unfold;
 
 use crate::sketch::Side;
 use glam::{DVec2, DVec3};

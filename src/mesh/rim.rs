@@ -18,6 +18,7 @@
 //! star inverted or sharper than [`MIN_ANGLE_DEG`].
 
 use super::triangulate::SideMesh;
+use crate::geometry::band_index::BandIndex;
 use crate::geometry::polygon::{closest_on_segment, orient, point_in_polygon, signed_area};
 use glam::DVec2;
 
@@ -70,6 +71,8 @@ pub fn ring_points(
 ) -> Vec<DVec2> {
     let mut out = Vec::new();
     let mut start = 0;
+    // Built at the first thin point: most parts have none.
+    let mut outline: Option<BandIndex> = None;
     for (li, l) in loops.iter().enumerate() {
         let n = l.len();
         if n < 3 || start + n > rim.len() || start + n > half_width.len() {
@@ -120,6 +123,14 @@ pub fn ring_points(
                     continue;
                 }
                 let p = l[i] + d * normal;
+                // Near a tip the width estimate can exceed the true distance across, and a
+                // point a tenth of a pixel from the other side makes a sliver triangle whose
+                // normal is noise (a 166° knife-edge at rest). Each ring point keeps at least
+                // half its own distance from every contour.
+                let index = outline.get_or_insert_with(|| BandIndex::new(loops.iter().copied()));
+                if index.any_edge_within(p, 0.5 * d) {
+                    continue;
+                }
                 if last_on_ring.len() < k {
                     last_on_ring.resize(k, None);
                 }

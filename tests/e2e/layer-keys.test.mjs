@@ -28,10 +28,15 @@ const SWING = {
   ],
 };
 
-/** Puts the clock at `phase` of the loop by clicking the loop bar there. */
+/** Puts the clock at `phase` of the loop by clicking the loop bar there, and waits until the
+ *  ball's pin has moved to that phase's target: the pins follow the clock on the next frame
+ *  drawn, and on a loaded machine a click at the pin read before that frame lands on the old
+ *  target (at 0.5 of the loop exactly on the body's pin). */
 async function scrubTo(page, phase) {
   const r = await page.evaluate(() => { const b = document.getElementById('timeline').getBoundingClientRect(); return { x: b.left, y: b.top, w: b.width, h: b.height }; });
   await page.mouse.click(r.x + phase * r.w, r.y + 6);
+  const m = await page.evaluate(() => window.__mm.motion);
+  await page.waitForFunction((x) => Math.abs(window.__mm.pins[0].to[0] - x) < 3, ballX(m.phase * LOOP));
 }
 
 /** Which part's colour shows round the ball's pin (ball: the palette's orange, red above green;

@@ -1,0 +1,332 @@
+//! Folds left after inflation, relieved locally in depth.
+//!
+//! Why: the height field holds every drawn contour and seam end at depth 0 and lets the host's
+//! lips rise to their inflated height. Where two of those fixed points lie a few px apart with
+//! free vertices between or beside them (two children's seam ends side by side, the two ends
+//! of one narrow child, a sliver's tip), the free vertices stand 6–30 px off the plane within
+//! 1–8 px of them: a tent or a trench whose two faces meet at 150–160°, which reads as a
+//! folded triangle on screen and shades as a black line. No global parameter removes these
+//! without creasing everything else (earlier tries are in docs/PERFORMANCE.md), so they are
+//! found and eased one by one: each free vertex round a fold steps towards its neighbours'
+//! mean depth, but only while the sharpest edge of its own faces gets no sharper than it was
+//! (or than the fold limit); the fixed vertices and every xy stay as they are, so the outline,
+//! seams, layering and attachments do not move.
+
+use glam::DVec3;
+
+/// An edge whose faces meet at more than this (degrees, 0° = flat) is a fold to ease.
+pub const FOLD_DEG: f64 = 140.0;
+
+/// Rings of free vertices round a fold that may move to ease it; rounds of moves at most (a
+/// round moves each vertex of the region once).
+const MAX_RINGS: usize = 4;
+const MAX_ROUNDS: usize = 60;
+
+/// Faces round each vertex (compressed rows).
+struct VertexFaces {
+    start: Vec<u32>,
+    faces: Vec<u32>,
+}
+
+impl VertexFaces {
+    fn new(vertex_count: usize, faces: &[[u32; 3]]) -> Self {
+        let mut start = vec![0u32; vertex_count + 1];
+        for f in faces {
+            for &v in f {
+                start[v as usize + 1] += 1;
+            }
+        }
+        for v in 0..vertex_count {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut list = vec![0u32; faces.len() * 3];
+        for (fi, f) in faces.iter().enumerate() {
+            for &v in f {
+                list[fill[v as usize] as usize] = fi as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        VertexFaces { start, faces: list }
+    }
+
+    fn of(&self, v: u32) -> &[u32] {
+        &self.faces[self.start[v as usize] as usize..self.start[v as usize + 1] as usize]
+    }
+}
+
+struct Mesh<'a> {
+    positions: &'a mut [DVec3],
+    faces: &'a [[u32; 3]],
+    around: VertexFaces,
+}
+
+impl Mesh<'_> {
+    fn normal(&self, f: u32) -> DVec3 {
+        let [a, b, c] = self.faces[f as usize].map(|i| self.positions[i as usize]);
+        (b - a).cross(c - a)
+    }
+
+    /// The other face on edge (a, b) of face `f`, if the edge has exactly one other.
+    fn across(&self, f: u32, a: u32, b: u32) -> Option<u32> {
+        let mut found = None;
+        for &g in self.around.of(a) {
+            if g != f && self.faces[g as usize].contains(&b) {
+                if found.is_some() {
+                    return None;
+                }
+                found = Some(g);
+            }
+        }
+        found
+    }
+
+    fn angle(&self, f: u32, g: u32) -> f64 {
+        let (n1, n2) = (self.normal(f), self.normal(g));
+        let l = n1.length() * n2.length();
+        if l > 0.0 && l.is_finite() {
+            (n1.dot(n2) / l).clamp(-1.0, 1.0).acos().to_degrees()
+        } else {
+            0.0
+        }
+    }
+
+    /// The sharpest edge of face `f` (degrees).
+    fn face_max(&self, f: u32) -> f64 {
+        let t = self.faces[f as usize];
+        (0..3)
+            .filter_map(|k| {
+                self.across(f, t[k], t[(k + 1) % 3])
+                    .map(|g| self.angle(f, g))
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The sharpest edge of the faces round `v`: every edge whose angle a move of `v` changes.
+    fn around_max(&self, v: u32) -> f64 {
+        self.around
+            .of(v)
+            .iter()
+            .map(|&f| self.face_max(f))
+            .fold(0.0, f64::max)
+    }
+
+    fn neighbours(&self, v: u32, out: &mut Vec<u32>) {
+        out.clear();
+        for &f in self.around.of(v) {
+            out.extend(self.faces[f as usize].iter().copied().filter(|&u| u != v));
+        }
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+/// Eases every fold sharper than [`FOLD_DEG`] by moving free vertices' depth (`z`) only.
+///
+/// - `positions`: model space (px; z into the screen), changed in z where a fold is eased;
+/// - `faces`: triangles; `movable`: per vertex, whether its depth is free (not a drawn contour
+///   or seam end held at 0).
+///
+/// Returns how many vertices moved. Folds that no such move eases are left as they are.
+pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[bool]) -> usize {
+    let n = positions.len();
+    let around = VertexFaces::new(n, faces);
+    let mesh = Mesh {
+        positions,
+        faces,
+        around,
+    };
+    // The folded faces; nothing else is looked at again. Most models have none, so this scan
+    // is the whole cost for them: unit normals once, each edge once, no angle taken.
+    let unit: Vec<DVec3> = (0..faces.len() as u32)
+        .map(|f| mesh.normal(f).normalize_or_zero())
+        .collect();
+    let cos_fold = FOLD_DEG.to_radians().cos();
+    let mut folded: Vec<u32> = Vec::new();
+    // Round each vertex v: the half-edge v → b of one face meets b → v of another.
+    let mut fan: Vec<(u32, u32, u32)> = Vec::new(); // (face, next after v, before v)
+    for v in 0..n as u32 {
+        fan.clear();
+        for &f in mesh.around.of(v) {
+            let t = faces[f as usize];
+            let k = t.iter().position(|&u| u == v).unwrap_or(0);
+            fan.push((f, t[(k + 1) % 3], t[(k + 2) % 3]));
+        }
+        for &(f, next, _) in fan.iter().filter(|e| e.1 > v) {
+            let mut across = fan.iter().filter(|e| e.2 == next && e.0 != f);
+            if let (Some(&(g, _, _)), None) = (across.next(), across.next()) {
+                if unit[f as usize].dot(unit[g as usize]) < cos_fold {
+                    folded.extend([f, g]);
+                }
+            }
+        }
+    }
+    if folded.is_empty() {
+        return 0;
+    }
+    folded.sort_unstable();
+    folded.dedup();
+    // Rings of free vertices round the folds, each vertex with its ring number.
+    let mut ring = vec![usize::MAX; n];
+    let mut frontier: Vec<u32> = Vec::new();
+    for &f in &folded {
+        for &v in &faces[f as usize] {
+            if ring[v as usize] == usize::MAX {
+                ring[v as usize] = 0;
+                frontier.push(v);
+            }
+        }
+    }
+    let mut region = frontier.clone();
+    let mut nb = Vec::new();
+    for r in 1..=MAX_RINGS {
+        let mut next = Vec::new();
+        for &v in &frontier {
+            mesh.neighbours(v, &mut nb);
+            for &u in &nb {
+                if ring[u as usize] == usize::MAX {
+                    ring[u as usize] = r;
+                    next.push(u);
+                }
+            }
+        }
+        region.extend_from_slice(&next);
+        frontier = next;
+    }
+    region.retain(|&v| movable[v as usize]);
+    region.sort_unstable();
+
+    let mut moved = vec![false; n];
+    let mut reach = 0;
+    // Trial moves at most: a hostile sketch folded everywhere costs about as much as a few
+    // more passes over the mesh, not rounds × region.
+    let mut budget = 8 * n + 20_000;
+    for _ in 0..MAX_ROUNDS {
+        let mut any = false;
+        let mut worst: f64 = 0.0;
+        for &v in region.iter().filter(|&&v| ring[v as usize] <= reach) {
+            let before = mesh.around_max(v);
+            worst = worst.max(before);
+            mesh.neighbours(v, &mut nb);
+            if nb.is_empty() {
+                continue;
+            }
+            let mean = nb
+                .iter()
+                .map(|&u| mesh.positions[u as usize].z)
+                .sum::<f64>()
+                / nb.len() as f64;
+            let p = mesh.positions[v as usize];
+            if !mean.is_finite() {
+                continue;
+            }
+            let z = p.z;
+            // Towards the neighbours' mean depth eases a tent or a trench; a fold whose two
+            // faces lie on one side of their edge (a knife-edge tip, a child's back face on its
+            // host's front face at the host's rim) opens only by going the other way, so a
+            // fold's own vertices also try steps of up to about their edge length either way.
+            let step_px = nb
+                .iter()
+                .map(|&u| (mesh.positions[u as usize].truncate() - p.truncate()).length())
+                .sum::<f64>()
+                / nb.len() as f64;
+            let fold_here = before > FOLD_DEG;
+            let allowed = if fold_here { before - 1e-6 } else { FOLD_DEG };
+            let mut best = (allowed, z);
+            for t in [1.0, 0.5, 0.25] {
+                let towards = z + t * (mean - z);
+                let tries = [towards, z + t * step_px, z - t * step_px];
+                let count = if fold_here { 3 } else { 1 };
+                for c in tries.iter().take(count) {
+                    if (*c - z).abs() < 1e-9 {
+                        continue;
+                    }
+                    mesh.positions[v as usize].z = *c;
+                    let after = mesh.around_max(v);
+                    budget = budget.saturating_sub(1);
+                    if after <= best.0 && (after < best.0 || best.1 == z) {
+                        best = (after, *c);
+                    }
+                }
+                if !fold_here && best.1 != z {
+                    break;
+                }
+            }
+            mesh.positions[v as usize].z = best.1;
+            if best.1 != z {
+                any = true;
+                moved[v as usize] = true;
+            }
+        }
+        let still =
+            folded.iter().any(|&f| mesh.face_max(f) > FOLD_DEG) || (worst > FOLD_DEG && any);
+        if !still || budget == 0 {
+            break;
+        }
+        if !any {
+            if reach == MAX_RINGS {
+                break;
+            }
+            reach += 1;
+        }
+    }
+    moved.iter().filter(|&&m| m).count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tent: a ridge of two free vertices 6 px high between two fixed ones 1 px to either
+    /// side, inside a flat ring of fixed vertices — the shape two seam ends side by side leave.
+    #[test]
+    fn a_tent_between_two_fixed_points_is_eased_below_the_fold_limit() {
+        let mut p = vec![
+            DVec3::new(0.0, -1.0, -6.0), // 0 ridge
+            DVec3::new(0.0, 1.0, -6.0),  // 1 ridge
+            DVec3::new(-1.0, 0.0, 0.0),  // 2 fixed end
+            DVec3::new(1.0, 0.0, 0.0),   // 3 fixed end
+            DVec3::new(0.0, -4.0, -5.0), // 4 free, beyond the ridge
+            DVec3::new(0.0, 4.0, -5.0),  // 5 free
+            DVec3::new(-4.0, -4.0, 0.0), // 6.. fixed ring
+            DVec3::new(4.0, -4.0, 0.0),
+            DVec3::new(4.0, 4.0, 0.0),
+            DVec3::new(-4.0, 4.0, 0.0),
+        ];
+        let faces = vec![
+            [0, 1, 2],
+            [1, 0, 3],
+            [2, 4, 0],
+            [0, 4, 3],
+            [1, 5, 2],
+            [3, 5, 1],
+            [6, 4, 2],
+            [4, 7, 3],
+            [2, 5, 9],
+            [5, 3, 8],
+        ];
+        let before = crate::mesh::crease::dihedral_angles(&p, &faces)
+            .iter()
+            .map(|e| e.2)
+            .fold(0.0, f64::max);
+        assert!(before > 150.0, "the tent is folded: {before}");
+        let movable = [
+            true, true, false, false, true, true, false, false, false, false,
+        ];
+        let xy: Vec<_> = p.iter().map(|q| q.truncate()).collect();
+        let moved = relieve_folds(&mut p, &faces, &movable);
+        let after = crate::mesh::crease::dihedral_angles(&p, &faces)
+            .iter()
+            .map(|e| e.2)
+            .fold(0.0, f64::max);
+        assert!(
+            moved >= 2 && after <= FOLD_DEG,
+            "moved {moved}, max {after}"
+        );
+        for (q, (a, m)) in p.iter().zip(xy.iter().zip(movable)) {
+            assert_eq!(q.truncate(), *a, "xy kept");
+            assert!(m || q.z == 0.0, "fixed depth kept");
+            assert!(q.z.is_finite());
+        }
+    }
+}
