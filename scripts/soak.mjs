@@ -74,8 +74,13 @@ try {
   await settledBuild(0);
   const restVertices = await mm(() => window.__mm.vertexCount);
   const t0 = Date.now();
-  console.log('round     s  js heap MB  page wasm  xy wasm  z wasm  frame ms (median / p95)');
+  console.log('round     s  js heap MB  page wasm  xy wasm  z wasm  frame ms (median / p95)  draw/build/take/play/undo s');
   for (let round = 1; round <= rounds; round++) {
+    // Where a round's time goes (ms): drawing, the build with the ball, the take, playing, undo
+    // with the rebuild without it.
+    const phase = {};
+    let mark = Date.now();
+    const lap = () => { const now = Date.now(); const d = now - mark; mark = now; return d; };
     // Draw: a ball beside the body, somewhere else each round.
     await page.keyboard.press('1');
     await waitView(page);
@@ -83,24 +88,30 @@ try {
     const cy = 260 + 40 * Math.cos(round * 0.7);
     await drawMouse(page, circle(cx, cy, 34));
     await page.waitForFunction(() => window.__mm.parts.length === 7, null, { timeout: 30_000 });
+    phase.draw = lap();
     // Inflate and animate: the model with the ball; record a motion on it.
     await page.keyboard.press('3');
     await settledBuild(restVertices);
     await waitView(page);
     const withBall = await mm(() => window.__mm.vertexCount);
     await page.keyboard.press('e');
-    const c = await mm(([x, y]) => window.__mm.clientFromCanvas(x, y), [cx, cy]);
-    await page.mouse.move(c.x, c.y);
-    await page.mouse.down();
-    for (let k = 1; k <= 30; k++) {
+    // The take's path in client px, asked for once (the view does not move while recording).
+    const path = await mm((pts) => pts.map(([x, y]) => window.__mm.clientFromCanvas(x, y)), Array.from({ length: 31 }, (_, k) => {
       const a = (k / 30) * 2 * Math.PI;
-      const p = await mm(([x, y]) => window.__mm.clientFromCanvas(x, y), [cx + 25 * Math.sin(a), cy + 25 * (1 - Math.cos(a))]);
+      return [cx + 25 * Math.sin(a), cy + 25 * (1 - Math.cos(a))];
+    }));
+    phase.build = lap();
+    await page.mouse.move(path[0].x, path[0].y);
+    await page.mouse.down();
+    for (const p of path.slice(1)) {
       await page.mouse.move(p.x, p.y);
       await page.waitForTimeout(25);
     }
     await page.mouse.up();
     await page.waitForFunction(() => window.__mm.pins.some((p) => p.animated), null, { timeout: 30_000 });
+    phase.take = lap();
     const intervals = await frameIntervals(1500);
+    phase.play = lap();
     // Undo it all: the motion, the pin, the ball; the model is rebuilt without it.
     for (let k = 0; k < 10; k++) {
       const s = await mm(() => ({ parts: window.__mm.parts.length, pins: window.__mm.pins.length }));
@@ -111,11 +122,12 @@ try {
     const s = await mm(() => ({ parts: window.__mm.parts.length, pins: window.__mm.pins.length }));
     if (s.parts !== 6 || s.pins !== 0) throw new Error(`round ${round}: undo left ${s.parts} parts and ${s.pins} pins`);
     await settledBuild(withBall);
+    phase.undo = lap();
     const lastError = await mm(() => window.__mm.lastError);
     if (lastError) throw new Error(`round ${round}: ${lastError}`);
-    const row = await sample(round, t0, intervals);
+    const row = { ...(await sample(round, t0, intervals)), phaseMs: phase };
     curve.push(row);
-    console.log(`${String(round).padStart(5)} ${row.s.toFixed(0).padStart(5)} ${mb(row.jsHeap).padStart(11)} ${mb(row.pageWasm).padStart(10)} ${mb(row.xyWasm).padStart(8)} ${mb(row.zWasm).padStart(7)}  ${row.frameMedianMs.toFixed(1)} / ${row.frameP95Ms.toFixed(1)}`);
+    console.log(`${String(round).padStart(5)} ${row.s.toFixed(0).padStart(5)} ${mb(row.jsHeap).padStart(11)} ${mb(row.pageWasm).padStart(10)} ${mb(row.xyWasm).padStart(8)} ${mb(row.zWasm).padStart(7)}  ${row.frameMedianMs.toFixed(1)} / ${row.frameP95Ms.toFixed(1)}  ${['draw', 'build', 'take', 'play', 'undo'].map((k) => (phase[k] / 1000).toFixed(1)).join('/')}`);
   }
 } finally {
   writeFileSync(out, JSON.stringify({ backend, rounds: curve.length, errors, curve }, null, 1));
