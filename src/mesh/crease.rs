@@ -56,9 +56,20 @@ pub struct CreaseReport {
     pub interior: AngleSummary,
 }
 
-fn normal(p: &[DVec3], f: [u32; 3]) -> DVec3 {
+/// A face's normal, unnormalised (twice its area long).
+pub fn face_normal(p: &[DVec3], f: [u32; 3]) -> DVec3 {
     let [a, b, c] = f.map(|i| p[i as usize]);
     (b - a).cross(c - a)
+}
+
+/// The angle (degrees) between two faces' normals; a degenerate face counts as flat.
+pub fn normals_angle_deg(n1: DVec3, n2: DVec3) -> f64 {
+    let l = n1.length() * n2.length();
+    if l > 0.0 && l.is_finite() {
+        (n1.dot(n2) / l).clamp(-1.0, 1.0).acos().to_degrees()
+    } else {
+        0.0
+    }
 }
 
 /// The angle (degrees) between the normals of the two faces on every edge that has exactly
@@ -78,18 +89,12 @@ pub fn dihedral_angles(positions: &[DVec3], faces: &[[u32; 3]]) -> Vec<(u32, u32
             }
         }
     }
-    let normals: Vec<DVec3> = faces.iter().map(|&f| normal(positions, f)).collect();
+    let normals: Vec<DVec3> = faces.iter().map(|&f| face_normal(positions, f)).collect();
     let mut out: Vec<(u32, u32, f64)> = by_edge
         .into_iter()
         .filter(|(_, (_, g))| *g != 0 && *g != u32::MAX)
         .map(|((a, b), (f, g))| {
-            let (n1, n2) = (normals[f as usize], normals[g as usize - 1]);
-            let l = n1.length() * n2.length();
-            let angle = if l > 0.0 && l.is_finite() {
-                (n1.dot(n2) / l).clamp(-1.0, 1.0).acos().to_degrees()
-            } else {
-                0.0
-            };
+            let angle = normals_angle_deg(normals[f as usize], normals[g as usize - 1]);
             (a, b, angle)
         })
         .collect();

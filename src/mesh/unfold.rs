@@ -12,6 +12,7 @@
 //! (or than the fold limit); the fixed vertices and every xy stay as they are, so the outline,
 //! seams, layering and attachments do not move.
 
+use super::crease::{face_normal, normals_angle_deg};
 use glam::DVec3;
 
 /// An edge whose faces meet at more than this (degrees, 0° = flat) is a fold to ease.
@@ -63,8 +64,7 @@ struct Mesh<'a> {
 
 impl Mesh<'_> {
     fn normal(&self, f: u32) -> DVec3 {
-        let [a, b, c] = self.faces[f as usize].map(|i| self.positions[i as usize]);
-        (b - a).cross(c - a)
+        face_normal(self.positions, self.faces[f as usize])
     }
 
     /// The other face on edge (a, b) of face `f`, if the edge has exactly one other.
@@ -82,13 +82,7 @@ impl Mesh<'_> {
     }
 
     fn angle(&self, f: u32, g: u32) -> f64 {
-        let (n1, n2) = (self.normal(f), self.normal(g));
-        let l = n1.length() * n2.length();
-        if l > 0.0 && l.is_finite() {
-            (n1.dot(n2) / l).clamp(-1.0, 1.0).acos().to_degrees()
-        } else {
-            0.0
-        }
+        normals_angle_deg(self.normal(f), self.normal(g))
     }
 
     /// The sharpest edge of face `f` (degrees).
@@ -143,20 +137,15 @@ pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[boo
         .collect();
     let cos_fold = FOLD_DEG.to_radians().cos();
     let mut folded: Vec<u32> = Vec::new();
-    // Round each vertex v: the half-edge v → b of one face meets b → v of another.
-    let mut fan: Vec<(u32, u32, u32)> = Vec::new(); // (face, next after v, before v)
-    for v in 0..n as u32 {
-        fan.clear();
-        for &f in mesh.around.of(v) {
-            let t = faces[f as usize];
-            let k = t.iter().position(|&u| u == v).unwrap_or(0);
-            fan.push((f, t[(k + 1) % 3], t[(k + 2) % 3]));
-        }
-        for &(f, next, _) in fan.iter().filter(|e| e.1 > v) {
-            let mut across = fan.iter().filter(|e| e.2 == next && e.0 != f);
-            if let (Some(&(g, _, _)), None) = (across.next(), across.next()) {
-                if unit[f as usize].dot(unit[g as usize]) < cos_fold {
-                    folded.extend([f, g]);
+    for (f, t) in faces.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            if a > b {
+                continue;
+            }
+            if let Some(g) = mesh.across(f as u32, a, b) {
+                if unit[f].dot(unit[g as usize]) < cos_fold {
+                    folded.extend([f as u32, g]);
                 }
             }
         }
