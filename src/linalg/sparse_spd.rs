@@ -62,28 +62,84 @@ pub struct SpdPattern {
 impl SpdPattern {
     /// The pattern with the diagonal and every (i, j) of `edges` (either order; duplicates and
     /// self-pairs are fine).
+    ///
+    /// Two passes over the edges (count per column, then place), so the columns share one
+    /// buffer: one vector per column cost more than the rest of the build on 10k-vertex meshes.
     pub fn from_edges(n: usize, edges: impl IntoIterator<Item = (usize, usize)>) -> Self {
-        let mut cols: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
-        for (i, j) in edges {
-            if i != j && i < n && j < n {
-                let (lo, hi) = (i.min(j), i.max(j));
-                cols[lo].push(hi);
-            }
+        let lower: Vec<(usize, usize)> = edges
+            .into_iter()
+            .filter(|&(i, j)| i != j && i < n && j < n)
+            .map(|(i, j)| (i.min(j), i.max(j)))
+            .collect();
+        // Column j's candidates: its diagonal, then every edge whose lower end is j.
+        let mut start = vec![1usize; n + 1];
+        for &(lo, _) in &lower {
+            start[lo] += 1;
         }
+        let mut total = 0;
+        for s in start.iter_mut() {
+            let len = *s;
+            *s = total;
+            total += len;
+        }
+        let mut rows = vec![0usize; total];
+        let mut fill: Vec<usize> = start[..n].to_vec();
+        for (j, f) in fill.iter_mut().enumerate() {
+            rows[*f] = j;
+            *f += 1;
+        }
+        for &(lo, hi) in &lower {
+            rows[fill[lo]] = hi;
+            fill[lo] += 1;
+        }
+        // Sort and dedupe each column, compacting in place (the diagonal, the smallest row,
+        // comes first).
         let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
         col_ptr.push(0);
-        for c in &mut cols {
-            c.sort_unstable();
-            c.dedup();
-            row_idx.extend_from_slice(c);
-            col_ptr.push(row_idx.len());
+        let mut out = 0;
+        for j in 0..n {
+            let col = &mut rows[start[j]..start[j + 1]];
+            col.sort_unstable();
+            let mut last = usize::MAX;
+            for k in start[j]..start[j + 1] {
+                let r = rows[k];
+                if r != last {
+                    rows[out] = r;
+                    out += 1;
+                    last = r;
+                }
+            }
+            col_ptr.push(out);
         }
+        rows.truncate(out);
         SpdPattern {
             n,
             col_ptr,
-            row_idx,
+            row_idx: rows,
         }
+    }
+
+    /// Every off-diagonal entry (i, j), i ≠ j, with its position in the value array: per
+    /// vertex, its neighbours in the pattern in increasing order.
+    pub fn couplings(&self) -> Vec<Vec<(u32, usize)>> {
+        let mut len = vec![0usize; self.n];
+        for col in 0..self.n {
+            for k in self.col_ptr[col] + 1..self.col_ptr[col + 1] {
+                len[col] += 1;
+                len[self.row_idx[k]] += 1;
+            }
+        }
+        let mut out: Vec<Vec<(u32, usize)>> = len.iter().map(|&l| Vec::with_capacity(l)).collect();
+        // Columns in increasing order: vertex v first receives its neighbours below it (from
+        // the earlier columns, in order), then its own column's rows above it.
+        for col in 0..self.n {
+            for k in self.col_ptr[col] + 1..self.col_ptr[col + 1] {
+                let row = self.row_idx[k];
+                out[col].push((row as u32, k));
+                out[row].push((col as u32, k));
+            }
+        }
+        out
     }
 
     pub fn size(&self) -> usize {
@@ -581,6 +637,54 @@ impl SpdFactor {
             Ok(())
         } else {
             Err(SolveError::NonFinite)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SpdPattern;
+
+    #[test]
+    fn a_pattern_holds_each_pair_once_in_order_with_the_diagonal_first() {
+        // Duplicates, both orders, a self-pair and an out-of-range vertex.
+        let edges = [
+            (3, 0),
+            (0, 3),
+            (1, 2),
+            (2, 2),
+            (4, 1),
+            (1, 4),
+            (0, 9),
+            (2, 1),
+        ];
+        let p = SpdPattern::from_edges(5, edges);
+        let (col_ptr, rows) = p.csc();
+        let columns: Vec<&[usize]> = (0..5).map(|j| &rows[col_ptr[j]..col_ptr[j + 1]]).collect();
+        assert_eq!(
+            columns,
+            vec![&[0, 3][..], &[1, 2, 4][..], &[2][..], &[3][..], &[4][..]]
+        );
+        assert_eq!(p.nnz(), 8);
+        for j in 0..5 {
+            assert_eq!(rows[p.diagonal(j)], j);
+        }
+        assert_eq!(p.index(3, 0), p.index(0, 3));
+        assert!(p.index(2, 4).is_none());
+    }
+
+    #[test]
+    fn couplings_list_every_neighbour_once_sorted_with_its_entry() {
+        let edges = [(0, 1), (1, 2), (2, 0), (2, 3), (3, 2), (4, 0)];
+        let p = SpdPattern::from_edges(5, edges);
+        let c = p.couplings();
+        let expected: [&[u32]; 5] = [&[1, 2, 4], &[0, 2], &[0, 1, 3], &[2], &[0]];
+        for (v, want) in expected.iter().enumerate() {
+            let got: Vec<u32> = c[v].iter().map(|&(j, _)| j).collect();
+            assert_eq!(&got[..], *want, "vertex {v}");
+            for &(j, e) in &c[v] {
+                assert_eq!(Some(e), p.index(v, j as usize));
+            }
         }
     }
 }

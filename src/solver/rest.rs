@@ -141,21 +141,45 @@ impl RestModel {
                 _ => u32::MAX,
             })
             .collect();
-        let mut pairs: Vec<(u32, u32, f64, f64, u32)> = Vec::with_capacity(model.faces.len() * 6);
-        for (((f, w), &s), &b) in model
-            .faces
-            .iter()
-            .zip(&half)
-            .zip(&face_stiffness)
-            .zip(&face_breathing)
+        // Directed edges (i, j, unit weight, stiffness-scaled weight, breathing part), grouped
+        // by i with a counting pass and then ordered by j within each vertex's few: a sort of
+        // the whole list took a third of this function on 10k-vertex meshes.
+        let mut pairs: Vec<(u32, u32, f64, f64, u32)> = Vec::new();
         {
-            for k in 0..3 {
-                let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
-                pairs.push((i, j, w[k], s * w[k], b));
-                pairs.push((j, i, w[k], s * w[k], b));
+            let mut start = vec![0usize; n + 1];
+            for f in &model.faces {
+                for &v in f {
+                    start[v as usize] += 2;
+                }
+            }
+            let mut total = 0;
+            for s in start.iter_mut() {
+                let len = *s;
+                *s = total;
+                total += len;
+            }
+            pairs.resize(total, (0, 0, 0.0, 0.0, u32::MAX));
+            let mut fill: Vec<usize> = start[..n].to_vec();
+            for (((f, w), &s), &b) in model
+                .faces
+                .iter()
+                .zip(&half)
+                .zip(&face_stiffness)
+                .zip(&face_breathing)
+            {
+                for k in 0..3 {
+                    let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                    for (a, c) in [(i, j), (j, i)] {
+                        let slot = &mut fill[a as usize];
+                        pairs[*slot] = (a, c, w[k], s * w[k], b);
+                        *slot += 1;
+                    }
+                }
+            }
+            for v in 0..n {
+                pairs[start[v]..start[v + 1]].sort_by_key(|p| p.1);
             }
         }
-        pairs.sort_unstable_by_key(|p| (p.0, p.1));
         let mut adj_ptr = vec![0u32; n + 1];
         let mut adj = Vec::new();
         let mut adj_w = Vec::new();
@@ -256,19 +280,7 @@ impl RestModel {
             values[pattern.diagonal(v)] += prox[v];
             values_z[pattern.diagonal(v)] += prox_z[v];
         }
-        let mut couplings: Vec<Vec<(u32, usize)>> = vec![Vec::new(); n];
-        for (i, j) in edges {
-            if i != j {
-                if let Some(e) = pattern.index(i, j) {
-                    couplings[i].push((j as u32, e));
-                    couplings[j].push((i as u32, e));
-                }
-            }
-        }
-        for c in &mut couplings {
-            c.sort_unstable();
-            c.dedup();
-        }
+        let couplings = pattern.couplings();
         let contour: Vec<(u32, u32)> = (0..n)
             .filter(|&v| model.vertex_role[v] == VertexRole::Contour)
             .map(|v| (v as u32, model.vertex_part[v]))
