@@ -731,6 +731,42 @@ fn joints_are_not_creased_after_the_depth_settle() {
     }
 }
 
+/// Issue 9, "no folded triangles anywhere", after the depth settle: where a seam runs within a
+/// triangle or two of its host's outline, the host's strip between them lies under the child and
+/// the child's other side leaves the crotch (lip B) towards the same side. Held against the
+/// child's near surface, the host's contour there pressed the two sheets onto each other (these
+/// characters settled at 177–180°, 12–34 such edges each); held against the child's far
+/// surface within 12 px of the crotch (`RestModel::crotch_partner`), they peak at 118–133°, and
+/// every layering row still holds.
+#[test]
+fn a_host_strip_under_a_child_does_not_fold_when_settled() {
+    use monster_mash::solver::{ArapL, SolverParams};
+    for seed in [8, 13, 48, 88] {
+        let c = monster_mash::fuzz::characters::character(seed);
+        let settled_max = |reach: f64| {
+            let rec =
+                reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
+            let params = SolverParams {
+                crotch_reach: reach,
+                ..SolverParams::default()
+            };
+            let mut solver = ArapL::new(rec.model, params).unwrap();
+            let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+            assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
+            let m = solver.posed_model();
+            assert_clean(&m, &format!("character {seed}"));
+            monster_mash::mesh::crease::crease_report(&m).all.max_deg
+        };
+        let without = settled_max(0.0);
+        assert!(
+            without > 170.0,
+            "character {seed}: folded without the rule: {without}"
+        );
+        let with = settled_max(SolverParams::default().crotch_reach);
+        assert!(with < 150.0, "character {seed}: folded: {with}");
+    }
+}
+
 /// Issue 9, "no folded triangles anywhere": where a part's region runs within a triangle of a
 /// seam (a child's strip between its contour and its seam, or a host's front and back strips
 /// between its contour and seams on both sides), the triangles there had all three corners at

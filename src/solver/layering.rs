@@ -11,7 +11,9 @@
 //! Model z points into the screen, so "in front" is the smaller z. Triangles touching v or its
 //! one-ring are skipped (where a limb grows out of its host they are the same surface), the
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
-//! layering against that host.
+//! layering against that host. A host's contour vertex within reach of a crotch is held
+//! against the child's far surface instead of its near one (it may lie inside the child
+//! there; see [`RestModel::crotch_partner`]).
 //!
 //! "Behind" and "in front" are the drawn order unless a [`LayerOrder`] turns a pair round (a
 //! layer key); a turned pair's rows are loosened by its slack while the parts pass through
@@ -120,7 +122,7 @@ impl LayerSearch {
         self.grid.update(xy, &m.faces, self.cell);
         let margin = rest.params.margin;
         let blending = order.pairs.iter().any(|o| o.slack > 0.0);
-        for &(v, part) in &rest.contour {
+        for (&(v, part), &crotch) in rest.contour.iter().zip(&rest.crotch_partner) {
             let p = xy[v as usize];
             if !p.is_finite() {
                 continue;
@@ -135,7 +137,13 @@ impl LayerSearch {
                     continue;
                 }
                 let q_behind = order.in_front(part, q);
-                let useful = (q_behind && side == Side::Front) || (!q_behind && side == Side::Back);
+                // The surface of `q` facing `v`, or next to a crotch the one beyond it.
+                let facing = if q_behind { Side::Front } else { Side::Back };
+                let useful = if crotch == Some(q) {
+                    side != facing
+                } else {
+                    side == facing
+                };
                 if !useful {
                     continue;
                 }

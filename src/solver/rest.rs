@@ -29,6 +29,9 @@ pub struct SolverParams {
     pub margin: f64,
     /// Distance from a seam end over which the margin fades in (px).
     pub margin_falloff: f64,
+    /// How near its crotch (px, in xy) a host's drawn contour is layered against the child's
+    /// far surface instead of its near one (see [`RestModel::crotch_partner`]).
+    pub crotch_reach: f64,
     /// xy local/global iterations per frame.
     pub xy_iterations: usize,
     /// Active-set iterations allowed per depth solve.
@@ -45,6 +48,7 @@ impl Default for SolverParams {
             attachment_stiffness: 1.0e6,
             margin: 0.5,
             margin_falloff: 12.0,
+            crotch_reach: 12.0,
             xy_iterations: 4,
             qp_iterations: 40,
             full_rotations: false,
@@ -87,6 +91,20 @@ pub struct RestModel {
     pub contour: Vec<(u32, u32)>,
     /// Per vertex: margin scale in [0, 1], 0 at seam ends rising over `margin_falloff` px.
     pub margin_scale: Vec<f64>,
+    /// Parallel to `contour`: the child whose crotch (the inner points of a seam this vertex's
+    /// part hosts: lip B, where the child's other side leaves the host) lies within
+    /// `crotch_reach` px.
+    ///
+    /// Why: where a seam runs close to its host's outline, the host's strip between them lies
+    /// under the child, and the child's other side leaves lip B towards the same side as the
+    /// strip. Held against the child's *near* surface, the host's contour there pushes the
+    /// child's other sheet flat onto the strip — two sheets from one edge pressed together, a
+    /// fold of 170–180° (87 of the first 100 generated characters had one once settled). The
+    /// paper lets the child's back half pass into its host at a joint (Fig. 4f); the mirror
+    /// of that here: the host's rim next to the crotch may lie inside the child, and is only
+    /// held behind (in front of) the child's far surface, which keeps it hidden in the drawn
+    /// view.
+    pub crotch_partner: Vec<Option<u32>>,
     /// Per part: the part it is attached to by equalities (no layering against it), if any.
     pub attached_to: Vec<Option<u32>>,
     /// Per face: (part, side) of the surface it belongs to.
@@ -303,6 +321,7 @@ impl RestModel {
                 (d / params.margin_falloff.max(1e-9)).clamp(0.0, 1.0)
             })
             .collect();
+        let crotch_partner = crotch_partners(&model, &rest, &contour, params.crotch_reach);
         let face_owner = model
             .face_surface
             .iter()
@@ -342,6 +361,7 @@ impl RestModel {
             attach_rows,
             contour,
             margin_scale,
+            crotch_partner,
             attached_to,
         }
     }
@@ -436,4 +456,50 @@ impl RestModel {
         let t = self.model.faces[f as usize].map(|i| self.rest[i as usize].truncate());
         barycentric(p, t[0], t[1], t[2])
     }
+}
+
+/// [`RestModel::crotch_partner`]: the inner closed points of every seam, bucketed in cells of
+/// `reach` px, are looked up from each contour vertex of the seam's host.
+fn crotch_partners(
+    model: &Model,
+    rest: &[DVec3],
+    contour: &[(u32, u32)],
+    reach: f64,
+) -> Vec<Option<u32>> {
+    use std::collections::HashMap;
+    if reach.is_nan() || reach <= 0.0 || model.seams.is_empty() {
+        return vec![None; contour.len()];
+    }
+    let cell = |p: DVec2| ((p.x / reach).floor() as i64, (p.y / reach).floor() as i64);
+    // Cell → (point, host, child).
+    type Cells = HashMap<(i64, i64), Vec<(DVec2, u32, u32)>>;
+    let mut lips = Cells::new();
+    for s in &model.seams {
+        let inner = &s.closed[1..s.closed.len().saturating_sub(1)];
+        for &b in inner {
+            let p = rest[b as usize].truncate();
+            lips.entry(cell(p))
+                .or_default()
+                .push((p, s.host as u32, s.child as u32));
+        }
+    }
+    contour
+        .iter()
+        .map(|&(v, part)| {
+            let p = rest[v as usize].truncate();
+            let (cx, cy) = cell(p);
+            let mut best: Option<(f64, u32)> = None;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for &(q, host, child) in lips.get(&(cx + dx, cy + dy)).into_iter().flatten() {
+                        let d = q.distance(p);
+                        if host == part && d <= reach && best.is_none_or(|(bd, _)| d < bd) {
+                            best = Some((d, child));
+                        }
+                    }
+                }
+            }
+            best.map(|(_, child)| child)
+        })
+        .collect()
 }
