@@ -392,6 +392,37 @@ fn fuzz_prints_one_line_of_counts() {
     assert!(c["max_deg_worst"].as_f64().unwrap() <= 180.0, "{c}");
     let seed = c["p99_deg_worst_seed"].as_u64().unwrap();
     assert!((40..48).contains(&seed), "{c}");
+    assert_eq!(c["settled"], false, "{c}");
+    // After the depth settle: the same characters, other figures (the settle moves the
+    // surface), and none of these two folded (they were, before the crotch rule).
+    let fuzz_creases = |extra: &[&str]| {
+        let mut args = vec![
+            "fuzz",
+            "--count",
+            "1",
+            "--seed",
+            "8",
+            "--hostile",
+            "0",
+            "--crease",
+        ];
+        args.extend_from_slice(extra);
+        let (code, stdout, stderr) = mm(&args);
+        assert_eq!(code, 0, "{stderr}");
+        let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+        v["crease"].clone()
+    };
+    let (rest, settled) = (fuzz_creases(&[]), fuzz_creases(&["--settle"]));
+    assert_eq!(settled["settled"], true, "{settled}");
+    assert_eq!(settled["models"], 1, "{settled}");
+    assert_ne!(
+        rest["p99_deg_median"], settled["p99_deg_median"],
+        "{rest} {settled}"
+    );
+    assert_eq!(settled["folded_over_150_deg"], 0, "{settled}");
+    let (code, _, stderr) = mm(&["fuzz", "--count", "1", "--settle"]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("--settle goes with --crease"), "{stderr}");
     let (code, _, stderr) = mm(&["fuzz", "--count", "x"]);
     assert_ne!(code, 0);
     assert!(

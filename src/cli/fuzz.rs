@@ -2,11 +2,14 @@
 //! JSON line of counts.
 //!
 //! ```text
-//! mm fuzz [--count N] [--seed S] [--density PX] [--hostile H] [--jobs J] [--dump DIR] [--crease]
+//! mm fuzz [--count N] [--seed S] [--density PX] [--hostile H] [--jobs J] [--dump DIR] [--crease [--settle]]
 //! ```
 //! `--crease` also reports the generated characters' dihedral statistics at rest (each model's
 //! crease p99 and maximum, see [`crate::mesh::crease`], measured inside the case's timing):
-//! their median and worst, with seeds.
+//! their median and worst, with seeds (the first [`LISTED_FOLDS`] folded ones). With `--settle`
+//! they are measured after the depth settle that puts the parts in their drawn order (what the
+//! app shows once a model is built; [`super::inflate::settle_depth`]), and a settle that fails
+//! is a failure.
 //! Characters use seeds `S, S+1, …, S+N−1`; hostile files (default `H = N/20`) seeds
 //! `S, …, S+H−1`, their kind chosen by the seed. A case fails when a character gives no model
 //! or loses its body, any model is not closed, oriented, manifold and finite, anything
@@ -28,6 +31,8 @@ use std::sync::Mutex;
 pub const SLOW_MS: f64 = 2_000.0;
 /// Most failing seeds listed in the summary.
 const LISTED: usize = 20;
+/// Most folded characters' seeds listed in the crease summary.
+const LISTED_FOLDS: usize = 50;
 
 #[derive(Default)]
 struct Tally {
@@ -52,24 +57,47 @@ enum Case {
     Hostile(u64),
 }
 
-/// Runs one case; with `crease`, a character's model's crease p99 and maximum (degrees) too.
+/// What `mm fuzz` measures of each generated character's model besides its outcome.
+#[derive(Clone, Copy, PartialEq)]
+enum Creases {
+    None,
+    AtRest,
+    Settled,
+}
+
+/// Runs one case; with `creases`, a character's model's crease p99 and maximum (degrees) too.
 fn run_case(
     case: Case,
     params: &ReconstructParams,
     clock: &dyn Clock,
-    crease: bool,
+    creases: Creases,
 ) -> (Outcome, String, Option<(f64, f64)>) {
     match case {
         Case::Character(seed) => {
             let c = characters::character(seed);
-            let mut creases = None;
-            let outcome = check_sketch_then(&c.sketch, params, Some(c.body), clock, &mut |m| {
-                if crease {
-                    let r = crate::mesh::crease::crease_report(m);
-                    creases = Some((r.all.p99_deg, r.all.max_deg));
-                }
+            let mut figures = None;
+            let mut settle_failed = None;
+            let mut outcome = check_sketch_then(&c.sketch, params, Some(c.body), clock, &mut |m| {
+                let report = match creases {
+                    Creases::None => return,
+                    Creases::AtRest => crate::mesh::crease::crease_report(m),
+                    Creases::Settled => {
+                        let solver = crate::solver::SolverParams::default();
+                        match super::inflate::settle_depth(m.clone(), solver, clock) {
+                            Ok((s, _)) => crate::mesh::crease::crease_report(&s.posed_model()),
+                            Err(e) => {
+                                settle_failed = Some(e);
+                                return;
+                            }
+                        }
+                    }
+                };
+                figures = Some((report.all.p99_deg, report.all.max_deg));
             });
-            (outcome, "character".into(), creases)
+            if let Some(e) = settle_failed {
+                outcome = Outcome::Failure(e);
+            }
+            (outcome, "character".into(), figures)
         }
         Case::Hostile(seed) => {
             let (text, kind) = hostile::file(seed);
@@ -94,9 +122,14 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let a = Args::parse(
         args,
         &["count", "seed", "density", "hostile", "jobs", "dump"],
-        &["crease"],
+        &["crease", "settle"],
     )?;
-    let crease = a.has("crease");
+    let crease = match (a.has("crease"), a.has("settle")) {
+        (false, false) => Creases::None,
+        (true, false) => Creases::AtRest,
+        (true, true) => Creases::Settled,
+        (false, true) => return Err("--settle goes with --crease".into()),
+    };
     let int = |name: &str, default: u64| -> Result<u64, String> {
         match a.value(name) {
             None => Ok(default),
@@ -231,8 +264,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "failed": t.failed,
         "hostile_kinds": by_kind,
     });
-    if crease {
+    if crease != Creases::None {
         line["crease"] = crease_summary(t.creases);
+        line["crease"]["settled"] = json!(crease == Creases::Settled);
     }
     super::emit(&line.to_string())?;
     if t.failures + t.panics + t.slow > 0 {
@@ -257,6 +291,8 @@ fn crease_summary(mut c: Vec<(u64, f64, f64)>) -> Value {
     if c.is_empty() {
         return json!({"models": 0});
     }
+    let mut folded: Vec<u64> = c.iter().filter(|x| x.2 > 150.0).map(|x| x.0).collect();
+    folded.sort_unstable();
     c.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
     let worst_p99 = c[c.len() - 1];
     let worst_max = c
@@ -274,7 +310,7 @@ fn crease_summary(mut c: Vec<(u64, f64, f64)>) -> Value {
         "max_deg_median": maxes[maxes.len() / 2],
         "max_deg_worst": worst_max.2,
         "max_deg_worst_seed": worst_max.0,
-        "folded_over_150_deg": c.iter().filter(|x| x.2 > 150.0).count(),
-        "folded_seeds": c.iter().filter(|x| x.2 > 150.0).map(|x| x.0).collect::<Vec<_>>(),
+        "folded_over_150_deg": folded.len(),
+        "folded_seeds": folded.iter().take(LISTED_FOLDS).collect::<Vec<_>>(),
     })
 }

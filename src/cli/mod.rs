@@ -46,7 +46,7 @@ pub const USAGE: &str = "usage:
             [--space export|canvas] [--time S] [--density PX] [--rotations planar|full]
             [--tolerance PX] [--float] [--texture]
   mm bench [--json] [--runs N] [--only modeling|solver] [--big] [SKETCH.json]
-  mm fuzz [--count N] [--seed S] [--density PX] [--hostile N] [--jobs J] [--dump DIR]";
+  mm fuzz [--count N] [--seed S] [--density PX] [--hostile N] [--jobs J] [--dump DIR] [--crease [--settle]]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.
 pub struct Args {
