@@ -32,6 +32,17 @@ pub struct SolverParams {
     /// How near its crotch (px, in xy) a host's drawn contour is layered against the child's
     /// far surface instead of its near one (see [`RestModel::crotch_partner`]).
     pub crotch_reach: f64,
+    /// ARAP weight factor on every face with a corner on a seam (lip A, lip B or an end).
+    ///
+    /// Why: the seam's triangles are the mesh's smallest (2 px along the seam, against 12 px
+    /// inside), so the depth settle, which moves a child 1–40 px against its host, bent the
+    /// joint almost entirely in that one ring — the quadruped's settled seam edges at p99
+    /// 91.7°. Stiffer there, the ring keeps its rest shape and the bend spreads to the next
+    /// rings: seam p99 62.2°, edges over 60° 134 → 87, all edges p99 50.3° → 50.1° (max 106.1°
+    /// → 107.9°); settled generated characters folded over 150° 522 → 411 of 1,000. ×3 and ×5
+    /// fold fewer seams still but raise the maximum elsewhere (the example's 104.4° → 111.5°
+    /// / 125.2°).
+    pub seam_stiffness: f64,
     /// xy local/global iterations per frame.
     pub xy_iterations: usize,
     /// Active-set iterations allowed per depth solve.
@@ -49,6 +60,7 @@ impl Default for SolverParams {
             margin: 0.5,
             margin_falloff: 12.0,
             crotch_reach: 12.0,
+            seam_stiffness: 2.0,
             xy_iterations: 4,
             qp_iterations: 40,
             full_rotations: false,
@@ -142,9 +154,26 @@ impl RestModel {
                 Some((part, model.parts.get(part)?))
             })
             .collect();
+        let mut on_seam = vec![false; n];
+        for s in &model.seams {
+            for &v in s.vertices.iter().chain(&s.closed) {
+                if let Some(x) = on_seam.get_mut(v as usize) {
+                    *x = true;
+                }
+            }
+        }
+        let seam_k = params.seam_stiffness;
         let face_stiffness: Vec<f64> = face_part
             .iter()
-            .map(|p| p.map_or(1.0, |(_, p)| crate::reconstruct::stiffness_of(p.stiffness)))
+            .zip(&model.faces)
+            .map(|(p, f)| {
+                let k = p.map_or(1.0, |(_, p)| crate::reconstruct::stiffness_of(p.stiffness));
+                if f.iter().any(|&v| on_seam[v as usize]) {
+                    k * seam_k
+                } else {
+                    k
+                }
+            })
             .collect();
         let corner = voronoi_corner_areas(&rest, &model.faces);
         let area = vertex_areas(n, &model.faces, &corner);
