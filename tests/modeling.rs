@@ -719,15 +719,21 @@ fn settled_creases(
 fn joints_are_not_creased_after_the_depth_settle() {
     let example = format::parse(include_str!("scenes/example/sketch.json")).unwrap();
     let half = format::parse(include_str!("scenes/quadruped-half/sketch.json")).unwrap();
-    for (what, s, density, p99_max) in [
-        ("quadruped", quadruped(), 12.0, 58.0),
-        ("example", example, 20.0, 60.0),
-        ("quadruped-half", half, 20.0, 80.0),
+    // Seam p99 bounds: with the seam ring twice as stiff as the rest (`seam_stiffness`)
+    // 62.2° / 69.9° / 83.4°; at equal stiffness 91.7° / 98.5° / 116.4°.
+    for (what, s, density, p99_max, seam_p99_max) in [
+        ("quadruped", quadruped(), 12.0, 58.0, 75.0),
+        ("example", example, 20.0, 60.0, 80.0),
+        ("quadruped-half", half, 20.0, 80.0, 95.0),
     ] {
         let c = settled_creases(what, &s, density);
         assert!(c.all.max_deg < 125.0, "{what}: folded: {c:?}");
         assert!(c.seam.max_deg < 125.0, "{what}: seam folded: {c:?}");
         assert!(c.all.p99_deg < p99_max, "{what}: creased: {c:?}");
+        assert!(
+            c.seam.p99_deg < seam_p99_max,
+            "{what}: joints creased: {c:?}"
+        );
     }
 }
 
