@@ -43,6 +43,21 @@ pub struct SolverParams {
     /// fold fewer seams still but raise the maximum elsewhere (the example's 104.4° → 111.5°
     /// / 125.2°).
     pub seam_stiffness: f64,
+    /// Edges shorter than this (px, in xy at rest) get their ARAP weight multiplied by
+    /// (`short_edge_px` / length)², at most `short_edge_max`.
+    ///
+    /// Why: cotangent weights do not change with a triangle's size, so a depth difference
+    /// across an edge costs the same whether the edge is 12 px or 0.3 px long — and the settle,
+    /// whose layering rows hold single contour vertices, put its steps across the shortest
+    /// ones: rim-ring slivers at a tip, strips at seams, a contour sandwiched between two
+    /// parts. Scaled by the inverse square length, what a short edge resists is its slope.
+    /// Settled (with `seam_stiffness` 2): generated characters folded over 150° 411 → 318 of
+    /// 1,000; quadruped p99 / max 50.1° / 107.9° → 49.3° / 107.9°, example 50.0° / 106.4° →
+    /// 49.4° / 106.4°. From 2.5 px (so also the 2 px boundary samples) 326 folded, but a
+    /// jiggling tail's loop no longer closed as well as a plain one (1.18 against 1.08 px);
+    /// from 4 px 352, and the quadruped's max rose to 127.7°.
+    pub short_edge_px: f64,
+    pub short_edge_max: f64,
     /// xy local/global iterations per frame.
     pub xy_iterations: usize,
     /// Active-set iterations allowed per depth solve.
@@ -61,6 +76,8 @@ impl Default for SolverParams {
             margin_falloff: 12.0,
             crotch_reach: 12.0,
             seam_stiffness: 2.0,
+            short_edge_px: 2.0,
+            short_edge_max: 8.0,
             xy_iterations: 4,
             qp_iterations: 40,
             full_rotations: false,
@@ -163,6 +180,7 @@ impl RestModel {
             }
         }
         let seam_k = params.seam_stiffness;
+        let (short_ref, short_max) = (params.short_edge_px, params.short_edge_max.max(1.0));
         let face_stiffness: Vec<f64> = face_part
             .iter()
             .zip(&model.faces)
@@ -216,9 +234,18 @@ impl RestModel {
             {
                 for k in 0..3 {
                     let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                    // Stiffer below `short_edge_px` (see `SolverParams::short_edge_px`).
+                    let l = rest[i as usize]
+                        .truncate()
+                        .distance(rest[j as usize].truncate());
+                    let short = if short_ref > 0.0 {
+                        (short_ref / l.max(1e-9)).powi(2).clamp(1.0, short_max)
+                    } else {
+                        1.0
+                    };
                     for (a, c) in [(i, j), (j, i)] {
                         let slot = &mut fill[a as usize];
-                        pairs[*slot] = (a, c, w[k], s * w[k], b);
+                        pairs[*slot] = (a, c, w[k], s * short * w[k], b);
                         *slot += 1;
                     }
                 }
