@@ -47,7 +47,7 @@ struct Tally {
     max_seed: u64,
     failed: Vec<Value>,
     by_kind: BTreeMap<String, ([usize; 3], f64)>,
-    /// With `--crease`: (seed, p99°, max°) of each generated character's model at rest.
+    /// With `--crease`: (seed, p99°, max°) of each generated character's model, at rest or settled.
     creases: Vec<(u64, f64, f64)>,
 }
 
@@ -124,7 +124,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         &["count", "seed", "density", "hostile", "jobs", "dump"],
         &["crease", "settle"],
     )?;
-    let crease = match (a.has("crease"), a.has("settle")) {
+    let creases = match (a.has("crease"), a.has("settle")) {
         (false, false) => Creases::None,
         (true, false) => Creases::AtRest,
         (true, true) => Creases::Settled,
@@ -163,8 +163,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&case) = cases.get(i) else { break };
                     let t0 = clock.now_ms();
-                    let result =
-                        catch_unwind(AssertUnwindSafe(|| run_case(case, &params, &clock, crease)));
+                    let result = catch_unwind(AssertUnwindSafe(|| {
+                        run_case(case, &params, &clock, creases)
+                    }));
                     let ms = clock.now_ms() - t0;
                     let (case_seed, hostile) = match case {
                         Case::Character(s) => (s, false),
@@ -264,9 +265,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "failed": t.failed,
         "hostile_kinds": by_kind,
     });
-    if crease != Creases::None {
+    if creases != Creases::None {
         line["crease"] = crease_summary(t.creases);
-        line["crease"]["settled"] = json!(crease == Creases::Settled);
+        line["crease"]["settled"] = json!(creases == Creases::Settled);
     }
     super::emit(&line.to_string())?;
     if t.failures + t.panics + t.slow > 0 {

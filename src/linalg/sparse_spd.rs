@@ -12,6 +12,7 @@
 //! vertex) so one index load serves every column. That is about twice as fast as faer's
 //! general simplicial solve on these meshes (measured; `docs/PERFORMANCE.md`).
 
+use super::buckets::Buckets;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
@@ -63,8 +64,8 @@ impl SpdPattern {
     /// The pattern with the diagonal and every (i, j) of `edges` (either order; duplicates and
     /// self-pairs are fine).
     ///
-    /// Two passes over the edges (count per column, then place), so the columns share one
-    /// buffer: one vector per column cost more than the rest of the build on 10k-vertex meshes.
+    /// The columns share one buffer ([`Buckets`]): one vector per column cost more than the
+    /// rest of the build on 10k-vertex meshes.
     pub fn from_edges(n: usize, edges: impl IntoIterator<Item = (usize, usize)>) -> Self {
         let lower: Vec<(usize, usize)> = edges
             .into_iter()
@@ -72,34 +73,22 @@ impl SpdPattern {
             .map(|(i, j)| (i.min(j), i.max(j)))
             .collect();
         // Column j's candidates: its diagonal, then every edge whose lower end is j.
-        let mut start = vec![1usize; n + 1];
-        for &(lo, _) in &lower {
-            start[lo] += 1;
-        }
-        let mut total = 0;
-        for s in start.iter_mut() {
-            let len = *s;
-            *s = total;
-            total += len;
-        }
-        let mut rows = vec![0usize; total];
-        let mut fill: Vec<usize> = start[..n].to_vec();
-        for (j, f) in fill.iter_mut().enumerate() {
-            rows[*f] = j;
-            *f += 1;
-        }
-        for &(lo, hi) in &lower {
-            rows[fill[lo]] = hi;
-            fill[lo] += 1;
-        }
+        let (start, mut rows) = Buckets::build(n, |sink| {
+            for j in 0..n {
+                sink(j, j);
+            }
+            for &(lo, hi) in &lower {
+                sink(lo, hi);
+            }
+        })
+        .into_parts();
         // Sort and dedupe each column, compacting in place (the diagonal, the smallest row,
         // comes first).
         let mut col_ptr = Vec::with_capacity(n + 1);
         col_ptr.push(0);
         let mut out = 0;
         for j in 0..n {
-            let col = &mut rows[start[j]..start[j + 1]];
-            col.sort_unstable();
+            rows[start[j]..start[j + 1]].sort_unstable();
             let mut last = usize::MAX;
             for k in start[j]..start[j + 1] {
                 let r = rows[k];

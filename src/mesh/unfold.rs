@@ -13,6 +13,7 @@
 //! seams, layering and attachments do not move.
 
 use super::crease::{face_normal, normals_angle_deg};
+use crate::linalg::buckets::Buckets;
 use glam::DVec3;
 
 /// An edge whose faces meet at more than this (degrees, 0° = flat) is a fold to ease.
@@ -23,36 +24,22 @@ pub const FOLD_DEG: f64 = 140.0;
 const MAX_RINGS: usize = 4;
 const MAX_ROUNDS: usize = 60;
 
-/// Faces round each vertex (compressed rows).
-struct VertexFaces {
-    start: Vec<u32>,
-    faces: Vec<u32>,
-}
+/// Faces round each vertex, in face order.
+struct VertexFaces(Buckets<u32>);
 
 impl VertexFaces {
     fn new(vertex_count: usize, faces: &[[u32; 3]]) -> Self {
-        let mut start = vec![0u32; vertex_count + 1];
-        for f in faces {
-            for &v in f {
-                start[v as usize + 1] += 1;
+        VertexFaces(Buckets::build(vertex_count, |sink| {
+            for (fi, f) in faces.iter().enumerate() {
+                for &v in f {
+                    sink(v as usize, fi as u32);
+                }
             }
-        }
-        for v in 0..vertex_count {
-            start[v + 1] += start[v];
-        }
-        let mut fill = start.clone();
-        let mut list = vec![0u32; faces.len() * 3];
-        for (fi, f) in faces.iter().enumerate() {
-            for &v in f {
-                list[fill[v as usize] as usize] = fi as u32;
-                fill[v as usize] += 1;
-            }
-        }
-        VertexFaces { start, faces: list }
+        }))
     }
 
     fn of(&self, v: u32) -> &[u32] {
-        &self.faces[self.start[v as usize] as usize..self.start[v as usize + 1] as usize]
+        self.0.of(v as usize)
     }
 }
 

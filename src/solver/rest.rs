@@ -4,7 +4,9 @@
 
 use crate::geometry::triangle_grid::barycentric;
 use crate::inflate::laplacian::{half_cot_weights, vertex_areas, voronoi_corner_areas};
+use crate::linalg::buckets::Buckets;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
+use crate::mesh::crease::seam_membership;
 use crate::mesh::{Model, VertexRole};
 use crate::sketch::Side;
 use glam::{DVec2, DVec3};
@@ -171,14 +173,7 @@ impl RestModel {
                 Some((part, model.parts.get(part)?))
             })
             .collect();
-        let mut on_seam = vec![false; n];
-        for s in &model.seams {
-            for &v in s.vertices.iter().chain(&s.closed) {
-                if let Some(x) = on_seam.get_mut(v as usize) {
-                    *x = true;
-                }
-            }
-        }
+        let seam_of = seam_membership(&model);
         let seam_k = params.seam_stiffness;
         let (short_ref, short_max) = (params.short_edge_px, params.short_edge_max.max(1.0));
         let face_stiffness: Vec<f64> = face_part
@@ -186,7 +181,7 @@ impl RestModel {
             .zip(&model.faces)
             .map(|(p, f)| {
                 let k = p.map_or(1.0, |(_, p)| crate::reconstruct::stiffness_of(p.stiffness));
-                if f.iter().any(|&v| on_seam[v as usize]) {
+                if f.iter().any(|&v| seam_of[v as usize] != u32::MAX) {
                     k * seam_k
                 } else {
                     k
@@ -206,54 +201,48 @@ impl RestModel {
                 _ => u32::MAX,
             })
             .collect();
-        // Directed edges (i, j, unit weight, stiffness-scaled weight, breathing part), grouped
-        // by i with a counting pass and then ordered by j within each vertex's few: a sort of
-        // the whole list took a third of this function on 10k-vertex meshes.
-        let mut pairs: Vec<(u32, u32, f64, f64, u32)> = Vec::new();
-        {
-            let mut start = vec![0usize; n + 1];
-            for f in &model.faces {
-                for &v in f {
-                    start[v as usize] += 2;
-                }
-            }
-            let mut total = 0;
-            for s in start.iter_mut() {
-                let len = *s;
-                *s = total;
-                total += len;
-            }
-            pairs.resize(total, (0, 0, 0.0, 0.0, u32::MAX));
-            let mut fill: Vec<usize> = start[..n].to_vec();
-            for (((f, w), &s), &b) in model
-                .faces
-                .iter()
-                .zip(&half)
-                .zip(&face_stiffness)
-                .zip(&face_breathing)
-            {
-                for k in 0..3 {
-                    let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
-                    // Stiffer below `short_edge_px` (see `SolverParams::short_edge_px`).
-                    let l = rest[i as usize]
-                        .truncate()
-                        .distance(rest[j as usize].truncate());
+        // Per face edge (opposite corner k): the weight scaled by the face's stiffness and,
+        // below `short_edge_px`, by (short_edge_px / length)² (see `SolverParams`).
+        let scaled: Vec<[f64; 3]> = model
+            .faces
+            .iter()
+            .zip(&half)
+            .zip(&face_stiffness)
+            .map(|((f, w), &s)| {
+                std::array::from_fn(|k| {
+                    let (i, j) = (f[(k + 1) % 3] as usize, f[(k + 2) % 3] as usize);
+                    let l = rest[i].truncate().distance(rest[j].truncate());
                     let short = if short_ref > 0.0 {
                         (short_ref / l.max(1e-9)).powi(2).clamp(1.0, short_max)
                     } else {
                         1.0
                     };
-                    for (a, c) in [(i, j), (j, i)] {
-                        let slot = &mut fill[a as usize];
-                        pairs[*slot] = (a, c, w[k], s * short * w[k], b);
-                        *slot += 1;
-                    }
+                    s * short * w[k]
+                })
+            })
+            .collect();
+        // Directed edges (i, j, unit weight, scaled weight, breathing part), grouped by i and
+        // then ordered by j within each vertex's few: a sort of the whole list took a third of
+        // this function on 10k-vertex meshes.
+        let mut by_vertex = Buckets::build(n, |sink| {
+            for (((f, w), ws), &b) in model
+                .faces
+                .iter()
+                .zip(&half)
+                .zip(&scaled)
+                .zip(&face_breathing)
+            {
+                for k in 0..3 {
+                    let (i, j) = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                    sink(i as usize, (i, j, w[k], ws[k], b));
+                    sink(j as usize, (j, i, w[k], ws[k], b));
                 }
             }
-            for v in 0..n {
-                pairs[start[v]..start[v + 1]].sort_by_key(|p| p.1);
-            }
+        });
+        for v in 0..n {
+            by_vertex.of_mut(v).sort_by_key(|p| p.1);
         }
+        let (_, pairs) = by_vertex.into_parts();
         let mut adj_ptr = vec![0u32; n + 1];
         let mut adj = Vec::new();
         let mut adj_w = Vec::new();
