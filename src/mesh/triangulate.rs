@@ -109,7 +109,7 @@ pub fn triangulate_side_with_rims(
     density: &Density,
     rim: Option<&[bool]>,
 ) -> Result<SideMesh, TriangulateError> {
-    let mut cdt = Cdt::new();
+    let mut cdt = outline_cdt(loops)?;
     let mut hint = None;
     let mut insert = |cdt: &mut Cdt, p: DVec2| -> Option<usize> {
         let expected = cdt.num_vertices();
@@ -120,18 +120,6 @@ pub fn triangulate_side_with_rims(
         hint = Some(h);
         (h.index() == expected).then_some(expected)
     };
-    let mut starts = Vec::new();
-    for l in loops {
-        starts.push(cdt.num_vertices());
-        for &p in l.iter() {
-            insert(&mut cdt, p).ok_or(TriangulateError::Outline)?;
-        }
-    }
-    for (l, &s) in loops.iter().zip(&starts) {
-        if !add_chain(&mut cdt, s, l.len(), true) {
-            return Err(TriangulateError::Outline);
-        }
-    }
     let own = cdt.num_vertices();
     let rings = match rim {
         Some(rim) if density.rim_rings && rim.len() == own => {
@@ -255,6 +243,43 @@ pub fn triangulate_side_with_rims(
         seam_offsets,
         rings: ring_count,
     })
+}
+
+/// The outline alone: every loop point (in order, so local index = position in the concatenated
+/// loops) and every loop segment as a constraint, bulk-loaded. Inserting an outline point by point
+/// puts nearly every point outside the hull of the ones before it, spade's slowest insertion
+/// (an eighth of the reconstruction's time when it was done that way).
+fn outline_cdt(loops: &[&[DVec2]]) -> Result<Cdt, TriangulateError> {
+    let total: usize = loops.iter().map(|l| l.len()).sum();
+    let mut points = Vec::with_capacity(total);
+    let mut edges = Vec::with_capacity(total);
+    for l in loops {
+        let start = points.len();
+        points.extend(l.iter().map(|&p| p2(p)));
+        for k in 0..l.len() {
+            edges.push([start + k, start + (k + 1) % l.len()]);
+        }
+    }
+    let mut crossed = false;
+    let cdt = Cdt::try_bulk_load_cdt(points, edges, |_| crossed = true)
+        .map_err(|_| TriangulateError::Outline)?;
+    // A repeated point is merged away (the count drops); a segment through another loop point
+    // is split there (its own edge is missing); a crossing is reported.
+    if crossed || cdt.num_vertices() != total || cdt.num_constraints() != total {
+        return Err(TriangulateError::Outline);
+    }
+    let mut start = 0;
+    for l in loops {
+        for k in 0..l.len() {
+            let a = spade::handles::FixedVertexHandle::from_index(start + k);
+            let b = spade::handles::FixedVertexHandle::from_index(start + (k + 1) % l.len());
+            if !cdt.exists_constraint(a, b) {
+                return Err(TriangulateError::Outline);
+            }
+        }
+        start += l.len();
+    }
+    Ok(cdt)
 }
 
 /// Per own loop point, an estimate of the part's half-width there (px): the largest
