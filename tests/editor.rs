@@ -1838,6 +1838,10 @@ fn a_share_link_opens_playing_in_a_viewer_that_stores_nothing_until_edit_a_copy(
     let mut h = Harness::empty();
     h.open("walk.json", QUADRUPED_WALK);
     h.input(Input::Title("Walker".into()));
+    // The sender's looks go with the link: drawn unlit, tracing image hidden.
+    h.command(Command::Shading);
+    h.command(Command::Template);
+    assert!(!h.editor.toolbar().shading && !h.editor.toolbar().show_template);
     h.command(Command::Share);
     let fragment = h.shares.last().expect("a link").clone();
     assert_eq!(Some(fragment.clone()), h.editor.share_fragment());
@@ -1853,6 +1857,9 @@ fn a_share_link_opens_playing_in_a_viewer_that_stores_nothing_until_edit_a_copy(
     assert!(v.editor.motion_state().playing);
     assert_eq!(v.editor.document().project.title, "Walker");
     assert_eq!(v.part_names(), h.part_names());
+    let t = v.editor.toolbar();
+    assert!(!t.shading && !t.show_template && !t.texture);
+    assert!(!v.editor.surface_style().shading);
     for (a, b) in v
         .editor
         .document()

@@ -1569,3 +1569,77 @@ fn fuzzed_links_never_panic_and_every_accepted_link_re_encodes() {
         "payload mutations should often still decode: {accepted}"
     );
 }
+
+#[test]
+fn a_link_keeps_the_looks_and_a_link_with_the_default_looks_is_as_before() {
+    let none = share_link::Images {
+        tracing: false,
+        background: false,
+    };
+    let plain = small_project();
+    assert!(plain.settings.shading && plain.settings.show_template && !plain.settings.texture);
+    let before = share_link::payload(&plain, none).unwrap();
+    for (texture, shading, show_template) in [
+        (true, true, true),
+        (false, false, true),
+        (false, true, false),
+        (true, false, false),
+    ] {
+        let mut p = small_project();
+        p.settings.texture = texture;
+        p.settings.shading = shading;
+        p.settings.show_template = show_template;
+        let link = share_link::encode(&p, ShareOptions::default()).unwrap();
+        let (back, notes) = share_link::decode(&link.fragment).unwrap();
+        assert!(notes.is_empty(), "{notes:?}");
+        let s = &back.settings;
+        assert_eq!(
+            (s.texture, s.shading, s.show_template),
+            (texture, shading, show_template)
+        );
+        // Everything else is as it was.
+        assert_eq!(
+            (s.tempo_bpm, s.metronome, s.record_mode, s.view),
+            (
+                p.settings.tempo_bpm,
+                p.settings.metronome,
+                p.settings.record_mode,
+                p.settings.view
+            )
+        );
+        // One byte more than the link with the default looks.
+        assert_eq!(
+            share_link::payload(&p, none).unwrap().len(),
+            before.len() + 1
+        );
+        assert_eq!(
+            share_link::encode(&back, ShareOptions::default())
+                .unwrap()
+                .fragment,
+            link.fragment
+        );
+    }
+    // The default looks add nothing: links made before this field decode to the defaults.
+    let (back, _) = share_link::project_from_payload(&before).unwrap();
+    assert!(back.settings.shading && back.settings.show_template && !back.settings.texture);
+
+    // A looks byte with bits this version does not know, or none set, is refused.
+    let with = |texture: bool| {
+        let mut p = small_project();
+        p.settings.texture = texture;
+        p.settings.shading = texture;
+        share_link::payload(&p, none).unwrap()
+    };
+    let (a, b) = (with(true), with(false));
+    let at = (0..a.len()).find(|&i| a[i] != b[i]).unwrap();
+    assert_eq!((a[at], b[at]), (1, 2), "the looks byte");
+    for bad in [0u8, 8, 0x80] {
+        let mut c = a.clone();
+        c[at] = bad;
+        let err = share_link::project_from_payload(&c).unwrap_err();
+        assert!(
+            matches!(&err, ShareLinkError::Invalid(m) if m.contains("looks")),
+            "{bad:#x}: {err:?}"
+        );
+    }
+}

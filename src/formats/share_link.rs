@@ -1,5 +1,5 @@
-//! Share links: a whole animation (strokes in depth order, pins, their motions, the settings; no
-//! meshes, images only when asked and when they fit) in a URL fragment.
+//! Share links: a whole animation (strokes in depth order, pins, their motions, the settings and
+//! looks; no meshes, images only when asked and when they fit) in a URL fragment.
 //!
 //! Layers, outermost first: base64url without padding of `[version byte] ++ zlib(payload)`; the
 //! payload is a compact binary of quantised, delta-coded integers in LEB128 varints (layout in
@@ -81,6 +81,9 @@ const FLAG_LOOP: u8 = 16;
 /// Layer keys follow the pins: count, then per key the front and behind parts' indices and
 /// the start and end as 60 Hz sample counts.
 const FLAG_LAYER_KEYS: u8 = 32;
+/// Looks other than the defaults: a byte of `LOOK_*` bits follows the settings byte. Without
+/// it the model is lit, untextured, and the tracing image is shown while drawing.
+const FLAG_LOOKS: u8 = 64;
 const PART_PRESSURES: u8 = 1;
 /// The part's stiffness follows its flags (a varint of thousandths); without it, 1.
 const PART_STIFFNESS: u8 = 2;
@@ -105,6 +108,12 @@ const SETTING_METRONOME: u8 = 1;
 const SETTING_SHOW_PINS: u8 = 2;
 const SETTING_FULL_ROTATIONS: u8 = 4;
 const SETTING_MODE_SHIFT: u8 = 3;
+/// The model is textured with the tracing image (it only shows when the link carries one).
+const LOOK_TEXTURE: u8 = 1;
+/// The model is not lit (its flat colour or texture).
+const LOOK_UNLIT: u8 = 2;
+/// The tracing image is hidden while drawing.
+const LOOK_TEMPLATE_HIDDEN: u8 = 4;
 const IMAGE_PNG: u8 = 1;
 const IMAGE_JPEG: u8 = 2;
 
@@ -264,6 +273,21 @@ pub fn decode(fragment: &str) -> Result<(Project, Vec<String>), ShareLinkError> 
     payload_from_fragment(fragment).and_then(|p| project_from_payload(&p))
 }
 
+/// The `LOOK_*` bits of the settings; 0 for the defaults (lit, untextured, tracing image shown).
+fn looks(settings: &Settings) -> u8 {
+    let mut bits = 0;
+    if settings.texture {
+        bits |= LOOK_TEXTURE;
+    }
+    if !settings.shading {
+        bits |= LOOK_UNLIT;
+    }
+    if !settings.show_template {
+        bits |= LOOK_TEMPLATE_HIDDEN;
+    }
+    bits
+}
+
 /// Which images go into a payload.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Images {
@@ -414,6 +438,7 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         (background.is_some(), FLAG_BACKGROUND),
         (s.loop_s.is_some(), FLAG_LOOP),
         (!s.layer_keys.is_empty(), FLAG_LAYER_KEYS),
+        (looks(&project.settings) != 0, FLAG_LOOKS),
     ] {
         if on {
             flags |= bit;
@@ -463,6 +488,9 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         bits |= SETTING_FULL_ROTATIONS;
     }
     w.0.push(bits);
+    if looks(st) != 0 {
+        w.0.push(looks(st));
+    }
     if let Some(v) = view {
         for x in [v.scale, v.ox, v.oy, v.yaw, v.pitch] {
             w.0.extend_from_slice(&(x as f32).to_le_bytes());
@@ -823,7 +851,13 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
     let mut notes = Vec::new();
     let flags = r.u8("the header")?;
     if flags
-        & !(FLAG_TITLE | FLAG_VIEW | FLAG_TRACING | FLAG_BACKGROUND | FLAG_LOOP | FLAG_LAYER_KEYS)
+        & !(FLAG_TITLE
+            | FLAG_VIEW
+            | FLAG_TRACING
+            | FLAG_BACKGROUND
+            | FLAG_LOOP
+            | FLAG_LAYER_KEYS
+            | FLAG_LOOKS)
         != 0
     {
         return Err(ShareLinkError::Invalid(format!(
@@ -870,6 +904,17 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
         .get(mode as usize)
         .map(|(m, _)| *m)
         .ok_or_else(|| ShareLinkError::Invalid(format!("unknown recording mode {mode}")))?;
+    let look = if flags & FLAG_LOOKS != 0 {
+        let look = r.u8("the looks")?;
+        if look == 0 || look & !(LOOK_TEXTURE | LOOK_UNLIT | LOOK_TEMPLATE_HIDDEN) != 0 {
+            return Err(ShareLinkError::Invalid(format!(
+                "unknown looks {look:#04x}"
+            )));
+        }
+        look
+    } else {
+        0
+    };
     let view = if flags & FLAG_VIEW != 0 {
         let v = View {
             scale: r.f32("the view")?,
@@ -898,8 +943,9 @@ pub fn project_from_payload(bytes: &[u8]) -> Result<(Project, Vec<String>), Shar
             Rotations::Planar
         },
         view,
-        // Looks the link does not carry (it holds no images by default).
-        ..Settings::default()
+        texture: look & LOOK_TEXTURE != 0,
+        shading: look & LOOK_UNLIT == 0,
+        show_template: look & LOOK_TEMPLATE_HIDDEN == 0,
     };
 
     // A part takes at least 4 bytes (name length, inflation, count, flags); a point 2.
