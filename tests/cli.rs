@@ -420,6 +420,28 @@ fn fuzz_prints_one_line_of_counts() {
         "{rest} {settled}"
     );
     assert_eq!(settled["folded_over_150_deg"], 0, "{settled}");
+    assert_eq!(settled["folded_seen_from_the_front"], 0, "{settled}");
+    // Of the folded characters, those with a fold the drawn view shows (what it leaves out is
+    // tested in tests/modeling.rs, `the_front_view_figures_leave_out_what_is_covered`).
+    let (code, stdout, stderr) = mm(&[
+        "fuzz",
+        "--count",
+        "20",
+        "--seed",
+        "0",
+        "--hostile",
+        "0",
+        "--crease",
+        "--settle",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let c = &v["crease"];
+    let (folded, seen) = (
+        c["folded_over_150_deg"].as_u64().unwrap(),
+        c["folded_seen_from_the_front"].as_u64().unwrap(),
+    );
+    assert!(seen <= folded, "{c}");
     let (code, _, stderr) = mm(&["fuzz", "--count", "1", "--settle"]);
     assert_ne!(code, 0);
     assert!(stderr.contains("--settle goes with --crease"), "{stderr}");

@@ -850,3 +850,82 @@ fn a_thin_part_has_a_rounded_rim() {
         );
     }
 }
+
+/// The front-view figures (`CreaseReport::front_view`) count what the drawn view shows: on a
+/// lone part every edge of its front surface and none of its back surface away from the rim;
+/// with a second part lying in front, the edges it hides go too.
+#[test]
+fn the_front_view_figures_leave_out_what_is_covered() {
+    use monster_mash::solver::{ArapL, SolverParams};
+    let count = |m: &monster_mash::mesh::Model| {
+        let mut sides: std::collections::HashMap<(u32, u32), Vec<Side>> = Default::default();
+        for (f, t) in m.faces.iter().enumerate() {
+            let side = m.surfaces[m.face_surface[f] as usize].side;
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                sides.entry((a.min(b), a.max(b))).or_default().push(side);
+            }
+        }
+        let rim = |v: u32| m.vertex_role[v as usize].is_contour();
+        let front = sides
+            .values()
+            .filter(|s| s.iter().all(|&x| x == Side::Front))
+            .count();
+        let back_inside = sides
+            .iter()
+            .filter(|((a, b), s)| s.iter().all(|&x| x == Side::Back) && !rim(*a) && !rim(*b))
+            .count();
+        (sides.len(), front, back_inside)
+    };
+    let lone = model(&blob()).model;
+    let r = monster_mash::mesh::crease::crease_report(&lone);
+    let (all, front, back_inside) = count(&lone);
+    assert_eq!(r.all.edges, all);
+    assert!(r.front_view.edges >= front, "{r:?}, {front} front edges");
+    assert!(
+        r.front_view.edges <= all - back_inside,
+        "{r:?}: {back_inside} back edges away from the rim"
+    );
+    // A ball drawn over the middle of the blob: at rest both are inflated about z = 0 and the
+    // thinner ball lies inside the blob, wholly hidden; settled in drawn order it comes out in
+    // front, and its front is seen where the blob's was.
+    let mut s = blob();
+    s.parts.push(part(
+        "ball",
+        ellipse(DVec2::new(500.0, 400.0), DVec2::new(60.0, 60.0), 120),
+    ));
+    let at_rest = model(&s).model;
+    let ball = at_rest.parts.iter().position(|p| p.name == "ball").unwrap();
+    let ball_front = |m: &monster_mash::mesh::Model| {
+        let mut edges = std::collections::HashSet::new();
+        for (f, t) in m.faces.iter().enumerate() {
+            let srf = &m.surfaces[m.face_surface[f] as usize];
+            if srf.part == ball && srf.side == Side::Front {
+                for k in 0..3 {
+                    edges.insert((t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3])));
+                }
+            }
+        }
+        edges.len()
+    };
+    let n_ball = ball_front(&at_rest);
+    assert!(n_ball > 500, "{n_ball}");
+    let r2 = monster_mash::mesh::crease::crease_report(&at_rest);
+    assert_eq!(
+        r2.front_view.edges, r.front_view.edges,
+        "the ball inside: {r2:?}"
+    );
+    let mut solver = ArapL::new(at_rest, SolverParams::default()).unwrap();
+    let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+    assert!(last.max_violation < 1e-3, "{last:?}");
+    let settled = solver.posed_model();
+    let r3 = monster_mash::mesh::crease::crease_report(&settled);
+    assert!(
+        r3.front_view.edges > r.front_view.edges + n_ball / 2,
+        "the ball's front is seen: {r3:?}"
+    );
+    assert!(
+        r3.front_view.edges < r.front_view.edges + n_ball,
+        "and the blob's front under it is not: {r3:?}"
+    );
+}

@@ -6,7 +6,9 @@
 //! ```
 //! `--crease` also reports the generated characters' dihedral statistics at rest (each model's
 //! crease p99 and maximum, see [`crate::mesh::crease`], measured inside the case's timing):
-//! their median and worst, with seeds (the first [`LISTED_FOLDS`] folded ones). With `--settle`
+//! their median and worst, with seeds (the first [`LISTED_FOLDS`] folded ones), and how many
+//! characters have a fold (over 150°) seen from the front, not covered by another face (see
+//! [`crate::mesh::crease::CreaseReport::front_view`]). With `--settle`
 //! they are measured after the depth settle that puts the parts in their drawn order (what the
 //! app shows once a model is built; [`super::inflate::settle_depth`]), and a settle that fails
 //! is a failure.
@@ -47,8 +49,8 @@ struct Tally {
     max_seed: u64,
     failed: Vec<Value>,
     by_kind: BTreeMap<String, ([usize; 3], f64)>,
-    /// With `--crease`: (seed, p99°, max°) of each generated character's model, at rest or settled.
-    creases: Vec<(u64, f64, f64)>,
+    /// With `--crease`: (seed, p99°, max°, max° of the edges seen from the front) of each generated character's model, at rest or settled.
+    creases: Vec<(u64, f64, f64, f64)>,
 }
 
 #[derive(Clone, Copy)]
@@ -71,7 +73,7 @@ fn run_case(
     params: &ReconstructParams,
     clock: &dyn Clock,
     creases: Creases,
-) -> (Outcome, String, Option<(f64, f64)>) {
+) -> (Outcome, String, Option<(f64, f64, f64)>) {
     match case {
         Case::Character(seed) => {
             let c = characters::character(seed);
@@ -92,7 +94,11 @@ fn run_case(
                         }
                     }
                 };
-                figures = Some((report.all.p99_deg, report.all.max_deg));
+                figures = Some((
+                    report.all.p99_deg,
+                    report.all.max_deg,
+                    report.front_view.max_deg,
+                ));
             });
             if let Some(e) = settle_failed {
                 outcome = Outcome::Failure(e);
@@ -186,8 +192,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
                             (Some("panic".to_string()), None)
                         }
                         Ok((outcome, kind, creases)) => {
-                            if let Some((p99, max)) = creases {
-                                t.creases.push((case_seed, p99, max));
+                            if let Some((p99, max, seen)) = creases {
+                                t.creases.push((case_seed, p99, max, seen));
                             }
                             let slot = match &outcome {
                                 Outcome::Model | Outcome::Warnings(_) => 0,
@@ -288,12 +294,13 @@ fn return_failure(t: &mut Tally, seed: u64, hostile: bool, why: &str) {
 }
 
 /// Median and worst of the characters' crease figures, with the worst ones' seeds.
-fn crease_summary(mut c: Vec<(u64, f64, f64)>) -> Value {
+fn crease_summary(mut c: Vec<(u64, f64, f64, f64)>) -> Value {
     if c.is_empty() {
         return json!({"models": 0});
     }
     let mut folded: Vec<u64> = c.iter().filter(|x| x.2 > 150.0).map(|x| x.0).collect();
     folded.sort_unstable();
+    let seen = c.iter().filter(|x| x.3 > 150.0).count();
     c.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
     let worst_p99 = c[c.len() - 1];
     let worst_max = c
@@ -312,6 +319,7 @@ fn crease_summary(mut c: Vec<(u64, f64, f64)>) -> Value {
         "max_deg_worst": worst_max.2,
         "max_deg_worst_seed": worst_max.0,
         "folded_over_150_deg": folded.len(),
+        "folded_seen_from_the_front": seen,
         "folded_seeds": folded.iter().take(LISTED_FOLDS).collect::<Vec<_>>(),
     })
 }

@@ -6,9 +6,17 @@
 //! meets its back) is where a rounded profile is naturally steepest. Edges are classed by their
 //! end points' roles: both on one seam → seam; both on a drawn contour → silhouette; else
 //! interior.
+//!
+//! `front_view` is every edge seen in the drawn view: not covered by another face more than
+//! [`COVER_PX`] in front of its midpoint. Most of a settled model's folds are not: they lie where
+//! a child's other side meets its host's covered sheet at lip B, inside the child's or the host's
+//! volume (of 381 folded edges in 300 settled generated characters, 300 were covered from the
+//! front and 268 from the back too), so the figure a user sees is a different one from the figure
+//! of every edge.
 
 use super::Model;
-use glam::DVec3;
+use crate::geometry::triangle_grid::TriangleGrid;
+use glam::{DVec2, DVec3};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -54,7 +62,12 @@ pub struct CreaseReport {
     pub seam: AngleSummary,
     pub silhouette: AngleSummary,
     pub interior: AngleSummary,
+    /// The edges seen from the front, the view the parts were drawn in (module docs).
+    pub front_view: AngleSummary,
 }
+
+/// How far in front of an edge's midpoint (px, model z) another face must lie to hide it.
+pub const COVER_PX: f64 = 0.5;
 
 /// A face's normal, unnormalised (twice its area long).
 pub fn face_normal(p: &[DVec3], f: [u32; 3]) -> DVec3 {
@@ -132,10 +145,14 @@ pub fn seam_membership(model: &Model) -> Vec<u32> {
 /// Dihedral statistics of a model, all edges and per kind.
 pub fn crease_report(model: &Model) -> CreaseReport {
     let seam_of = seam_membership(model);
-    let (mut all, mut seam, mut silhouette, mut interior) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut all, mut seam, mut silhouette, mut interior, mut front_view) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let covered = FrontCover::new(model);
     for (a, b, angle) in dihedral_angles(&model.positions, &model.faces) {
         all.push(angle);
+        if !covered.hides(a, b) {
+            front_view.push(angle);
+        }
         match edge_kind(model, &seam_of, a, b) {
             EdgeKind::Seam => seam.push(angle),
             EdgeKind::Silhouette => silhouette.push(angle),
@@ -147,5 +164,53 @@ pub fn crease_report(model: &Model) -> CreaseReport {
         seam: AngleSummary::of(seam),
         silhouette: AngleSummary::of(silhouette),
         interior: AngleSummary::of(interior),
+        front_view: AngleSummary::of(front_view),
+    }
+}
+
+/// "Is this edge hidden in the front view": the model's faces in a grid over their xy.
+struct FrontCover<'a> {
+    model: &'a Model,
+    xy: Vec<DVec2>,
+    grid: TriangleGrid,
+}
+
+impl<'a> FrontCover<'a> {
+    fn new(model: &'a Model) -> Self {
+        let xy: Vec<DVec2> = model.positions.iter().map(|p| p.truncate()).collect();
+        // Cells of about two mean edge lengths.
+        let mut total = 0.0;
+        for f in &model.faces {
+            total += xy[f[0] as usize].distance(xy[f[1] as usize]);
+        }
+        let cell = (2.0 * total / model.faces.len().max(1) as f64).max(1.0);
+        let grid = TriangleGrid::build(&xy, &model.faces, cell);
+        FrontCover { model, xy, grid }
+    }
+
+    /// Whether a face not touching edge (a, b) lies more than [`COVER_PX`] in front of (smaller
+    /// model z than) its midpoint.
+    fn hides(&self, a: u32, b: u32) -> bool {
+        let (pa, pb) = (
+            self.model.positions[a as usize],
+            self.model.positions[b as usize],
+        );
+        let mid = 0.5 * (pa + pb);
+        if !mid.is_finite() {
+            return false;
+        }
+        let faces = &self.model.faces;
+        self.grid
+            .locate_all(mid.truncate(), &self.xy, faces, 1e-9)
+            .any(|(f, w)| {
+                let t = faces[f as usize];
+                if t.contains(&a) || t.contains(&b) {
+                    return false;
+                }
+                let z: f64 = (0..3)
+                    .map(|k| w[k] * self.model.positions[t[k] as usize].z)
+                    .sum();
+                z < mid.z - COVER_PX
+            })
     }
 }
