@@ -773,6 +773,28 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
     }
 }
 
+/// The crotch rule against a third part: where a part drawn in front of the host lies over the
+/// host's rim next to a crotch, the rim held behind that part's *back* went tens of px back and
+/// dragged lip B with it, and the child's other side turned onto the host's strip (these
+/// characters settled at 165.6–174.2°, every one under a third part's row). Held behind its
+/// front (`RestModel::crotch_partner`) they peak at 111.5–138.8°, and the rim near the crotch
+/// is still never in front of that part's front surface.
+#[test]
+fn a_host_rim_by_a_crotch_under_a_part_in_front_does_not_fold_when_settled() {
+    use monster_mash::solver::{ArapL, SolverParams};
+    for seed in [53, 73, 111, 130] {
+        let c = monster_mash::fuzz::characters::character(seed);
+        let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
+        let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
+        let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+        assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
+        let m = solver.posed_model();
+        assert_clean(&m, &format!("character {seed}"));
+        let r = monster_mash::mesh::crease::crease_report(&m);
+        assert!(r.all.max_deg < 150.0, "character {seed}: folded: {r:?}");
+    }
+}
+
 /// Issue 9, "no folded triangles anywhere": where a part's region runs within a triangle of a
 /// seam (a child's strip between its contour and its seam, or a host's front and back strips
 /// between its contour and seams on both sides), the triangles there had all three corners at

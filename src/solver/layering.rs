@@ -12,8 +12,8 @@
 //! one-ring are skipped (where a limb grows out of its host they are the same surface), the
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
 //! layering against that host. A host's contour vertex within reach of a crotch is held
-//! against the child's far surface instead of its near one (it may lie inside the child
-//! there; see [`RestModel::crotch_partner`]).
+//! against the child's far surface instead of its near one, and so against any part in front
+//! of it (it may lie inside those parts there; see [`RestModel::crotch_partner`]).
 //!
 //! "Behind" and "in front" are the drawn order unless a [`LayerOrder`] turns a pair round (a
 //! layer key); a turned pair's rows are loosened by its slack while the parts pass through
@@ -137,9 +137,11 @@ impl LayerSearch {
                     continue;
                 }
                 let q_behind = order.in_front(part, q);
-                // The surface of `q` facing `v`, or next to a crotch the one beyond it.
+                // The surface of `q` facing `v`, or next to a crotch the one beyond it: the
+                // child's, and any part's in front (see `RestModel::crotch_partner`).
                 let facing = if q_behind { Side::Front } else { Side::Back };
-                let useful = if crotch == Some(q) {
+                let beyond = crotch == Some(q) || (crotch.is_some() && !q_behind);
+                let useful = if beyond {
                     side != facing
                 } else {
                     side == facing

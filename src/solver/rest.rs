@@ -135,6 +135,16 @@ pub struct RestModel {
     /// of that here: the host's rim next to the crotch may lie inside the child, and is only
     /// held behind (in front of) the child's far surface, which keeps it hidden in the drawn
     /// view.
+    ///
+    /// The same holds against every other part drawn in front of the host there: its rows read
+    /// that part's front surface, not its back. Where a third part lies over the host's rim next
+    /// to a crotch, the rim held behind that part's back went tens of px back, its 4 px strip
+    /// to lip B followed and dragged lip B with it while the child stayed, and the child's other
+    /// side turned onto the strip (200 of 251 folded seam edges in 300 settled generated
+    /// characters had such a row within 12 px). Behind the front surface the rim may lie inside
+    /// that part, hidden by it, as the drawn order wants; parts behind the host keep their
+    /// rows, so nothing of them comes through the host's rim. Settled generated characters
+    /// folded over 150°: 314 → 282 of 1,000 (seen from the front: 168 → 150).
     pub crotch_partner: Vec<Option<u32>>,
     /// Per part: the part it is attached to by equalities (no layering against it), if any.
     pub attached_to: Vec<Option<u32>>,
