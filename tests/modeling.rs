@@ -773,16 +773,18 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
     }
 }
 
-/// The crotch rule against a third part: where a part drawn in front of the host lies over the
+/// The crotch rule against third parts: where a part drawn in front of the host lies over the
 /// host's rim next to a crotch, the rim held behind that part's *back* went tens of px back and
-/// dragged lip B with it, and the child's other side turned onto the host's strip (these
-/// characters settled at 165.6–174.2°, every one under a third part's row). Held behind its
-/// front (`RestModel::crotch_partner`) they peak at 111.5–138.8°, and the rim near the crotch
-/// is still never in front of that part's front surface.
+/// dragged lip B with it, and the child's other side turned onto the host's strip (characters
+/// 53, 73, 111, 130 settled at 165.6–174.2°); where a third part's rim lies between a child and
+/// its host next to the crotch, held behind the child's back and in front of the host's front
+/// it squeezed the two sheets that meet at lip B together (9, 14, 69, 113: 174.8–178.3°). Held
+/// behind the front surface of what is in front of them near a crotch
+/// (`RestModel::crotch_partner`), they peak at 111.5–146.6°, and every row still holds.
 #[test]
-fn a_host_rim_by_a_crotch_under_a_part_in_front_does_not_fold_when_settled() {
+fn contours_by_a_crotch_under_a_part_in_front_do_not_fold_when_settled() {
     use monster_mash::solver::{ArapL, SolverParams};
-    for seed in [53, 73, 111, 130] {
+    for seed in [53, 73, 111, 130, 9, 14, 69, 113] {
         let c = monster_mash::fuzz::characters::character(seed);
         let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
         let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();

@@ -12,8 +12,9 @@
 //! one-ring are skipped (where a limb grows out of its host they are the same surface), the
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
 //! layering against that host. A host's contour vertex within reach of a crotch is held
-//! against the child's far surface instead of its near one, and so against any part in front
-//! of it (it may lie inside those parts there; see [`RestModel::crotch_partner`]).
+//! against the child's far surface instead of its near one, and any contour vertex there
+//! against the far (front) surface of every part in front of it (it may lie inside those parts
+//! there, hidden by them; see [`RestModel::crotch_partner`]).
 //!
 //! "Behind" and "in front" are the drawn order unless a [`LayerOrder`] turns a pair round (a
 //! layer key); a turned pair's rows are loosened by its slack while the parts pass through
@@ -122,7 +123,9 @@ impl LayerSearch {
         self.grid.update(xy, &m.faces, self.cell);
         let margin = rest.params.margin;
         let blending = order.pairs.iter().any(|o| o.slack > 0.0);
-        for (&(v, part), &crotch) in rest.contour.iter().zip(&rest.crotch_partner) {
+        for (k, (&(v, part), &crotch)) in rest.contour.iter().zip(&rest.crotch_partner).enumerate()
+        {
+            let near_crotch = rest.near_crotch[k];
             let p = xy[v as usize];
             if !p.is_finite() {
                 continue;
@@ -138,9 +141,10 @@ impl LayerSearch {
                 }
                 let q_behind = order.in_front(part, q);
                 // The surface of `q` facing `v`, or next to a crotch the one beyond it: the
-                // child's, and any part's in front (see `RestModel::crotch_partner`).
+                // child's (for its host), and any part's in front (see
+                // `RestModel::crotch_partner`).
                 let facing = if q_behind { Side::Front } else { Side::Back };
-                let beyond = crotch == Some(q) || (crotch.is_some() && !q_behind);
+                let beyond = crotch == Some(q) || (near_crotch && !q_behind);
                 let useful = if beyond {
                     side != facing
                 } else {

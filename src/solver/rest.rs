@@ -136,16 +136,23 @@ pub struct RestModel {
     /// held behind (in front of) the child's far surface, which keeps it hidden in the drawn
     /// view.
     ///
-    /// The same holds against every other part drawn in front of the host there: its rows read
-    /// that part's front surface, not its back. Where a third part lies over the host's rim next
-    /// to a crotch, the rim held behind that part's back went tens of px back, its 4 px strip
-    /// to lip B followed and dragged lip B with it while the child stayed, and the child's other
-    /// side turned onto the strip (200 of 251 folded seam edges in 300 settled generated
-    /// characters had such a row within 12 px). Behind the front surface the rim may lie inside
-    /// that part, hidden by it, as the drawn order wants; parts behind the host keep their
-    /// rows, so nothing of them comes through the host's rim. Settled generated characters
-    /// folded over 150°: 314 → 282 of 1,000 (seen from the front: 168 → 150).
+    /// The same holds for every drawn contour near a crotch ([`Self::near_crotch`]) against
+    /// every part drawn in front of it: its rows read that part's front surface, not its back.
+    /// At a crotch the child's other side and the host's surface meet at lip B, so a third
+    /// part layered between them, or over the host's rim there, has no room: held behind a
+    /// back surface, a host's rim went tens of px back, its 4 px strip to lip B followed and
+    /// dragged lip B with it while the child stayed, and the child's other side turned onto the
+    /// strip; a third part's rim held between the child's back and the host's front squeezed
+    /// the two sheets together (200 of 251 folded seam edges in 300 settled generated
+    /// characters had such a row within 12 px). Behind a front surface a rim may lie inside
+    /// that part, hidden by it, as the drawn order wants; rows against parts behind are as
+    /// elsewhere, so nothing behind comes through. Settled generated characters folded over
+    /// 150°: 314 → 282 of 1,000 with the host's rim alone, → 238 with every contour near a
+    /// crotch (seen from the front: 168 → 150 → 131).
     pub crotch_partner: Vec<Option<u32>>,
+    /// Parallel to `contour`: whether any part's crotch (lip B's inner points) lies within
+    /// `crotch_reach` px.
+    pub near_crotch: Vec<bool>,
     /// Per part: the part it is attached to by equalities (no layering against it), if any.
     pub attached_to: Vec<Option<u32>>,
     /// Per face: (part, side) of the surface it belongs to.
@@ -376,7 +383,8 @@ impl RestModel {
                 (d / params.margin_falloff.max(1e-9)).clamp(0.0, 1.0)
             })
             .collect();
-        let crotch_partner = crotch_partners(&model, &rest, &contour, params.crotch_reach);
+        let (crotch_partner, near_crotch) =
+            crotch_partners(&model, &rest, &contour, params.crotch_reach);
         let face_owner = model
             .face_surface
             .iter()
@@ -417,6 +425,7 @@ impl RestModel {
             contour,
             margin_scale,
             crotch_partner,
+            near_crotch,
             attached_to,
         }
     }
@@ -513,17 +522,17 @@ impl RestModel {
     }
 }
 
-/// [`RestModel::crotch_partner`]: the inner closed points of every seam, bucketed in cells of
-/// `reach` px, are looked up from each contour vertex of the seam's host.
+/// [`RestModel::crotch_partner`] and [`RestModel::near_crotch`]: the inner closed points of
+/// every seam, bucketed in cells of `reach` px, are looked up from each contour vertex.
 fn crotch_partners(
     model: &Model,
     rest: &[DVec3],
     contour: &[(u32, u32)],
     reach: f64,
-) -> Vec<Option<u32>> {
+) -> (Vec<Option<u32>>, Vec<bool>) {
     use std::collections::HashMap;
     if reach.is_nan() || reach <= 0.0 || model.seams.is_empty() {
-        return vec![None; contour.len()];
+        return (vec![None; contour.len()], vec![false; contour.len()]);
     }
     let cell = |p: DVec2| ((p.x / reach).floor() as i64, (p.y / reach).floor() as i64);
     // Cell → (point, host, child).
@@ -544,17 +553,19 @@ fn crotch_partners(
             let p = rest[v as usize].truncate();
             let (cx, cy) = cell(p);
             let mut best: Option<(f64, u32)> = None;
+            let mut near = false;
             for dx in -1..=1 {
                 for dy in -1..=1 {
                     for &(q, host, child) in lips.get(&(cx + dx, cy + dy)).into_iter().flatten() {
                         let d = q.distance(p);
+                        near |= d <= reach;
                         if host == part && d <= reach && best.is_none_or(|(bd, _)| d < bd) {
                             best = Some((d, child));
                         }
                     }
                 }
             }
-            best.map(|(_, child)| child)
+            (best.map(|(_, child)| child), near)
         })
-        .collect()
+        .unzip()
 }
