@@ -10,8 +10,8 @@
 //! `front_view` is every edge seen in the drawn view: not covered by another face more than
 //! [`COVER_PX`] in front of its midpoint. Most of a settled model's folds are not: they lie where
 //! a child's other side meets its host's covered sheet at lip B, inside the child's or the host's
-//! volume (of 381 folded edges in 300 settled generated characters, 300 were covered from the
-//! front and 268 from the back too), so the figure a user sees is a different one from the figure
+//! volume (of 210 folded edges in 300 settled generated characters, 147 were covered from the
+//! front and 126 from the back too), so the figure a user sees is a different one from the figure
 //! of every edge.
 
 use super::Model;

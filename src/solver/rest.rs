@@ -31,8 +31,9 @@ pub struct SolverParams {
     pub margin: f64,
     /// Distance from a seam end over which the margin fades in (px).
     pub margin_falloff: f64,
-    /// How near its crotch (px, in xy) a host's drawn contour is layered against the child's
-    /// far surface instead of its near one (see [`RestModel::crotch_partner`]).
+    /// How near a crotch (px, in xy) a drawn contour is layered against the far surface of the
+    /// child, and of any part in front, instead of the near one (see
+    /// [`RestModel::crotch_partner`]).
     pub crotch_reach: f64,
     /// ARAP weight factor on every face with a corner on a seam (lip A, lip B or an end).
     ///
