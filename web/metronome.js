@@ -11,6 +11,10 @@ export function useMetronomeModule(mod) {
 
 const LOOKAHEAD_MS = 120;
 const TICK_MS = 25;
+// A fall of the audio clock's offset from the page clock larger than this (s) is a real one
+// (the context was suspended, or the two clocks drifted that far apart): the offset starts
+// afresh from it.
+const OFFSET_RESET_S = 0.1;
 
 export class Metronome {
   /** `clock(nowMs)` gives `[clockMs, cycleMs or NaN, bpm]` while it should click, else
@@ -22,6 +26,7 @@ export class Metronome {
     this.ctx = null;
     this.timer = 0;
     this.lastAt = -Infinity;   // audio time (s) of the last click scheduled
+    this.offset = NaN;         // audio clock − page clock (s), see audioNow
     this.clicks = [];          // the last few: {at (ms, audio clock), index, of, periodMs}
   }
 
@@ -40,13 +45,27 @@ export class Metronome {
     }
     this.started();
     this.lastAt = -Infinity;
+    this.offset = NaN;
     this.timer = setInterval(() => this.schedule(), TICK_MS);
     this.schedule();
   }
 
+  /** The audio clock (s) at page time `nowMs`. `ctx.currentTime` moves in steps — render
+   *  quanta, and tens of ms where the output is a fake device (a headless browser) or the
+   *  machine is busy — and is never ahead of the audio clock, so the largest offset from the
+   *  page clock seen is the truest: a click's time then follows the page clock, not the steps
+   *  (read straight off `currentTime`, a late step moved a free-running click 33–109 ms early). */
+  audioNow(nowMs) {
+    const off = this.ctx.currentTime - nowMs / 1000;
+    if (!(off <= this.offset) || off < this.offset - OFFSET_RESET_S) this.offset = off;
+    return nowMs / 1000 + this.offset;
+  }
+
   schedule() {
     if (!this.on || !this.ctx) return;
-    const c = this.clock(performance.now());
+    const nowMs = performance.now();
+    const audioNow = this.audioNow(nowMs);
+    const c = this.clock(nowMs);
     if (!c) { this.lastAt = -Infinity; return; }
     const [clockMs, cycleMs, bpm] = c;
     const [inMs, index, of, periodMs] = metronomeNextBeat(clockMs, cycleMs, bpm);
@@ -54,7 +73,7 @@ export class Metronome {
     // output can add 100–200 ms).
     const latency = this.ctx.outputLatency || this.ctx.baseLatency || 0;
     if (inMs > LOOKAHEAD_MS + latency * 1000) return;
-    let at = this.ctx.currentTime + Math.max(0, inMs / 1000 - latency);
+    let at = Math.max(this.ctx.currentTime, audioNow + inMs / 1000 - latency);
     const period = periodMs / 1000;
     // One click per beat: the next beat is the one a period after the last scheduled.
     if (at < this.lastAt + period * 0.5) return;
