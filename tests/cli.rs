@@ -395,13 +395,13 @@ fn fuzz_prints_one_line_of_counts() {
     assert_eq!(c["settled"], false, "{c}");
     // After the depth settle: the same characters, other figures (the settle moves the
     // surface), and none of these two folded (they were, before the crotch rule).
-    let fuzz_creases = |extra: &[&str]| {
+    let fuzz_creases = |count: &str, seed: &str, extra: &[&str]| {
         let mut args = vec![
             "fuzz",
             "--count",
-            "1",
+            count,
             "--seed",
-            "8",
+            seed,
             "--hostile",
             "0",
             "--crease",
@@ -412,7 +412,10 @@ fn fuzz_prints_one_line_of_counts() {
         let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
         v["crease"].clone()
     };
-    let (rest, settled) = (fuzz_creases(&[]), fuzz_creases(&["--settle"]));
+    let (rest, settled) = (
+        fuzz_creases("1", "8", &[]),
+        fuzz_creases("1", "8", &["--settle"]),
+    );
     assert_eq!(settled["settled"], true, "{settled}");
     assert_eq!(settled["models"], 1, "{settled}");
     assert_ne!(
@@ -423,20 +426,7 @@ fn fuzz_prints_one_line_of_counts() {
     assert_eq!(settled["folded_seen_from_the_front"], 0, "{settled}");
     // Of the folded characters, those with a fold the drawn view shows (what it leaves out is
     // tested in tests/modeling.rs, `the_front_view_figures_leave_out_what_is_covered`).
-    let (code, stdout, stderr) = mm(&[
-        "fuzz",
-        "--count",
-        "20",
-        "--seed",
-        "0",
-        "--hostile",
-        "0",
-        "--crease",
-        "--settle",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
-    let c = &v["crease"];
+    let c = fuzz_creases("20", "0", &["--settle"]);
     let (folded, seen) = (
         c["folded_over_150_deg"].as_u64().unwrap(),
         c["folded_seen_from_the_front"].as_u64().unwrap(),

@@ -49,8 +49,18 @@ struct Tally {
     max_seed: u64,
     failed: Vec<Value>,
     by_kind: BTreeMap<String, ([usize; 3], f64)>,
-    /// With `--crease`: (seed, p99°, max°, max° of the edges seen from the front) of each generated character's model, at rest or settled.
-    creases: Vec<(u64, f64, f64, f64)>,
+    /// With `--crease`: each generated character's crease figures, at rest or settled.
+    creases: Vec<CreaseFigures>,
+}
+
+/// One character's crease figures (degrees), for the summary.
+#[derive(Clone, Copy)]
+struct CreaseFigures {
+    seed: u64,
+    p99: f64,
+    max: f64,
+    /// The largest angle among the edges seen from the front.
+    seen_max: f64,
 }
 
 #[derive(Clone, Copy)]
@@ -73,7 +83,7 @@ fn run_case(
     params: &ReconstructParams,
     clock: &dyn Clock,
     creases: Creases,
-) -> (Outcome, String, Option<(f64, f64, f64)>) {
+) -> (Outcome, String, Option<CreaseFigures>) {
     match case {
         Case::Character(seed) => {
             let c = characters::character(seed);
@@ -94,11 +104,12 @@ fn run_case(
                         }
                     }
                 };
-                figures = Some((
-                    report.all.p99_deg,
-                    report.all.max_deg,
-                    report.front_view.max_deg,
-                ));
+                figures = Some(CreaseFigures {
+                    seed,
+                    p99: report.all.p99_deg,
+                    max: report.all.max_deg,
+                    seen_max: report.front_view.max_deg,
+                });
             });
             if let Some(e) = settle_failed {
                 outcome = Outcome::Failure(e);
@@ -192,8 +203,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
                             (Some("panic".to_string()), None)
                         }
                         Ok((outcome, kind, creases)) => {
-                            if let Some((p99, max, seen)) = creases {
-                                t.creases.push((case_seed, p99, max, seen));
+                            if let Some(figures) = creases {
+                                t.creases.push(figures);
                             }
                             let slot = match &outcome {
                                 Outcome::Model | Outcome::Warnings(_) => 0,
@@ -294,30 +305,30 @@ fn return_failure(t: &mut Tally, seed: u64, hostile: bool, why: &str) {
 }
 
 /// Median and worst of the characters' crease figures, with the worst ones' seeds.
-fn crease_summary(mut c: Vec<(u64, f64, f64, f64)>) -> Value {
+fn crease_summary(mut c: Vec<CreaseFigures>) -> Value {
     if c.is_empty() {
         return json!({"models": 0});
     }
-    let mut folded: Vec<u64> = c.iter().filter(|x| x.2 > 150.0).map(|x| x.0).collect();
+    let mut folded: Vec<u64> = c.iter().filter(|x| x.max > 150.0).map(|x| x.seed).collect();
     folded.sort_unstable();
-    let seen = c.iter().filter(|x| x.3 > 150.0).count();
-    c.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    let seen = c.iter().filter(|x| x.seen_max > 150.0).count();
+    c.sort_by(|a, b| a.p99.total_cmp(&b.p99).then(a.seed.cmp(&b.seed)));
     let worst_p99 = c[c.len() - 1];
     let worst_max = c
         .iter()
         .copied()
-        .max_by(|a, b| a.2.total_cmp(&b.2).then(b.0.cmp(&a.0)))
+        .max_by(|a, b| a.max.total_cmp(&b.max).then(b.seed.cmp(&a.seed)))
         .unwrap_or(worst_p99);
-    let mut maxes: Vec<f64> = c.iter().map(|x| x.2).collect();
+    let mut maxes: Vec<f64> = c.iter().map(|x| x.max).collect();
     maxes.sort_by(f64::total_cmp);
     json!({
         "models": c.len(),
-        "p99_deg_median": c[c.len() / 2].1,
-        "p99_deg_worst": worst_p99.1,
-        "p99_deg_worst_seed": worst_p99.0,
+        "p99_deg_median": c[c.len() / 2].p99,
+        "p99_deg_worst": worst_p99.p99,
+        "p99_deg_worst_seed": worst_p99.seed,
         "max_deg_median": maxes[maxes.len() / 2],
-        "max_deg_worst": worst_max.2,
-        "max_deg_worst_seed": worst_max.0,
+        "max_deg_worst": worst_max.max,
+        "max_deg_worst_seed": worst_max.seed,
         "folded_over_150_deg": folded.len(),
         "folded_seen_from_the_front": seen,
         "folded_seeds": folded.iter().take(LISTED_FOLDS).collect::<Vec<_>>(),

@@ -430,6 +430,7 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         .filter(|_| images.background);
     let view = project.settings.view.filter(view_fits);
     let title = plain_text::mend(&project.title, MAX_TITLE_BYTES);
+    let look = looks(&project.settings);
     let mut flags = 0;
     for (on, bit) in [
         (!title.is_empty(), FLAG_TITLE),
@@ -438,7 +439,7 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         (background.is_some(), FLAG_BACKGROUND),
         (s.loop_s.is_some(), FLAG_LOOP),
         (!s.layer_keys.is_empty(), FLAG_LAYER_KEYS),
-        (looks(&project.settings) != 0, FLAG_LOOKS),
+        (look != 0, FLAG_LOOKS),
     ] {
         if on {
             flags |= bit;
@@ -488,8 +489,8 @@ pub fn payload(project: &Project, images: Images) -> Result<Vec<u8>, ShareLinkEr
         bits |= SETTING_FULL_ROTATIONS;
     }
     w.0.push(bits);
-    if looks(st) != 0 {
-        w.0.push(looks(st));
+    if look != 0 {
+        w.0.push(look);
     }
     if let Some(v) = view {
         for x in [v.scale, v.ox, v.oy, v.yaw, v.pitch] {

@@ -123,9 +123,8 @@ impl LayerSearch {
         self.grid.update(xy, &m.faces, self.cell);
         let margin = rest.params.margin;
         let blending = order.pairs.iter().any(|o| o.slack > 0.0);
-        for (k, (&(v, part), &crotch)) in rest.contour.iter().zip(&rest.crotch_partner).enumerate()
-        {
-            let near_crotch = rest.near_crotch[k];
+        let per_contour = rest.crotch_partner.iter().zip(&rest.near_crotch);
+        for (&(v, part), (&crotch, &near_crotch)) in rest.contour.iter().zip(per_contour) {
             let p = xy[v as usize];
             if !p.is_finite() {
                 continue;
