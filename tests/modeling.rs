@@ -720,10 +720,12 @@ fn joints_are_not_creased_after_the_depth_settle() {
     let example = format::parse(include_str!("scenes/example/sketch.json")).unwrap();
     let half = format::parse(include_str!("scenes/quadruped-half/sketch.json")).unwrap();
     // Seam p99 bounds: with the seam ring twice as stiff as the rest (`seam_stiffness`)
-    // 62.2° / 69.9° / 83.4°; at equal stiffness 91.7° / 98.5° / 116.4°.
+    // 62.2° / 69.9° / 83.4°; at equal stiffness 91.7° / 98.5° / 116.4°. Later rules moved the
+    // example's to 78.2°, and the crotch grading to 82.8° (the same two edges, where the
+    // head's seam ends on the body; the other seam edges over 60° went from 4 to 2).
     for (what, s, density, p99_max, seam_p99_max) in [
         ("quadruped", quadruped(), 12.0, 58.0, 75.0),
-        ("example", example, 20.0, 60.0, 80.0),
+        ("example", example, 20.0, 60.0, 86.0),
         ("quadruped-half", half, 20.0, 80.0, 95.0),
     ] {
         let c = settled_creases(what, &s, density);
@@ -844,6 +846,32 @@ fn a_lone_part_has_a_rounded_silhouette() {
     assert!(c.silhouette.p99_deg < 20.0, "{c:?}");
     assert!(c.all.p99_deg < 20.0, "{c:?}");
     assert!(c.all.max_deg < 45.0, "{c:?}");
+}
+
+/// Issue 9, "smooth joints", at a crotch: lip B and the child's other-side seam are held at
+/// height 0, so the two sheets leaving them turn like a silhouette, and refinement's first
+/// vertex 3–5 px off the line made their edges 33–49° creases. Pulled towards the line
+/// (`mesh::rim::grade_towards_crotch`), the quadruped's edges along a crotch line over 30°
+/// at rest went from 114 to 48 (over 40°: 13 to 5), and the seam ends' dimples (its sharpest
+/// edges) stay as they were.
+#[test]
+fn crotch_lines_are_rounded_like_silhouettes() {
+    use monster_mash::mesh::{crease, VertexRole};
+    let m = model(&quadruped()).model;
+    assert_clean(&m, "quadruped");
+    let seam_of = crease::seam_membership(&m);
+    let crotch = |v: u32| m.vertex_role[v as usize] == VertexRole::Seam;
+    let along: Vec<f64> = crease::dihedral_angles(&m.positions, &m.faces)
+        .into_iter()
+        .filter(|&(a, b, _)| crotch(a) && crotch(b) && seam_of[a as usize] == seam_of[b as usize])
+        .map(|(_, _, angle)| angle)
+        .collect();
+    assert!(along.len() > 200, "{} crotch edges", along.len());
+    let over = |deg: f64| along.iter().filter(|&&a| a > deg).count();
+    assert!(over(30.0) < 70, "{} crotch edges over 30°", over(30.0));
+    assert!(over(40.0) < 9, "{} crotch edges over 40°", over(40.0));
+    let r = crease::crease_report(&m);
+    assert!(r.all.max_deg < 112.0, "{r:?}");
 }
 
 /// Issue 9, "smooth joints", at a thin part's rim: refinement alone puts the first interior

@@ -252,14 +252,26 @@ pub fn grade_towards_silhouette(
 /// Whether face `f`, with vertex `v` at `at`, keeps its orientation and every angle's sine
 /// above `min_sin` (faces are counter-clockwise in raw coordinates).
 fn well_shaped(mesh: &SideMesh, f: [u32; 3], v: usize, at: DVec2, min_sin: f64) -> bool {
+    well_shaped_in(&mesh.points, f, v, at, min_sin, 1.0)
+}
+
+/// As [`well_shaped`] over any point list, for faces whose orientation has sign `sign`.
+fn well_shaped_in(
+    points: &[DVec2],
+    f: [u32; 3],
+    v: usize,
+    at: DVec2,
+    min_sin: f64,
+    sign: f64,
+) -> bool {
     let p = f.map(|i| {
         if i as usize == v {
             at
         } else {
-            mesh.points[i as usize]
+            points[i as usize]
         }
     });
-    let twice_area = orient(p[0], p[1], p[2]);
+    let twice_area = sign * orient(p[0], p[1], p[2]);
     if twice_area <= 0.0 {
         return false;
     }
@@ -269,6 +281,119 @@ fn well_shaped(mesh: &SideMesh, f: [u32; 3], v: usize, at: DVec2, min_sin: f64) 
         let l = (b - a).length() * (c - a).length();
         l > 0.0 && twice_area / l >= min_sin
     })
+}
+
+/// Moves the free vertices next to a crotch line towards it, as [`grade_towards_silhouette`]
+/// does next to a drawn contour.
+///
+/// Why: lip B and the child's other-side seam are held at height 0 (see
+/// [`super::stitch`]), so the host's surface under the child and the child's other side leave
+/// them with the square-root profile's vertical tangent, a rounded fold inside the volume
+/// exactly like a silhouette. Refinement leaves the first vertex next to that line 3–5 px away,
+/// which gave the quadruped's lip-B edges 33–49° creases, the largest group of its sharp edges
+/// after the rims. The lines are only known once the sides are stitched, so this works on the
+/// assembly rather than per side.
+///
+/// - `positions`: every vertex (canvas px), moved in place;
+/// - `faces`: the assembly's faces (front faces clockwise in raw coordinates, back faces
+///   counter-clockwise: each keeps the sign it has);
+/// - `free`: per vertex, whether it may move (interior vertices of one surface);
+/// - `lines`: each crotch line's vertices in order (seam end, lip B or the other-side copies,
+///   seam end). A vertex moves only when every fixed vertex of its star lies on these lines.
+pub fn grade_towards_crotch(
+    positions: &mut [DVec2],
+    faces: &[[u32; 3]],
+    free: &[bool],
+    lines: &[Vec<u32>],
+) {
+    let n = positions.len();
+    if free.len() != n || lines.is_empty() {
+        return;
+    }
+    // Per line vertex: its neighbours along every line through it.
+    let mut along: Vec<Vec<u32>> = vec![Vec::new(); n];
+    let mut inner = vec![false; n];
+    for line in lines {
+        for w in line.windows(2) {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            if a >= n || b >= n {
+                return;
+            }
+            along[a].push(w[1]);
+            along[b].push(w[0]);
+        }
+        if line.len() > 2 {
+            for &v in &line[1..line.len() - 1] {
+                inner[v as usize] = true;
+            }
+        }
+    }
+    let mut star: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (fi, f) in faces.iter().enumerate() {
+        for &v in f {
+            star[v as usize].push(fi as u32);
+        }
+    }
+    let min_sin = MIN_ANGLE_DEG.to_radians().sin();
+    for v in 0..n {
+        if !free[v] || star[v].is_empty() {
+            continue;
+        }
+        let mut touches_line = false;
+        let mut touches_other = false;
+        for &fi in &star[v] {
+            for &w in &faces[fi as usize] {
+                let w = w as usize;
+                if w == v || free[w] {
+                    continue;
+                }
+                // A seam end is a point pin where four surfaces meet: its dimple is the
+                // model's sharpest edge, and moving a vertex of it sharpens it further.
+                if inner[w] {
+                    touches_line = true;
+                } else {
+                    touches_other = true;
+                }
+            }
+        }
+        if !touches_line || touches_other {
+            continue;
+        }
+        let p = positions[v];
+        let mut nearest: Option<(f64, DVec2)> = None;
+        for &fi in &star[v] {
+            for &w in &faces[fi as usize] {
+                let w = w as usize;
+                if !inner[w] {
+                    continue;
+                }
+                for &u in &along[w] {
+                    let q = closest_on_segment(p, positions[w], positions[u as usize]);
+                    let d = p.distance_squared(q);
+                    if nearest.is_none_or(|(best, _)| d < best) {
+                        nearest = Some((d, q));
+                    }
+                }
+            }
+        }
+        let Some((_, q)) = nearest else { continue };
+        let signs: Vec<f64> = star[v]
+            .iter()
+            .map(|&fi| {
+                let [a, b, c] = faces[fi as usize].map(|i| positions[i as usize]);
+                orient(a, b, c).signum()
+            })
+            .collect();
+        for share in [RIM_PULL, 0.5 * (1.0 + RIM_PULL)] {
+            let moved = q + share * (p - q);
+            if star[v].iter().zip(&signs).all(|(&fi, &sign)| {
+                well_shaped_in(positions, faces[fi as usize], v, moved, min_sin, sign)
+            }) {
+                positions[v] = moved;
+                break;
+            }
+        }
+    }
 }
 
 #[cfg(test)]

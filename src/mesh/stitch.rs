@@ -24,7 +24,7 @@
 //! surface is dimpled towards the end point (held at 0), and a layering row holding the contour
 //! in front of that dimple dragged the child's other side through lip B.
 
-use super::rim::grade_towards_silhouette;
+use super::rim::{grade_towards_crotch, grade_towards_silhouette};
 use super::triangulate::{
     triangulate_side_with_rims, Density, TriangulateError, DEFAULT_INTERIOR_EDGE,
 };
@@ -322,6 +322,29 @@ pub fn assemble(
             closed: with(&lips[r][2]),
         });
     }
+    let lines: Vec<Vec<u32>> = ids
+        .a
+        .seams
+        .iter()
+        .zip(&lips)
+        .flat_map(|(seam, l)| {
+            let (first, last) = (seam.vertices[0], seam.vertices[seam.vertices.len() - 1]);
+            let line = |inner: &[u32]| {
+                let mut v = vec![first];
+                v.extend_from_slice(inner);
+                v.push(last);
+                v
+            };
+            [line(&l[1]), line(&l[2])]
+        })
+        .collect();
+    let free: Vec<bool> = ids
+        .a
+        .vertex_role
+        .iter()
+        .map(|&r| r == VertexRole::Interior)
+        .collect();
+    grade_towards_crotch(&mut ids.a.positions, &ids.a.faces, &free, &lines);
     split_fins(&mut ids.a);
     Ok(ids.a)
 }
