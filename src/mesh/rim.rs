@@ -20,6 +20,7 @@
 use super::triangulate::SideMesh;
 use crate::geometry::band_index::BandIndex;
 use crate::geometry::polygon::{closest_on_segment, orient, point_in_polygon, signed_area};
+use crate::linalg::buckets::Buckets;
 use glam::DVec2;
 
 /// The first ring's distance from the contour as a share of the local half-width w. The rim's
@@ -188,17 +189,18 @@ pub fn grade_towards_silhouette(
     if start != own {
         return;
     }
-    let mut star: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for (fi, f) in mesh.faces.iter().enumerate() {
-        for &v in f {
-            star[v as usize].push(fi as u32);
+    let star = Buckets::build(n, |sink| {
+        for (fi, f) in mesh.faces.iter().enumerate() {
+            for &v in f {
+                sink(v as usize, fi as u32);
+            }
         }
-    }
+    });
     let min_sin = MIN_ANGLE_DEG.to_radians().sin();
     for v in first_steiner..n {
         let mut touches_silhouette = false;
         let mut touches_other = false;
-        for &fi in &star[v] {
+        for &fi in star.of(v) {
             for &w in &mesh.faces[fi as usize] {
                 let w = w as usize;
                 if w == v {
@@ -216,7 +218,7 @@ pub fn grade_towards_silhouette(
         }
         let p = mesh.points[v];
         let mut nearest: Option<(f64, DVec2)> = None;
-        for &fi in &star[v] {
+        for &fi in star.of(v) {
             for &w in &mesh.faces[fi as usize] {
                 let w = w as usize;
                 if w >= own || !silhouette[w] {
@@ -238,7 +240,8 @@ pub fn grade_towards_silhouette(
         let Some((_, q)) = nearest else { continue };
         for share in [RIM_PULL, 0.5 * (1.0 + RIM_PULL)] {
             let moved = q + share * (p - q);
-            if star[v]
+            if star
+                .of(v)
                 .iter()
                 .all(|&fi| well_shaped(mesh, mesh.faces[fi as usize], v, moved, min_sin))
             {
@@ -310,38 +313,54 @@ pub fn grade_towards_crotch(
     if free.len() != n || lines.is_empty() {
         return;
     }
-    // Per line vertex: its neighbours along every line through it.
-    let mut along: Vec<Vec<u32>> = vec![Vec::new(); n];
-    let mut inner = vec![false; n];
+    // Per inner line vertex: its two neighbours along the line (line ends are not inner: a
+    // vertex next to one does not move).
+    let mut along: Vec<Option<[u32; 2]>> = vec![None; n];
     for line in lines {
-        for w in line.windows(2) {
-            let (a, b) = (w[0] as usize, w[1] as usize);
-            if a >= n || b >= n {
-                return;
-            }
-            along[a].push(w[1]);
-            along[b].push(w[0]);
+        if line.iter().any(|&v| v as usize >= n) {
+            return;
         }
-        if line.len() > 2 {
-            for &v in &line[1..line.len() - 1] {
-                inner[v as usize] = true;
+        for w in line.windows(3) {
+            along[w[1] as usize] = Some([w[0], w[2]]);
+        }
+    }
+    // Only the free vertices of faces on a line can move: number them, and gather their stars
+    // in one pass over the faces (a star per vertex of the whole model cost more than the
+    // grading itself).
+    let mut slot = vec![u32::MAX; n];
+    let mut candidates: Vec<u32> = Vec::new();
+    for f in faces {
+        if f.iter().any(|&w| along[w as usize].is_some()) {
+            for &v in f {
+                if free[v as usize] && slot[v as usize] == u32::MAX {
+                    slot[v as usize] = candidates.len() as u32;
+                    candidates.push(v);
+                }
             }
         }
     }
-    let mut star: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for (fi, f) in faces.iter().enumerate() {
-        for &v in f {
-            star[v as usize].push(fi as u32);
-        }
+    if candidates.is_empty() {
+        return;
     }
+    // In vertex order: each move sees the moves before it.
+    candidates.sort_unstable();
+    for (c, &v) in candidates.iter().enumerate() {
+        slot[v as usize] = c as u32;
+    }
+    let star = Buckets::build(candidates.len(), |sink| {
+        for (fi, f) in faces.iter().enumerate() {
+            for &v in f {
+                sink(slot[v as usize] as usize, fi as u32);
+            }
+        }
+    });
     let min_sin = MIN_ANGLE_DEG.to_radians().sin();
-    for v in 0..n {
-        if !free[v] || star[v].is_empty() {
-            continue;
-        }
+    for (c, &v) in candidates.iter().enumerate() {
+        let v = v as usize;
+        let star = star.of(c);
         let mut touches_line = false;
         let mut touches_other = false;
-        for &fi in &star[v] {
+        for &fi in star {
             for &w in &faces[fi as usize] {
                 let w = w as usize;
                 if w == v || free[w] {
@@ -349,7 +368,7 @@ pub fn grade_towards_crotch(
                 }
                 // A seam end is a point pin where four surfaces meet: its dimple is the
                 // model's sharpest edge, and moving a vertex of it sharpens it further.
-                if inner[w] {
+                if along[w].is_some() {
                     touches_line = true;
                 } else {
                     touches_other = true;
@@ -361,14 +380,13 @@ pub fn grade_towards_crotch(
         }
         let p = positions[v];
         let mut nearest: Option<(f64, DVec2)> = None;
-        for &fi in &star[v] {
+        for &fi in star {
             for &w in &faces[fi as usize] {
-                let w = w as usize;
-                if !inner[w] {
+                let Some(ends) = along[w as usize] else {
                     continue;
-                }
-                for &u in &along[w] {
-                    let q = closest_on_segment(p, positions[w], positions[u as usize]);
+                };
+                for u in ends {
+                    let q = closest_on_segment(p, positions[w as usize], positions[u as usize]);
                     let d = p.distance_squared(q);
                     if nearest.is_none_or(|(best, _)| d < best) {
                         nearest = Some((d, q));
@@ -377,7 +395,7 @@ pub fn grade_towards_crotch(
             }
         }
         let Some((_, q)) = nearest else { continue };
-        let signs: Vec<f64> = star[v]
+        let signs: Vec<f64> = star
             .iter()
             .map(|&fi| {
                 let [a, b, c] = faces[fi as usize].map(|i| positions[i as usize]);
@@ -386,7 +404,7 @@ pub fn grade_towards_crotch(
             .collect();
         for share in [RIM_PULL, 0.5 * (1.0 + RIM_PULL)] {
             let moved = q + share * (p - q);
-            if star[v].iter().zip(&signs).all(|(&fi, &sign)| {
+            if star.iter().zip(&signs).all(|(&fi, &sign)| {
                 well_shaped_in(positions, faces[fi as usize], v, moved, min_sin, sign)
             }) {
                 positions[v] = moved;
