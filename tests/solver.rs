@@ -74,7 +74,8 @@ fn rest_pose_is_a_fixed_point_with_zero_energy() {
         .map(|(a, b)| a.distance(*b))
         .fold(0.0, f64::max);
     assert!(moved < 1e-6, "moved {moved} px");
-    assert!(r.energy < 1e-9, "energy {}", r.energy);
+    let energy = solver.energy();
+    assert!(energy < 1e-9, "energy {energy}");
     assert_eq!(r.active_constraints, 0);
 }
 
@@ -130,8 +131,9 @@ fn moving_all_pins_rigidly_moves_the_mesh_rigidly() {
         worst < 0.05,
         "largest deviation from the rigid motion {worst} px"
     );
-    let r = solver.step(BIG, &NoClock).unwrap();
-    assert!(r.energy < 1e-3, "energy {}", r.energy);
+    solver.step(BIG, &NoClock).unwrap();
+    let energy = solver.energy();
+    assert!(energy < 1e-3, "energy {energy}");
 }
 
 #[test]
@@ -391,8 +393,8 @@ fn full_rotations_pose_without_breaking_the_surface() {
         &[(DVec2::new(300.0, 250.0), DVec2::new(250.0, 210.0))],
     );
     for _ in 0..30 {
-        let r = solver.step(BIG, &NoClock).unwrap();
-        assert!(r.energy.is_finite());
+        solver.step(BIG, &NoClock).unwrap();
+        assert!(solver.energy().is_finite());
     }
     assert_clean(&solver.posed_model(), "full rotations");
 }
@@ -425,8 +427,8 @@ fn bad_pins_give_clear_results() {
     assert_eq!(t.len(), 3);
     let mut s2 = solver;
     s2.set_pins(&t).unwrap();
-    let r = s2.step(BIG, &NoClock).unwrap();
-    assert!(r.energy.is_finite() && s2.positions().iter().all(|p| p.is_finite()));
+    s2.step(BIG, &NoClock).unwrap();
+    assert!(s2.energy().is_finite() && s2.positions().iter().all(|p| p.is_finite()));
 }
 
 #[test]
@@ -459,8 +461,8 @@ fn a_mesh_with_no_interior_vertices_does_not_break_the_solver() {
     let mut solver = ArapL::new(m, SolverParams::default()).unwrap();
     solver.set_pins(&[(0, DVec2::new(5.0, 5.0), None)]).unwrap();
     for _ in 0..10 {
-        let r = solver.step(BIG, &NoClock).unwrap();
-        assert!(r.energy.is_finite());
+        solver.step(BIG, &NoClock).unwrap();
+        assert!(solver.energy().is_finite());
     }
     assert!(solver.positions().iter().all(|p| p.is_finite()));
     // Every vertex pinned: nothing left to solve, still fine.

@@ -92,7 +92,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         warnings.push(json!({"pin": a, "index": b, "message": "pins hold the same vertex with different targets; the first wins"}));
     }
     solver.set_pins(&t).map_err(|e| e.to_string())?;
-    let frame_log = |frame: usize, r: &crate::solver::StepReport| {
+    // The energy is asked for separately: a step no longer reports it (nothing shown needs it).
+    let frame_log = |frame: usize, r: &crate::solver::StepReport, energy: f64| {
         super::emit(
             &json!({
                 "frame": frame,
@@ -100,7 +101,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 "max_violation_px": r.max_violation,
                 "active_constraints": r.active_constraints,
                 "numeric_factorizations": r.numeric_factorizations,
-                "energy": r.energy,
+                "energy": energy,
             })
             .to_string(),
         )
@@ -109,14 +110,14 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let r0 = solver
         .step(Budget::ms(budget), &clock)
         .map_err(|e| e.to_string())?;
-    frame_log(0, &r0)?;
+    frame_log(0, &r0, solver.energy())?;
     for f in 1..=frames {
         let (t, _) = targets(&solver.rest.model, &at_frame(f));
         solver.set_pins(&t).map_err(|e| e.to_string())?;
         let r = solver
             .step(Budget::ms(budget), &clock)
             .map_err(|e| e.to_string())?;
-        frame_log(f, &r)?;
+        frame_log(f, &r, solver.energy())?;
     }
     let t1 = clock.now_ms();
     let (settle_frames, last) = solver

@@ -50,8 +50,6 @@ impl Budget {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct StepReport {
     pub iterations: usize,
-    /// ARAP energy after the step (px²).
-    pub energy: f64,
     /// Worst layering violation, margin included (px; 0 when all hold).
     pub max_violation: f64,
     pub active_constraints: usize,
@@ -142,12 +140,6 @@ impl ArapL {
         }
         Ok(StepReport {
             iterations: rxy.iterations,
-            energy: rxy.energy
-                + if self.rest.params.full_rotations {
-                    0.0
-                } else {
-                    rz.energy
-                },
             max_violation: rz.max_violation,
             active_constraints: rz.active_constraints,
             numeric_factorizations: rxy.numeric_factorizations + rz.numeric_factorizations,
@@ -155,6 +147,18 @@ impl ArapL {
             converged: rz.converged,
             ms: clock.now_ms() - start,
         })
+    }
+
+    /// ARAP energy of the current positions (px²): the xy half's (all three components with
+    /// full rotations), plus the depth half's with planar ones. Not part of a step's report:
+    /// it costs as much as a right-hand side, and no frame shown needs it.
+    pub fn energy(&self) -> f64 {
+        self.xy.energy()
+            + if self.rest.params.full_rotations {
+                0.0
+            } else {
+                self.z.energy()
+            }
     }
 
     /// Phase times of both halves since the last call, then resets them.

@@ -122,10 +122,6 @@ impl XySolver {
                 0.8 * self.iteration_ms + 0.2 * dt
             };
         }
-        // Energy once per step, not per iteration: it costs as much as a right-hand side.
-        if report.iterations > 0 {
-            report.energy = self.energy();
-        }
         report.displacement = mean_displacement(&before, &self.xy);
         self.before = before;
         report.numeric_factorizations = self.system.take_new_factorizations();

@@ -192,7 +192,6 @@ impl ZSolver {
         self.last = qp;
         Ok(StepReport {
             iterations: qp.iterations,
-            energy: self.energy(),
             max_violation: qp.max_violation,
             active_constraints: qp.active,
             numeric_factorizations: self.system.take_new_factorizations(),

@@ -55,7 +55,6 @@ fn build(sketch_json: &str, density: f64) -> Result<Built, JsValue> {
 fn report(r: &StepReport) -> JsValue {
     let o = js_sys::Object::new();
     set(&o, "iterations", r.iterations as u32);
-    set(&o, "energy", r.energy);
     set(&o, "maxViolation", r.max_violation);
     set(&o, "active", r.active_constraints as u32);
     set(&o, "factorizations", r.numeric_factorizations as u32);
