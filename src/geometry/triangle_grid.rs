@@ -16,6 +16,17 @@ pub fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> Option<[f64; 3]> {
     Some([wa, wb, 1.0 - wa - wb])
 }
 
+/// A grid cell for `faces` (px): about two mean edge lengths in the canvas plane (each face's
+/// first edge stands for it), at least 1 px. A cell holds a handful of faces, so a query reads
+/// few candidates and a face spans few cells. `xy` gives a vertex's canvas position.
+pub fn cell_of_two_mean_edges(faces: &[[u32; 3]], xy: impl Fn(usize) -> DVec2) -> f64 {
+    let total: f64 = faces
+        .iter()
+        .map(|f| xy(f[0] as usize).distance(xy(f[1] as usize)))
+        .sum();
+    (2.0 * total / faces.len().max(1) as f64).max(1.0)
+}
+
 /// Triangles bucketed by the grid cells their bounding boxes overlap.
 #[derive(Debug, Clone, Default)]
 pub struct TriangleGrid {

@@ -15,7 +15,7 @@
 //! of every edge.
 
 use super::Model;
-use crate::geometry::triangle_grid::TriangleGrid;
+use crate::geometry::triangle_grid::{cell_of_two_mean_edges, TriangleGrid};
 use glam::{DVec2, DVec3};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -178,12 +178,7 @@ struct FrontCover<'a> {
 impl<'a> FrontCover<'a> {
     fn new(model: &'a Model) -> Self {
         let xy: Vec<DVec2> = model.positions.iter().map(|p| p.truncate()).collect();
-        // Cells of about two mean edge lengths.
-        let mut total = 0.0;
-        for f in &model.faces {
-            total += xy[f[0] as usize].distance(xy[f[1] as usize]);
-        }
-        let cell = (2.0 * total / model.faces.len().max(1) as f64).max(1.0);
+        let cell = cell_of_two_mean_edges(&model.faces, |v| xy[v]);
         let grid = TriangleGrid::build(&xy, &model.faces, cell);
         FrontCover { model, xy, grid }
     }

@@ -23,7 +23,7 @@
 use super::face_grid::FaceGrid;
 use super::layer_order::LayerOrder;
 use super::rest::RestModel;
-use crate::geometry::triangle_grid::barycentric;
+use crate::geometry::triangle_grid::{barycentric, cell_of_two_mean_edges};
 use crate::sketch::Side;
 use glam::DVec2;
 
@@ -60,15 +60,7 @@ pub struct LayerSearch {
 
 impl LayerSearch {
     pub fn new(rest: &RestModel) -> LayerSearch {
-        // Cells of about two mean edge lengths.
         let m = &rest.model;
-        let mut total = 0.0;
-        for f in &m.faces {
-            total += rest.rest[f[0] as usize]
-                .truncate()
-                .distance(rest.rest[f[1] as usize].truncate());
-        }
-        let mean = total / m.faces.len().max(1) as f64;
         let mut lo = vec![f64::INFINITY; m.parts.len()];
         let mut hi = vec![f64::NEG_INFINITY; m.parts.len()];
         for (p, &part) in rest.rest.iter().zip(&m.vertex_part) {
@@ -79,7 +71,7 @@ impl LayerSearch {
         }
         LayerSearch {
             grid: FaceGrid::default(),
-            cell: (2.0 * mean).max(1.0),
+            cell: cell_of_two_mean_edges(&m.faces, |v| rest.rest[v].truncate()),
             depth_extent: lo
                 .iter()
                 .zip(&hi)
