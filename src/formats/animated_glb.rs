@@ -29,7 +29,6 @@ use crate::mesh::Model;
 use glam::{DMat4, DVec3};
 use gltf_json as json;
 use json::validation::{Checked, USize64};
-use std::borrow::Cow;
 
 /// The most morph targets written (players blend every target each frame; 32 is far more than
 /// a loop of one or two motions needs at 0.1 px).
@@ -765,34 +764,5 @@ fn encode(
             i.buffer_view = Some(remap(v)?);
         }
     }
-    while !bin.len().is_multiple_of(4) {
-        bin.push(0);
-    }
-    if !bin.is_empty() {
-        root.push(json::Buffer {
-            byte_length: USize64(bin.len() as u64),
-            name: None,
-            uri: None,
-            extensions: None,
-            extras: Default::default(),
-        });
-    }
-    let scene = root.push(json::Scene {
-        extensions: None,
-        extras: Default::default(),
-        name: None,
-        nodes,
-    });
-    root.scene = Some(scene);
-    let json_text = json::serialize::to_vec(&root).map_err(|e| e.to_string())?;
-    let glb = gltf::binary::Glb {
-        header: gltf::binary::Header {
-            magic: *b"glTF",
-            version: 2,
-            length: 0,
-        },
-        json: Cow::Owned(json_text),
-        bin: (!bin.is_empty()).then_some(Cow::Owned(bin)),
-    };
-    glb.to_vec().map_err(|e| e.to_string())
+    super::glb::finish(root, bin, nodes)
 }

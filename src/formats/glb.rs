@@ -168,16 +168,28 @@ pub fn write_glb(model: &Model, space: Space) -> Result<Vec<u8>, String> {
             ..Default::default()
         }));
     }
+    finish(root, bin, nodes)
+}
+
+/// Pads the binary chunk to 4 bytes, adds its buffer (when there is one) and the scene of
+/// `nodes`, and writes the GLB container: the end of every GLB this crate writes.
+pub(crate) fn finish(
+    mut root: json::Root,
+    mut bin: Vec<u8>,
+    nodes: Vec<json::Index<json::Node>>,
+) -> Result<Vec<u8>, String> {
     while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
-    root.push(json::Buffer {
-        byte_length: USize64(bin.len() as u64),
-        name: None,
-        uri: None,
-        extensions: None,
-        extras: Default::default(),
-    });
+    if !bin.is_empty() {
+        root.push(json::Buffer {
+            byte_length: USize64(bin.len() as u64),
+            name: None,
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+    }
     let scene = root.push(json::Scene {
         extensions: None,
         extras: Default::default(),
@@ -193,7 +205,7 @@ pub fn write_glb(model: &Model, space: Space) -> Result<Vec<u8>, String> {
             length: 0,
         },
         json: Cow::Owned(json_text),
-        bin: Some(Cow::Owned(bin)),
+        bin: (!bin.is_empty()).then_some(Cow::Owned(bin)),
     };
     glb.to_vec().map_err(|e| e.to_string())
 }
