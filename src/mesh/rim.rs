@@ -196,7 +196,6 @@ pub fn grade_towards_silhouette(
             }
         }
     });
-    let min_sin = MIN_ANGLE_DEG.to_radians().sin();
     for v in first_steiner..n {
         let mut touches_silhouette = false;
         let mut touches_other = false;
@@ -238,28 +237,45 @@ pub fn grade_towards_silhouette(
             }
         }
         let Some((_, q)) = nearest else { continue };
-        for share in [RIM_PULL, 0.5 * (1.0 + RIM_PULL)] {
-            let moved = q + share * (p - q);
-            if star
-                .of(v)
-                .iter()
-                .all(|&fi| well_shaped(mesh, mesh.faces[fi as usize], v, moved, min_sin))
-            {
-                mesh.points[v] = moved;
-                break;
-            }
+        // A side's faces are all counter-clockwise.
+        pull_towards(&mut mesh.points, &mesh.faces, star.of(v), v, q, Some(1.0));
+    }
+}
+
+/// Moves vertex `v` towards `q` to [`RIM_PULL`] of its distance, or halfway to that, or not at
+/// all: the first that leaves every face of its star (`star`, indices into `faces`) with
+/// orientation sign `sign` (`None`: the sign each face has before the move) and no angle under
+/// [`MIN_ANGLE_DEG`].
+fn pull_towards(
+    points: &mut [DVec2],
+    faces: &[[u32; 3]],
+    star: &[u32],
+    v: usize,
+    q: DVec2,
+    sign: Option<f64>,
+) {
+    let min_sin = MIN_ANGLE_DEG.to_radians().sin();
+    let p = points[v];
+    for share in [RIM_PULL, 0.5 * (1.0 + RIM_PULL)] {
+        let moved = q + share * (p - q);
+        let shaped = star.iter().all(|&fi| {
+            let f = faces[fi as usize];
+            let sign = sign.unwrap_or_else(|| {
+                let [a, b, c] = f.map(|i| points[i as usize]);
+                orient(a, b, c).signum()
+            });
+            well_shaped(points, f, v, moved, min_sin, sign)
+        });
+        if shaped {
+            points[v] = moved;
+            return;
         }
     }
 }
 
-/// Whether face `f`, with vertex `v` at `at`, keeps its orientation and every angle's sine
-/// above `min_sin` (faces are counter-clockwise in raw coordinates).
-fn well_shaped(mesh: &SideMesh, f: [u32; 3], v: usize, at: DVec2, min_sin: f64) -> bool {
-    well_shaped_in(&mesh.points, f, v, at, min_sin, 1.0)
-}
-
-/// As [`well_shaped`] over any point list, for faces whose orientation has sign `sign`.
-fn well_shaped_in(
+/// Whether face `f`, with vertex `v` at `at`, keeps orientation sign `sign` (+1 for
+/// counter-clockwise in raw coordinates) and every angle's sine above `min_sin`.
+fn well_shaped(
     points: &[DVec2],
     f: [u32; 3],
     v: usize,
@@ -354,7 +370,6 @@ pub fn grade_towards_crotch(
             }
         }
     });
-    let min_sin = MIN_ANGLE_DEG.to_radians().sin();
     for (c, &v) in candidates.iter().enumerate() {
         let v = v as usize;
         let star = star.of(c);
@@ -395,22 +410,8 @@ pub fn grade_towards_crotch(
             }
         }
         let Some((_, q)) = nearest else { continue };
-        let signs: Vec<f64> = star
-            .iter()
-            .map(|&fi| {
-                let [a, b, c] = faces[fi as usize].map(|i| positions[i as usize]);
-                orient(a, b, c).signum()
-            })
-            .collect();
-        for share in [RIM_PULL, 0.5 * (1.0 + RIM_PULL)] {
-            let moved = q + share * (p - q);
-            if star.iter().zip(&signs).all(|(&fi, &sign)| {
-                well_shaped_in(positions, faces[fi as usize], v, moved, min_sin, sign)
-            }) {
-                positions[v] = moved;
-                break;
-            }
-        }
+        // Front faces are clockwise, back faces counter-clockwise: each keeps the sign it has.
+        pull_towards(positions, faces, star, v, q, None);
     }
 }
 
@@ -494,7 +495,7 @@ mod tests {
                 .any(|&v| untouched[v as usize] != mesh.points[v as usize])
             {
                 assert!(
-                    well_shaped(&mesh, *f, usize::MAX, DVec2::ZERO, min_sin),
+                    well_shaped(&mesh.points, *f, usize::MAX, DVec2::ZERO, min_sin, 1.0),
                     "{f:?}"
                 );
             }

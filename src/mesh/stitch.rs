@@ -303,6 +303,8 @@ pub fn assemble(
             }
         }
     }
+    // The crotch lines (seam end, lip B or the other-side copies, seam end), for the grading.
+    let mut lines: Vec<Vec<u32>> = Vec::with_capacity(2 * runs.len());
     for (r, run) in runs.iter().enumerate() {
         let ends = [
             shared[run.child][run.loop_index][run.start].unwrap_or(u32::MAX),
@@ -314,30 +316,17 @@ pub fn assemble(
             v.push(ends[1]);
             v
         };
+        let closed = with(&lips[r][2]);
+        lines.push(with(&lips[r][1]));
+        lines.push(closed.clone());
         ids.a.seams.push(Seam {
             child: run.child,
             host: run.host,
             side: run.side,
             vertices: with(&lips[r][0]),
-            closed: with(&lips[r][2]),
+            closed,
         });
     }
-    let lines: Vec<Vec<u32>> = ids
-        .a
-        .seams
-        .iter()
-        .zip(&lips)
-        .flat_map(|(seam, l)| {
-            let (first, last) = (seam.vertices[0], seam.vertices[seam.vertices.len() - 1]);
-            let line = |inner: &[u32]| {
-                let mut v = vec![first];
-                v.extend_from_slice(inner);
-                v.push(last);
-                v
-            };
-            [line(&l[1]), line(&l[2])]
-        })
-        .collect();
     let free: Vec<bool> = ids
         .a
         .vertex_role
