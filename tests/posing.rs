@@ -9,220 +9,45 @@ mod common;
 
 use common::{assert_clean, QUADRUPED};
 use glam::{DMat3, DQuat, DVec2, DVec3};
-use monster_mash::clock::NoClock;
-use monster_mash::editor::input::PointerSample;
-use monster_mash::editor::{
-    BuiltModel, Button, Editor, Effect, Input, Mode, Modifiers, PointerDown, PointerKind, Start,
-};
+use monster_mash::editor::{Input, Mode, Modifiers};
 use monster_mash::formats::project::{self, Rotations};
 use monster_mash::mesh::Model;
-use monster_mash::reconstruct::{reconstruct, ReconstructParams};
 use monster_mash::sketch::format;
-use monster_mash::solver::pin_set::{PinSet, PinsMessage};
-use monster_mash::solver::{ArapL, Budget, SolverParams};
 
-const SCREEN: DVec2 = DVec2::new(1200.0, 900.0);
+#[path = "common/harness.rs"]
+mod harness;
 
-/// The page and both workers.
-struct Harness {
-    editor: Editor,
-    now: f64,
-    /// The built model (settled rest), its solver and pins, and the rotations it was built with.
-    solver: Option<(u64, Model, ArapL, PinSet)>,
-    builds: Vec<bool>,
-    autosaves: usize,
-    queue: Vec<Input>,
+use harness::Harness;
+
+fn rotations(h: &Harness) -> Rotations {
+    h.editor.project().settings.rotations
 }
 
-impl Harness {
-    fn new() -> Harness {
-        let mut h = Harness {
-            editor: Editor::new(Start::Empty),
-            now: 1000.0,
-            solver: None,
-            builds: Vec::new(),
-            autosaves: 0,
-            queue: Vec::new(),
-        };
-        h.input(Input::Resize { size: SCREEN });
-        h
+/// The quadruped without pins, in Animate, pinned at the body and three feet.
+fn quadruped_pinned() -> Harness {
+    let mut h = Harness::empty();
+    let mut s = format::parse(QUADRUPED).expect("fixture");
+    s.pins.clear();
+    h.open("q.json", &format::to_json(&s));
+    h.key("3");
+    assert_eq!(h.editor.mode(), Mode::Animate);
+    h.frames(600.0);
+    for p in [
+        DVec2::new(500.0, 340.0),
+        DVec2::new(400.0, 590.0),
+        DVec2::new(360.0, 575.0),
+        DVec2::new(560.0, 575.0),
+    ] {
+        h.tap(p);
     }
+    assert_eq!(h.editor.document().pins().len(), 4);
+    h
+}
 
-    fn input(&mut self, i: Input) {
-        let effects = self.editor.handle(i, self.now);
-        self.run(effects);
-        while !self.queue.is_empty() {
-            for i in std::mem::take(&mut self.queue) {
-                let effects = self.editor.handle(i, self.now);
-                self.run(effects);
-            }
-        }
-    }
-
-    fn run(&mut self, effects: Vec<Effect>) {
-        for e in effects {
-            match e {
-                Effect::Build {
-                    generation,
-                    sketch,
-                    full_rotations,
-                } => self.build(generation, &sketch, full_rotations),
-                Effect::ClearModel => self.solver = None,
-                Effect::Pins { generation, pins } => {
-                    let msg: PinsMessage = serde_json::from_str(&pins).expect("pins message");
-                    if let Some((g, _, solver, set)) = self.solver.as_mut() {
-                        if *g == generation {
-                            let t = set.targets(&msg);
-                            let v: Vec<_> =
-                                t.targets.iter().map(|&(v, xy)| (v, xy, None)).collect();
-                            solver.set_pins(&v).expect("pins set");
-                        }
-                    }
-                }
-                Effect::Autosave { .. } => self.autosaves += 1,
-                Effect::Wake { .. } => self.queue.push(Input::Wake),
-                _ => {}
-            }
-        }
-    }
-
-    fn build(&mut self, generation: u64, sketch: &str, full_rotations: bool) {
-        self.builds.push(full_rotations);
-        let s = format::parse(sketch).expect("the editor sends a readable sketch");
-        let rec =
-            reconstruct(&s, &ReconstructParams::with_density(20.0), &NoClock).expect("builds");
-        let built = BuiltModel::from_model(generation, &rec.model, Vec::new());
-        let params = SolverParams {
-            full_rotations,
-            ..SolverParams::default()
-        };
-        let mut solver = ArapL::new(rec.model, params).expect("solver");
-        solver.settle(60, 0.01, &NoClock).expect("settles");
-        let settled = solver.posed_model();
-        let z: Vec<f32> = solver.z.z.iter().map(|&z| z as f32).collect();
-        self.solver = Some((generation, settled.clone(), solver, PinSet::new(settled)));
-        self.queue.push(Input::ModelBuilt(built));
-        self.queue.push(Input::Z { generation, z });
-    }
-
-    /// `n` solver frames, their positions sent to the page.
-    fn solve(&mut self, n: usize) {
-        let Some((g, _, solver, _)) = self.solver.as_mut() else {
-            return;
-        };
-        for _ in 0..n {
-            let budget = Budget {
-                ms: f64::INFINITY,
-                iterations: Some(8),
-            };
-            solver.step(budget, &NoClock).expect("step");
-        }
-        let g = *g;
-        let xy = solver
-            .xy
-            .xy
-            .iter()
-            .flat_map(|p| [p.x as f32, p.y as f32])
-            .collect();
-        let z = solver.z.z.iter().map(|&z| z as f32).collect();
-        self.input(Input::Xy { generation: g, xy });
-        self.input(Input::Z { generation: g, z });
-    }
-
-    fn screen(&self, p: DVec2) -> DVec2 {
-        self.editor.view().screen_from_canvas(p)
-    }
-
-    fn key(&mut self, key: &str) {
-        self.input(Input::KeyDown {
-            key: key.into(),
-            modifiers: Modifiers::default(),
-            repeat: false,
-        });
-        self.input(Input::KeyUp { key: key.into() });
-    }
-
-    fn frames(&mut self, ms: f64) {
-        let end = self.now + ms;
-        while self.now < end {
-            self.now += 1000.0 / 60.0;
-            self.input(Input::Frame);
-        }
-    }
-
-    fn down_screen(&mut self, at: DVec2) {
-        self.input(Input::PointerDown(PointerDown {
-            id: 7,
-            at,
-            button: Button::Primary,
-            kind: PointerKind::Mouse,
-            pressure: 0.5,
-            modifiers: Modifiers::default(),
-        }));
-    }
-
-    fn move_screen(&mut self, at: DVec2) {
-        self.input(Input::PointerMove {
-            id: 7,
-            samples: vec![PointerSample { at, pressure: 0.5 }],
-        });
-    }
-
-    fn up(&mut self) {
-        self.input(Input::PointerUp { id: 7 });
-        self.now += 500.0;
-    }
-
-    /// A click at a canvas point (places a pin on the model in Animate).
-    fn tap(&mut self, p: DVec2) {
-        self.down_screen(self.screen(p));
-        self.up();
-    }
-
-    /// Drags from `from` to `to` (screen px) in steps, solving between them.
-    fn drag_screen(&mut self, from: DVec2, to: DVec2, steps: usize) {
-        self.down_screen(from);
-        for k in 1..=steps {
-            self.frames(16.0);
-            self.move_screen(from.lerp(to, k as f64 / steps as f64));
-            self.solve(4);
-        }
-        self.up();
-    }
-
-    fn rotations(&self) -> Rotations {
-        self.editor.project().settings.rotations
-    }
-
-    /// The quadruped without pins, in Animate, pinned at the body and three feet.
-    fn quadruped_pinned() -> Harness {
-        let mut h = Harness::new();
-        let mut s = format::parse(QUADRUPED).expect("fixture");
-        s.pins.clear();
-        h.input(Input::Open {
-            name: "q.json".into(),
-            bytes: format::to_json(&s).into_bytes(),
-        });
-        h.key("3");
-        assert_eq!(h.editor.mode(), Mode::Animate);
-        h.frames(600.0);
-        for p in [
-            DVec2::new(500.0, 340.0),
-            DVec2::new(400.0, 590.0),
-            DVec2::new(360.0, 575.0),
-            DVec2::new(560.0, 575.0),
-        ] {
-            h.tap(p);
-        }
-        assert_eq!(h.editor.document().pins().len(), 4);
-        h
-    }
-
-    /// The posed model now and the settled rest it was posed from.
-    fn pose(&self) -> (Model, Model) {
-        let (_, rest, solver, _) = self.solver.as_ref().expect("a model");
-        (solver.posed_model(), rest.clone())
-    }
+/// The posed model now and the settled rest it was posed from.
+fn pose(h: &Harness) -> (Model, Model) {
+    let (_, rest, solver, _) = h.solver.as_ref().expect("a model");
+    (solver.posed_model(), rest.clone())
 }
 
 /// The front right leg pulled up toward the body, to 50 % of its drawn length below the hip
@@ -255,29 +80,29 @@ fn leg_depth_change(posed: &Model, rest: &Model) -> f64 {
 }
 
 fn pulled_pose(full: bool) -> (Model, Model) {
-    let mut h = Harness::quadruped_pinned();
+    let mut h = quadruped_pinned();
     if full {
         h.key("o");
-        assert_eq!(h.rotations(), Rotations::Full);
+        assert_eq!(rotations(&h), Rotations::Full);
     }
     h.tap(FOOT);
     let (from, to) = (h.screen(FOOT), h.screen(PULLED));
     h.drag_screen(from, to, 10);
     h.solve(60);
-    h.pose()
+    pose(&h)
 }
 
 #[test]
 fn the_rotations_key_switches_the_setting_rebuilds_with_it_and_keeps_it_with_the_work() {
-    let mut h = Harness::quadruped_pinned();
-    assert_eq!(h.rotations(), Rotations::Planar);
+    let mut h = quadruped_pinned();
+    assert_eq!(rotations(&h), Rotations::Planar);
     assert!(!h.editor.toolbar().full_rotations);
     assert_eq!(h.builds.last(), Some(&false));
     let builds = h.builds.len();
     let saves = h.autosaves;
     let undo_depth = h.editor.history().depth();
     h.key("o");
-    assert_eq!(h.rotations(), Rotations::Full);
+    assert_eq!(rotations(&h), Rotations::Full);
     assert!(h.editor.toolbar().full_rotations);
     // The workers are rebuilt with it, and the pins go on holding the model.
     assert_eq!(h.builds.len(), builds + 1);
@@ -295,28 +120,28 @@ fn the_rotations_key_switches_the_setting_rebuilds_with_it_and_keeps_it_with_the
         repeat: false,
     });
     assert_eq!(h.editor.document().pins().len(), 3, "the last pin undone");
-    assert_eq!(h.rotations(), Rotations::Full);
+    assert_eq!(rotations(&h), Rotations::Full);
     // Saved in the project file, and a reload builds with it.
     let bytes = h.editor.project_bytes();
     let (p, _) = project::open(&bytes).expect("the project reads back");
     assert_eq!(p.settings.rotations, Rotations::Full);
     let text = String::from_utf8(bytes.clone()).expect("text");
     assert!(text.contains("\"rotations\":\"full\""), "{text}");
-    let mut again = Harness::new();
+    let mut again = Harness::empty();
     let effects = again.editor.restore(&bytes);
     again.run(effects);
-    assert_eq!(again.rotations(), Rotations::Full);
+    assert_eq!(rotations(&again), Rotations::Full);
     again.key("3");
     assert_eq!(again.builds.last(), Some(&true));
     // And back: the same key, another build, planar again.
     h.key("o");
-    assert_eq!(h.rotations(), Rotations::Planar);
+    assert_eq!(rotations(&h), Rotations::Planar);
     assert_eq!(h.builds.last(), Some(&false));
 }
 
 #[test]
 fn switching_in_draw_mode_builds_ahead_of_time_with_the_setting() {
-    let mut h = Harness::quadruped_pinned();
+    let mut h = quadruped_pinned();
     h.key("1");
     let builds = h.builds.len();
     h.key("o");
@@ -402,7 +227,7 @@ fn tilts(posed: &Model, rest: &Model, part: Option<&str>) -> Vec<f64> {
 #[test]
 fn in_a_turned_view_pins_are_shown_on_the_turned_model_and_a_drag_keeps_the_pin_under_the_pointer()
 {
-    let mut h = Harness::quadruped_pinned();
+    let mut h = quadruped_pinned();
     h.key("o");
     let front = h.editor.pins_shown();
     // Turn the view 30° about the vertical with the rotate tool (0.5° per px).
@@ -450,9 +275,9 @@ fn in_a_turned_view_pins_are_shown_on_the_turned_model_and_a_drag_keeps_the_pin_
         under.distance(shown + DVec2::new(-60.0, 0.0)) < 1e-6,
         "{under}"
     );
-    h.up();
+    h.up(7);
     h.solve(40);
-    let (posed, _) = h.pose();
+    let (posed, _) = pose(&h);
     assert!(posed.positions.iter().all(|p| p.is_finite()));
     // In the front view again, pins are where their targets are.
     h.key("0");
