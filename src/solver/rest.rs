@@ -163,6 +163,10 @@ pub struct RestModel {
     /// Per vertex: ½ Σ_j w_ij e_ij (xy): the R_i part of the ARAP right-hand side is R_i times
     /// this, for any rotation.
     pub half_edge_sum: Vec<DVec2>,
+    /// Per adjacency entry (parallel to `adj`): w_ij (p_i − p_j) in xy, px. The planar local
+    /// step reads this one sequential vector instead of the weight and a neighbour's rest
+    /// position fetched out of order, twice per entry per iteration.
+    pub weighted_edge: Vec<DVec2>,
     /// Per vertex: Σ_j w_ij (p_i − p_j)_z, the depth right-hand side with planar rotations
     /// (which leave depth differentials unchanged): constant.
     pub depth_rhs: Vec<f64>,
@@ -397,9 +401,11 @@ impl RestModel {
         let rest_xy: Vec<DVec2> = rest.iter().map(|p| p.truncate()).collect();
         let mut half_edge_sum = vec![DVec2::ZERO; n];
         let mut depth_rhs = vec![0.0; n];
+        let mut weighted_edge = vec![DVec2::ZERO; adj.len()];
         for v in 0..n {
             for k in adj_ptr[v] as usize..adj_ptr[v + 1] as usize {
                 let e = rest[v] - rest[adj[k] as usize];
+                weighted_edge[k] = adj_w[k] * e.truncate();
                 half_edge_sum[v] += 0.5 * adj_w[k] * e.truncate();
                 depth_rhs[v] += adj_w[k] * e.z;
             }
@@ -408,6 +414,7 @@ impl RestModel {
             breath_edges,
             rest_xy,
             half_edge_sum,
+            weighted_edge,
             depth_rhs,
             face_owner,
             model,

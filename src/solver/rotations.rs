@@ -10,7 +10,8 @@ pub fn planar(s: [f64; 4]) -> (f64, f64) {
     let (y, x) = (s[1] - s[2], s[0] + s[3]);
     let r = (x * x + y * y).sqrt();
     if r > 1e-300 {
-        (x / r, y / r)
+        let inv = 1.0 / r;
+        (x * inv, y * inv)
     } else {
         (1.0, 0.0)
     }

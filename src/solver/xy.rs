@@ -216,37 +216,39 @@ impl XySolver {
         let rest = &*self.rest;
         let n = rest.vertex_count();
         let xy = &self.xy[..n];
-        let p = &rest.rest_xy[..n];
-        let (ptr, adj, w) = (&rest.adj_ptr[..], &rest.adj[..], &rest.adj_w[..]);
+        let (ptr, adj, we) = (&rest.adj_ptr[..], &rest.adj[..], &rest.weighted_edge[..]);
+        let we = &we[..adj.len()];
         let half_sum = &half_sum[..n];
-        for i in 0..n {
-            let prox = rest.prox[i];
-            rhs[2 * i] += prox * xy[i].x;
-            rhs[2 * i + 1] += prox * xy[i].y;
+        // The right-hand side as one (x, y) pair per vertex: one bounds check per scatter.
+        let rhs = &mut rhs.as_chunks_mut::<2>().0[..n];
+        for ((r, p), &prox) in rhs.iter_mut().zip(xy).zip(&rest.prox[..n]) {
+            r[0] += prox * p.x;
+            r[1] += prox * p.y;
         }
         for i in 0..n {
             let (a, b) = (ptr[i] as usize, ptr[i + 1] as usize);
-            let (xi, pi) = (xy[i], p[i]);
+            let (adj_i, we_i) = (&adj[a..b], &we[a..b]);
+            let xi = xy[i];
             let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
-            for k in a..b {
-                let j = adj[k] as usize;
-                let d = xi - xy[j];
-                let we = w[k] * sigma(k) * (pi - p[j]);
-                s0 += we.x * d.x;
-                s1 += we.x * d.y;
-                s2 += we.y * d.x;
-                s3 += we.y * d.y;
+            for (k, (&j, &e)) in adj_i.iter().zip(we_i).enumerate() {
+                let d = xi - xy[j as usize];
+                let e = e * sigma(a + k);
+                s0 += e.x * d.x;
+                s1 += e.x * d.y;
+                s2 += e.y * d.x;
+                s3 += e.y * d.y;
             }
             let (c, s) = rotations::planar([s0, s1, s2, s3]);
             self.planar[i] = (c, s);
             let h = half_sum[i];
-            rhs[2 * i] += c * h.x - s * h.y;
-            rhs[2 * i + 1] += s * h.x + c * h.y;
-            for k in a..b {
-                let j = adj[k] as usize;
-                let he = 0.5 * w[k] * sigma(k) * (pi - p[j]);
-                rhs[2 * j] -= c * he.x - s * he.y;
-                rhs[2 * j + 1] -= s * he.x + c * he.y;
+            rhs[i][0] += c * h.x - s * h.y;
+            rhs[i][1] += s * h.x + c * h.y;
+            let (hc, hs) = (0.5 * c, 0.5 * s);
+            for (k, (&j, &e)) in adj_i.iter().zip(we_i).enumerate() {
+                let e = e * sigma(a + k);
+                let r = &mut rhs[j as usize];
+                r[0] -= hc * e.x - hs * e.y;
+                r[1] -= hs * e.x + hc * e.y;
             }
         }
     }

@@ -28,6 +28,10 @@ pub struct ZSolver {
     qp: DepthQp,
     /// The forward half of the unconstrained depth solve, L⁻¹ P r (kept between frames).
     w0: Vec<f64>,
+    /// The right-hand side and the factorisation count `w0` was computed for: with planar
+    /// rotations and no breathing r is the same every frame, and its forward sweep (a fifth
+    /// of the depth step's sparse work) is skipped.
+    w0_of: (Vec<f64>, usize),
     pub last: QpReport,
     pub times: PhaseTimes,
     /// Breathing: the factor on each rest edge vector (per adjacency entry) and the planar
@@ -53,6 +57,7 @@ impl ZSolver {
             rows: Vec::new(),
             qp: DepthQp::default(),
             w0: Vec::new(),
+            w0_of: (Vec::new(), usize::MAX),
             last: QpReport::default(),
             times: PhaseTimes::default(),
             breath: None,
@@ -165,7 +170,11 @@ impl ZSolver {
         self.times.rhs += t1 - start;
         // Only the forward half here: the QP finishes each candidate depth with a backward
         // sweep (see depth_qp).
-        self.system.factor.forward_permuted(&r, &mut self.w0)?;
+        let factorizations = self.system.factorizations();
+        if self.w0_of.1 != factorizations || self.w0_of.0 != r {
+            self.system.factor.forward_permuted(&r, &mut self.w0)?;
+            self.w0_of = (r, factorizations);
+        }
         let t2 = clock.now_ms();
         self.times.back_substitution += t2 - t1;
         self.search
