@@ -510,18 +510,42 @@ impl SpdFactor {
         let w = padded(k);
         work.clear();
         work.resize(n * w, 0.0);
-        for (i, &p) in t.perm.iter().enumerate() {
-            let p = p as usize;
-            work[i * w..i * w + k].copy_from_slice(&b[p * k..p * k + k]);
-        }
-        t.sweep_any(work, w);
-        let mut finite = true;
-        for (i, &p) in t.perm.iter().enumerate() {
-            let p = p as usize;
-            let src = &work[i * w..i * w + k];
-            finite &= src.iter().all(|v| v.is_finite());
-            b[p * k..p * k + k].copy_from_slice(src);
-        }
+        // Pairs (xy) are the common case: copied as pairs, not through a `memcpy` call for
+        // each vertex's 16 bytes.
+        let finite = if k == 2 && w == 2 {
+            let (to, from) = (
+                &mut work.as_chunks_mut::<2>().0[..n],
+                &b.as_chunks::<2>().0[..n],
+            );
+            for (d, &p) in to.iter_mut().zip(&t.perm) {
+                *d = from[p as usize];
+            }
+            t.sweep::<2>(work);
+            let (to, from) = (
+                &mut b.as_chunks_mut::<2>().0[..n],
+                &work.as_chunks::<2>().0[..n],
+            );
+            let mut finite = true;
+            for (s, &p) in from.iter().zip(&t.perm) {
+                finite &= s[0].is_finite() & s[1].is_finite();
+                to[p as usize] = *s;
+            }
+            finite
+        } else {
+            for (i, &p) in t.perm.iter().enumerate() {
+                let p = p as usize;
+                work[i * w..i * w + k].copy_from_slice(&b[p * k..p * k + k]);
+            }
+            t.sweep_any(work, w);
+            let mut finite = true;
+            for (i, &p) in t.perm.iter().enumerate() {
+                let p = p as usize;
+                let src = &work[i * w..i * w + k];
+                finite &= src.iter().all(|v| v.is_finite());
+                b[p * k..p * k + k].copy_from_slice(src);
+            }
+            finite
+        };
         if finite {
             Ok(())
         } else {

@@ -25,6 +25,12 @@ const EMPTY: Range = [u32::MAX, u32::MAX, 0, 0];
 pub struct FaceGrid {
     origin: DVec2,
     cell: f64,
+    /// 1 / `cell`: cells are found by multiplying, in `range_of` and `candidates` alike, so a
+    /// point inside a face's box always falls in one of the face's cells (both round the same
+    /// monotonic way).
+    inv_cell: f64,
+    /// The last column and row, as floats (cell coordinates are clamped to them).
+    last_cell: DVec2,
     cols: usize,
     rows: usize,
     cells: Vec<Vec<u32>>,
@@ -100,8 +106,10 @@ impl FaceGrid {
         }
         self.origin = lo;
         self.cell = cell;
+        self.inv_cell = 1.0 / cell;
         self.cols = (size.x / cell) as usize + 1;
         self.rows = (size.y / cell) as usize + 1;
+        self.last_cell = DVec2::new((self.cols - 1) as f64, (self.rows - 1) as f64);
         self.cells.resize(self.cols * self.rows, Vec::new());
         self.cells.truncate(self.cols * self.rows);
         for (f, t) in faces.iter().enumerate() {
@@ -111,6 +119,9 @@ impl FaceGrid {
         }
     }
 
+    /// The face's cell range; one pass over the corners, and the cell coordinates clamped as
+    /// floats (this runs for every face every depth frame).
+    #[inline]
     fn range_of(&self, points: &[DVec2], t: &[u32; 3]) -> Range {
         let (Some(&a), Some(&b), Some(&c)) = (
             points.get(t[0] as usize),
@@ -119,19 +130,13 @@ impl FaceGrid {
         ) else {
             return EMPTY;
         };
-        if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+        if !(a.is_finite() & b.is_finite() & c.is_finite()) {
             return EMPTY;
         }
-        let (c0, r0) = self.cell_of(a.min(b).min(c));
-        let (c1, r1) = self.cell_of(a.max(b).max(c));
-        [c0, r0, c1, r1]
-    }
-
-    fn cell_of(&self, p: DVec2) -> (u32, u32) {
-        let q = (p - self.origin) / self.cell;
-        let c = (q.x.max(0.0) as usize).min(self.cols.saturating_sub(1));
-        let r = (q.y.max(0.0) as usize).min(self.rows.saturating_sub(1));
-        (c as u32, r as u32)
+        let cell =
+            |p: DVec2| ((p - self.origin) * self.inv_cell).clamp(DVec2::ZERO, self.last_cell);
+        let (lo, hi) = (cell(a.min(b).min(c)), cell(a.max(b).max(c)));
+        [lo.x as u32, lo.y as u32, hi.x as u32, hi.y as u32]
     }
 
     /// The faces whose bounding boxes share `p`'s cell (candidates only; any order).
@@ -139,7 +144,7 @@ impl FaceGrid {
         if self.cols == 0 || !p.is_finite() {
             return &[];
         }
-        let q = (p - self.origin) / self.cell;
+        let q = (p - self.origin) * self.inv_cell;
         if q.x < 0.0 || q.y < 0.0 || q.x >= self.cols as f64 || q.y >= self.rows as f64 {
             return &[];
         }
