@@ -281,6 +281,26 @@ impl Triangular {
         }
     }
 
+    /// Solves `K` columns interleaved by vertex in `b` (original order), through `work`
+    /// (n × K, permuted order); whether every value came out finite.
+    fn solve_interleaved<const K: usize>(&self, b: &mut [f64], work: &mut [f64]) -> bool {
+        let n = self.perm.len();
+        let to = &mut work.as_chunks_mut::<K>().0[..n];
+        let from = &b.as_chunks::<K>().0[..n];
+        for (d, &p) in to.iter_mut().zip(&self.perm) {
+            *d = from[p as usize];
+        }
+        self.sweep::<K>(work);
+        let to = &mut b.as_chunks_mut::<K>().0[..n];
+        let from = &work.as_chunks::<K>().0[..n];
+        let mut finite = true;
+        for (s, &p) in from.iter().zip(&self.perm) {
+            finite &= s.iter().all(|v| v.is_finite());
+            to[p as usize] = *s;
+        }
+        finite
+    }
+
     /// [`Self::sweep`] for any width up to [`BLOCK`].
     fn sweep_any(&self, y: &mut [f64], k: usize) {
         match k {
@@ -510,41 +530,28 @@ impl SpdFactor {
         let w = padded(k);
         work.clear();
         work.resize(n * w, 0.0);
-        // Pairs (xy) are the common case: copied as pairs, not through a `memcpy` call for
-        // each vertex's 16 bytes.
-        let finite = if k == 2 && w == 2 {
-            let (to, from) = (
-                &mut work.as_chunks_mut::<2>().0[..n],
-                &b.as_chunks::<2>().0[..n],
-            );
-            for (d, &p) in to.iter_mut().zip(&t.perm) {
-                *d = from[p as usize];
+        // Up to four columns the width is a constant: each vertex's values are copied as one
+        // array, not through a `memcpy` call for a run-time length (3 M calls in 60 frames).
+        let finite = match k {
+            1 => t.solve_interleaved::<1>(b, work),
+            2 => t.solve_interleaved::<2>(b, work),
+            3 => t.solve_interleaved::<3>(b, work),
+            4 => t.solve_interleaved::<4>(b, work),
+            _ => {
+                for (i, &p) in t.perm.iter().enumerate() {
+                    let p = p as usize;
+                    work[i * w..i * w + k].copy_from_slice(&b[p * k..p * k + k]);
+                }
+                t.sweep_any(work, w);
+                let mut finite = true;
+                for (i, &p) in t.perm.iter().enumerate() {
+                    let p = p as usize;
+                    let src = &work[i * w..i * w + k];
+                    finite &= src.iter().all(|v| v.is_finite());
+                    b[p * k..p * k + k].copy_from_slice(src);
+                }
+                finite
             }
-            t.sweep::<2>(work);
-            let (to, from) = (
-                &mut b.as_chunks_mut::<2>().0[..n],
-                &work.as_chunks::<2>().0[..n],
-            );
-            let mut finite = true;
-            for (s, &p) in from.iter().zip(&t.perm) {
-                finite &= s[0].is_finite() & s[1].is_finite();
-                to[p as usize] = *s;
-            }
-            finite
-        } else {
-            for (i, &p) in t.perm.iter().enumerate() {
-                let p = p as usize;
-                work[i * w..i * w + k].copy_from_slice(&b[p * k..p * k + k]);
-            }
-            t.sweep_any(work, w);
-            let mut finite = true;
-            for (i, &p) in t.perm.iter().enumerate() {
-                let p = p as usize;
-                let src = &work[i * w..i * w + k];
-                finite &= src.iter().all(|v| v.is_finite());
-                b[p * k..p * k + k].copy_from_slice(src);
-            }
-            finite
         };
         if finite {
             Ok(())

@@ -142,22 +142,18 @@ impl Harness {
     /// told both.
     pub fn build(&mut self, generation: u64, sketch: &str, full_rotations: bool) {
         self.builds.push(full_rotations);
-        let s = match format::parse(sketch) {
-            Ok(s) => s,
-            Err(e) => {
-                self.queue.push(Input::BuildFailed {
-                    generation,
-                    message: e.to_string(),
-                });
-                return;
-            }
-        };
-        let rec = match reconstruct(&s, &ReconstructParams::with_density(self.density), &NoClock) {
+        let built = format::parse(sketch)
+            .map_err(|e| e.to_string())
+            .and_then(|s| {
+                reconstruct(&s, &ReconstructParams::with_density(self.density), &NoClock)
+                    .map_err(|e| e.to_string())
+            });
+        let rec = match built {
             Ok(r) => r,
-            Err(e) => {
+            Err(message) => {
                 self.queue.push(Input::BuildFailed {
                     generation,
-                    message: e.to_string(),
+                    message,
                 });
                 return;
             }
