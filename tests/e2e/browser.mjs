@@ -75,6 +75,23 @@ export async function waitView(page) {
 }
 
 /** RGB at canvas (sketch) points from a screenshot. */
+/**
+ * `count + 1` shots of `points` (as `colorsAt` gives them) while a loop plays: one now, then
+ * one each time the loop has gone on a further `step` of its length. Spaced by the app's loop
+ * phase, not by wall time: a screenshot under SwiftShader takes a varying few hundred ms, which
+ * spaced shots "a fifth of a loop apart" anywhere from a fifth to nearly a half.
+ */
+export async function shotsAcrossLoop(page, points, count, step = 0.2) {
+  const start = await page.evaluate(() => window.__mm.motion.phase);
+  const shots = [await colorsAt(page, points)];
+  for (let k = 1; k <= count; k++) {
+    const target = (start + step * k) % 1;
+    await page.waitForFunction((t) => (window.__mm.motion.phase - t + 1) % 1 < 0.05, target, { timeout: 60_000 });
+    shots.push(await colorsAt(page, points));
+  }
+  return shots;
+}
+
 export async function colorsAt(page, points) {
   const shot = await page.screenshot();
   const clients = await page.evaluate((pts) => pts.map(([x, y]) => window.__mm.clientFromSketch(x, y)), points);

@@ -5,7 +5,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
-import { startServer, openApp, clickAt, waitSettled, waitView, colorsAt, QUADRUPED, FLAGS } from './browser.mjs';
+import { startServer, openApp, clickAt, waitSettled, waitView, colorsAt, shotsAcrossLoop, QUADRUPED, FLAGS } from './browser.mjs';
 
 let server;
 let base;
@@ -72,13 +72,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       const a = await colorsAt(page, GRID);
       const covered = a.filter((c) => differs(c, background)).length;
       assert.ok(covered > GRID.length / 3, `the model covers ${covered} of ${GRID.length} sampled pixels`);
-      // Moving: four more shots a fifth of a loop apart (the tail swings ±34 px; no two a half
+      // Moving: five shots a fifth of a loop apart by the loop's phase (the tail swings ±34 px; no two a half
       // loop apart, where a swing can look the same); most steps between them change many pixels.
-      const shots = [a];
-      for (let k = 0; k < 4; k++) {
-        await page.waitForTimeout(m.cycleMs / 5);
-        shots.push(await colorsAt(page, GRID));
-      }
+      const shots = await shotsAcrossLoop(page, GRID, 4);
       const moved = shots.slice(1).map((s, k) => s.filter((p, i) => differs(p, shots[k][i])).length);
       console.log(`${backend}: pixels changed between shots: ${moved}`);
       assert.ok(moved.filter((n) => n >= 30).length >= 3 && Math.max(...moved) >= 80, `pixels changed as it swims: ${moved}`);
@@ -172,13 +168,9 @@ test('webgpu: a first visit opens the gallery; Escape dismisses it for good; an 
     // A grid over the octopus (canvas px: head 380–620 × 190–450, arms out to about 250–750, down to 590).
     const grid = [];
     for (let x = 260; x <= 740; x += 12) for (let y = 200; y <= 580; y += 12) grid.push([x, y]);
-    const shots = [await colorsAt(page, grid)];
+    const shots = await shotsAcrossLoop(page, grid, 4);
     const covered = shots[0].filter((c) => differs(c, background)).length;
     assert.ok(covered > grid.length / 5, `the model covers ${covered} of ${grid.length} sampled pixels`);
-    for (let k = 0; k < 4; k++) {
-      await page.waitForTimeout(m.cycleMs / 5);
-      shots.push(await colorsAt(page, grid));
-    }
     const moved = shots.slice(1).map((s, k) => s.filter((p, i) => differs(p, shots[k][i])).length);
     console.log(`webgpu: octopus covers ${covered} of ${grid.length}; pixels changed between shots: ${moved}`);
     assert.ok(moved.filter((n) => n >= 20).length >= 3, `pixels changed as it bobs: ${moved}`);
