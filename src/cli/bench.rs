@@ -187,12 +187,13 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
         let mut xy_ms = Vec::new();
         let mut z_ms = Vec::new();
         let mut normals_ms = Vec::new();
-        let mut phases: [(&str, Vec<f64>); 5] = [
+        let mut phases: [(&str, Vec<f64>); 6] = [
             ("rotation_fit", Vec::new()),
             ("rhs", Vec::new()),
             ("back_substitution", Vec::new()),
             ("correspondence", Vec::new()),
             ("active_set", Vec::new()),
+            ("relief", Vec::new()),
         ];
         let warmup = 10;
         let iterations = Budget {
@@ -243,6 +244,7 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
                     pt.back_substitution,
                     pt.correspondence,
                     pt.active_set,
+                    pt.relief,
                 ]) {
                     p.1.push(v);
                 }

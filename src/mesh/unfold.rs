@@ -25,6 +25,7 @@ const MAX_RINGS: usize = 4;
 const MAX_ROUNDS: usize = 60;
 
 /// Faces round each vertex, in face order.
+#[derive(Debug, Clone, Default)]
 struct VertexFaces(Buckets<u32>);
 
 impl VertexFaces {
@@ -41,24 +42,12 @@ impl VertexFaces {
     fn of(&self, v: u32) -> &[u32] {
         self.0.of(v as usize)
     }
-}
-
-struct Mesh<'a> {
-    positions: &'a mut [DVec3],
-    faces: &'a [[u32; 3]],
-    around: VertexFaces,
-}
-
-impl Mesh<'_> {
-    fn normal(&self, f: u32) -> DVec3 {
-        face_normal(self.positions, self.faces[f as usize])
-    }
 
     /// The other face on edge (a, b) of face `f`, if the edge has exactly one other.
-    fn across(&self, f: u32, a: u32, b: u32) -> Option<u32> {
+    fn across(&self, faces: &[[u32; 3]], f: u32, a: u32, b: u32) -> Option<u32> {
         let mut found = None;
-        for &g in self.around.of(a) {
-            if g != f && self.faces[g as usize].contains(&b) {
+        for &g in self.of(a) {
+            if g != f && faces[g as usize].contains(&b) {
                 if found.is_some() {
                     return None;
                 }
@@ -66,6 +55,18 @@ impl Mesh<'_> {
             }
         }
         found
+    }
+}
+
+struct Mesh<'a> {
+    positions: &'a mut [DVec3],
+    faces: &'a [[u32; 3]],
+    around: &'a VertexFaces,
+}
+
+impl Mesh<'_> {
+    fn normal(&self, f: u32) -> DVec3 {
+        face_normal(self.positions, self.faces[f as usize])
     }
 
     fn angle(&self, f: u32, g: u32) -> f64 {
@@ -77,7 +78,8 @@ impl Mesh<'_> {
         let t = self.faces[f as usize];
         (0..3)
             .filter_map(|k| {
-                self.across(f, t[k], t[(k + 1) % 3])
+                self.around
+                    .across(self.faces, f, t[k], t[(k + 1) % 3])
                     .map(|g| self.angle(f, g))
             })
             .fold(0.0, f64::max)
@@ -111,41 +113,141 @@ impl Mesh<'_> {
 /// Returns how many vertices moved. Folds that no such move eases are left as they are.
 pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[bool]) -> usize {
     let n = positions.len();
-    let around = VertexFaces::new(n, faces);
-    let mesh = Mesh {
-        positions,
-        faces,
-        around,
+    let mut relief = FoldRelief::new(n, faces, |_| true);
+    let limits = EaseLimits {
+        trials: 8 * n + 20_000,
+        rounds: MAX_ROUNDS,
+        reach_edges: f64::INFINITY,
     };
-    // The folded faces; nothing else is looked at again. Most models have none, so this scan
-    // is the whole cost for them: unit normals once, each edge once, no angle taken.
-    let unit: Vec<DVec3> = (0..faces.len() as u32)
-        .map(|f| mesh.normal(f).normalize_or_zero())
-        .collect();
-    let cos_fold = FOLD_DEG.to_radians().cos();
-    let mut folded: Vec<u32> = Vec::new();
-    for (f, t) in faces.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a > b {
-                continue;
-            }
-            if let Some(g) = mesh.across(f as u32, a, b) {
-                if unit[f].dot(unit[g as usize]) < cos_fold {
-                    folded.extend([f as u32, g]);
+    relief.relieve(positions, movable, limits, None)
+}
+
+/// How much one easing may do.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EaseLimits {
+    /// Depths tried at most: a bound on the time a mesh folded everywhere may take.
+    pub trials: usize,
+    /// Rounds at most (a round moves each vertex of the region once).
+    pub rounds: usize,
+    /// How far a vertex may end up from its depth before easing, in its mean edge length.
+    pub reach_edges: f64,
+}
+
+/// [`relieve_folds`] for one mesh posed frame after frame: the vertex → face table and the
+/// edges to look at are built once, so a frame with no fold costs a normal per watched face
+/// and a dot product per watched edge.
+///
+/// Why per frame: the depth QP holds each drawn contour in front of (or behind) the part it
+/// overlaps, and nothing holds the free vertices next to it, so where the held contour moves
+/// further than its rim is thick the rim's front and back faces fold onto each other (of 200
+/// settled generated characters, 45 had an edge over 150°, every one of them on a drawn
+/// contour, a crotch line or a seam end).
+#[derive(Debug, Clone, Default)]
+pub struct FoldRelief {
+    faces: Vec<[u32; 3]>,
+    around: VertexFaces,
+    /// The watched edges' two faces, each edge once.
+    pairs: Vec<(u32, u32)>,
+    /// Faces of the watched edges, sorted.
+    watched_faces: Vec<u32>,
+    /// Normals (unnormalised) of the watched faces, indexed by face.
+    normal: Vec<DVec3>,
+}
+
+impl FoldRelief {
+    /// Watches every edge with an end point for which `watch` holds.
+    pub fn new(vertex_count: usize, faces: &[[u32; 3]], watch: impl Fn(u32) -> bool) -> Self {
+        let around = VertexFaces::new(vertex_count, faces);
+        let mut pairs = Vec::new();
+        for (f, t) in faces.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                if a > b || !(watch(a) && watch(b)) {
+                    continue;
+                }
+                if let Some(g) = around.across(faces, f as u32, a, b) {
+                    pairs.push((f as u32, g));
                 }
             }
         }
+        let mut watched_faces: Vec<u32> = pairs.iter().flat_map(|&(f, g)| [f, g]).collect();
+        watched_faces.sort_unstable();
+        watched_faces.dedup();
+        FoldRelief {
+            faces: faces.to_vec(),
+            around,
+            pairs,
+            watched_faces,
+            normal: vec![DVec3::ZERO; faces.len()],
+        }
     }
-    if folded.is_empty() {
-        return 0;
+
+    /// The faces of the watched edges folded past [`FOLD_DEG`] at `position(v)` (model
+    /// space px), sorted; empty in most frames. No square root or division: a fold's two
+    /// normals point apart (negative dot product), and then the test is on squares.
+    pub fn folded(&mut self, position: impl Fn(u32) -> DVec3) -> Vec<u32> {
+        for &f in &self.watched_faces {
+            let [a, b, c] = self.faces[f as usize].map(&position);
+            self.normal[f as usize] = (b - a).cross(c - a);
+        }
+        let cos2 = FOLD_DEG.to_radians().cos().powi(2);
+        let normal = &self.normal;
+        let mut folded: Vec<u32> = self
+            .pairs
+            .iter()
+            .filter(|&&(f, g)| {
+                let (m, n) = (normal[f as usize], normal[g as usize]);
+                let d = m.dot(n);
+                d < 0.0 && d * d > cos2 * m.length_squared() * n.length_squared()
+            })
+            .flat_map(|&(f, g)| [f, g])
+            .collect();
+        folded.sort_unstable();
+        folded.dedup();
+        folded
     }
-    folded.sort_unstable();
-    folded.dedup();
+
+    /// Eases the folds on watched edges as [`relieve_folds`] does, within `limits`, the reach
+    /// measured from `origin` (per vertex depth, px; the depth before easing when `None`).
+    /// Returns how many vertices moved.
+    pub fn relieve(
+        &mut self,
+        positions: &mut [DVec3],
+        movable: &[bool],
+        limits: EaseLimits,
+        origin: Option<&[f64]>,
+    ) -> usize {
+        let n = positions.len();
+        if n != self.around.0.keys() || movable.len() != n || origin.is_some_and(|o| o.len() != n) {
+            return 0;
+        }
+        let folded = self.folded(|v| positions[v as usize]);
+        if folded.is_empty() {
+            return 0;
+        }
+        let mesh = Mesh {
+            positions,
+            faces: &self.faces,
+            around: &self.around,
+        };
+        ease(mesh, &folded, movable, limits, origin)
+    }
+}
+
+/// The easing itself: free vertices in rings round the `folded` faces step in depth.
+fn ease(
+    mesh: Mesh,
+    folded: &[u32],
+    movable: &[bool],
+    limits: EaseLimits,
+    origin: Option<&[f64]>,
+) -> usize {
+    let n = mesh.positions.len();
+    let faces = mesh.faces;
     // Rings of free vertices round the folds, each vertex with its ring number.
     let mut ring = vec![usize::MAX; n];
     let mut frontier: Vec<u32> = Vec::new();
-    for &f in &folded {
+    for &f in folded {
         for &v in &faces[f as usize] {
             if ring[v as usize] == usize::MAX {
                 ring[v as usize] = 0;
@@ -176,11 +278,19 @@ pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[boo
     let mut reach = 0;
     // Trial moves at most: a hostile sketch folded everywhere costs about as much as a few
     // more passes over the mesh, not rounds × region.
-    let mut budget = 8 * n + 20_000;
-    for _ in 0..MAX_ROUNDS {
+    let mut budget = limits.trials;
+    let start: Vec<f64> = region
+        .iter()
+        .map(|&v| origin.map_or(mesh.positions[v as usize].z, |o| o[v as usize]))
+        .collect();
+    for _ in 0..limits.rounds {
         let mut any = false;
         let mut worst: f64 = 0.0;
-        for &v in region.iter().filter(|&&v| ring[v as usize] <= reach) {
+        for (&v, &z_start) in region
+            .iter()
+            .zip(&start)
+            .filter(|&(&v, _)| ring[v as usize] <= reach)
+        {
             let before = mesh.around_max(v);
             worst = worst.max(before);
             mesh.neighbours(v, &mut nb);
@@ -214,7 +324,8 @@ pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[boo
                 let tries = [towards, z + t * step_px, z - t * step_px];
                 let count = if fold_here { 3 } else { 1 };
                 for c in tries.iter().take(count) {
-                    if (*c - z).abs() < 1e-9 {
+                    if (*c - z).abs() < 1e-9 || (*c - z_start).abs() > limits.reach_edges * step_px
+                    {
                         continue;
                     }
                     mesh.positions[v as usize].z = *c;
@@ -303,6 +414,37 @@ mod tests {
             assert_eq!(q.truncate(), *a, "xy kept");
             assert!(m || q.z == 0.0, "fixed depth kept");
             assert!(q.z.is_finite());
+        }
+    }
+
+    /// The squared test finds exactly the faces on edges sharper than the limit, as angles
+    /// taken with `acos` do, over a tent bent through a range of heights; an edge not watched
+    /// is not looked at.
+    #[test]
+    fn folds_found_without_roots_are_the_edges_past_the_limit() {
+        let faces = vec![[0, 1, 2], [1, 0, 3]];
+        for step in 0..40 {
+            // Two triangles on the edge 0–1, the second's apex lifted: 0° (flat) to ~180°.
+            let t = step as f64 / 39.0 * std::f64::consts::PI * 0.999;
+            let p = vec![
+                DVec3::new(0.0, 0.0, 0.0),
+                DVec3::new(1.0, 0.0, 0.0),
+                DVec3::new(0.5, 1.0, 0.0),
+                DVec3::new(0.5, -t.cos(), -t.sin()),
+            ];
+            let angle = crate::mesh::crease::dihedral_angles(&p, &faces)[0].2;
+            let mut all = FoldRelief::new(4, &faces, |_| true);
+            let found = all.folded(|v| p[v as usize]);
+            assert_eq!(
+                !found.is_empty(),
+                angle > FOLD_DEG,
+                "at {angle}°: {found:?}"
+            );
+            let mut none = FoldRelief::new(4, &faces, |v| v >= 2);
+            assert!(
+                none.folded(|v| p[v as usize]).is_empty(),
+                "edge 0–1 is not watched"
+            );
         }
     }
 }

@@ -70,6 +70,8 @@ pub struct PhaseTimes {
     pub back_substitution: f64,
     pub correspondence: f64,
     pub active_set: f64,
+    /// Easing the folds the layering made (looking for them, mostly).
+    pub relief: f64,
 }
 
 /// The combined solver: xy then z, one thread.
@@ -173,6 +175,7 @@ impl ArapL {
             back_substitution: a.back_substitution + b.back_substitution,
             correspondence: b.correspondence,
             active_set: b.active_set,
+            relief: b.relief,
         }
     }
 

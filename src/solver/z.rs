@@ -1,7 +1,8 @@
 //! The z half, "ARAP-L" proper: depth that keeps the rest mesh's depth differentials (rotations
 //! about the view axis leave them unchanged) subject to the layering inequalities, with the
 //! attachments' z rows as stiff couplings and xyz pins (if any) as hard constraints. Given the
-//! latest xy it rebuilds the layering rows and solves the depth QP.
+//! latest xy it rebuilds the layering rows and solves the depth QP. The depth it shows is the
+//! QP's with any fold the layering made eased ([`FoldRelief`]).
 
 use super::depth_qp::{DepthQp, QpReport};
 use super::layer_order::LayerOrder;
@@ -12,7 +13,9 @@ use super::rest::RestModel;
 use super::{Budget, PhaseTimes, StepReport};
 use crate::clock::Clock;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor};
-use glam::{DQuat, DVec2};
+use crate::mesh::unfold::{EaseLimits, FoldRelief};
+use crate::mesh::VertexRole;
+use glam::{DQuat, DVec2, DVec3};
 use std::sync::Arc;
 
 /// The z solver. Depth is model-space px (into the screen).
@@ -21,7 +24,12 @@ pub struct ZSolver {
     system: PinnedSystem,
     targets: Vec<(u32, f64)>,
     pub xy: Vec<DVec2>,
+    /// The depth shown (px): the QP's, folds eased.
     pub z: Vec<f64>,
+    /// The QP's own depth, which the next step starts from: easing is for the eye only, so it
+    /// never feeds back into the solve (nor into its settle test).
+    solved: Vec<f64>,
+    relief: Relief,
     rotations: Option<Vec<DQuat>>,
     search: LayerSearch,
     rows: Vec<LayerRow>,
@@ -41,6 +49,117 @@ pub struct ZSolver {
     order: LayerOrder,
 }
 
+/// Easing the layering's folds (module docs), with its per-frame buffers.
+#[derive(Debug, Clone, Default)]
+struct Relief {
+    /// Watches the edges at drawn contours and seams, where every fold seen lay.
+    folds: FoldRelief,
+    /// Interior vertices: the only ones whose depth easing may change.
+    interior: Vec<bool>,
+    movable: Vec<bool>,
+    posed: Vec<DVec3>,
+    /// Depth shown − depth solved, per vertex, after the last frame.
+    offset: Vec<f64>,
+    /// Whether any offset is left.
+    eased: bool,
+}
+
+/// How much easing may do per frame: about a millisecond where a frame is folded everywhere,
+/// and no vertex further than two of its edge lengths from the QP's depth, so the depth shown
+/// stays with the solve. Measured on 200 settled generated characters (45 fold without
+/// easing) and 120 frames of a drag on seven that fold (714 folded frames without): uncapped,
+/// 11 characters folded, but eased vertices wandered up to 330 px in the drag; one edge
+/// length, 19; two, 15 characters and 334 folded frames; half an edge length, 31.
+const RELIEF: EaseLimits = EaseLimits {
+    trials: 20_000,
+    rounds: 8,
+    reach_edges: 2.0,
+};
+
+/// The share of last frame's easing a frame starts from. Started from nothing, the easing of
+/// a moving fold jumped 1–5 px (median) from one frame to the next; started from 0.9 of the
+/// last, 0.1–1.2 px, and an easing no longer needed is gone within a second.
+const RELIEF_FADE: f64 = 0.9;
+
+impl Relief {
+    fn new(rest: &RestModel) -> Relief {
+        let roles = &rest.model.vertex_role;
+        let interior: Vec<bool> = roles.iter().map(|&r| r == VertexRole::Interior).collect();
+        Relief {
+            folds: FoldRelief::new(roles.len(), &rest.model.faces, |v| !interior[v as usize]),
+            movable: interior.clone(),
+            offset: vec![0.0; interior.len()],
+            interior,
+            posed: Vec::new(),
+            eased: false,
+        }
+    }
+
+    /// `z` eased where the pose folds it. Vertices of a layering row or a depth pin keep their
+    /// depth, so every row holds exactly as the QP left it. The last frame's easing is the
+    /// start, fading: from frame to frame the depth shown moves as the solve does, and an
+    /// easing no longer needed fades out instead of snapping back.
+    fn ease(&mut self, xy: &[DVec2], z: &mut [f64], rows: &[LayerRow], pins: &[(u32, f64)]) {
+        let n = z.len();
+        if xy.len() != n || self.interior.len() != n {
+            return;
+        }
+        if self.offset.len() != n {
+            self.offset = vec![0.0; n];
+            self.eased = false;
+        }
+        // Most frames have no fold and nothing to fade: found without building the posed
+        // positions or the movable set.
+        let folded = |z: &[f64], folds: &mut FoldRelief| {
+            !folds
+                .folded(|v| xy[v as usize].extend(z[v as usize]))
+                .is_empty()
+        };
+        if !self.eased && !folded(z, &mut self.folds) {
+            return;
+        }
+        self.movable.copy_from_slice(&self.interior);
+        for v in rows
+            .iter()
+            .flat_map(|r| r.vertices)
+            .chain(pins.iter().map(|p| p.0))
+        {
+            if let Some(m) = self.movable.get_mut(v as usize) {
+                *m = false;
+            }
+        }
+        if self.eased {
+            for ((o, &m), d) in self.offset.iter_mut().zip(&self.movable).zip(z.iter_mut()) {
+                *o = if m && o.abs() > 1e-3 {
+                    *o * RELIEF_FADE
+                } else {
+                    0.0
+                };
+                *d += *o;
+            }
+            if !folded(z, &mut self.folds) {
+                self.eased = self.offset.iter().any(|&o| o != 0.0);
+                return;
+            }
+        }
+        self.posed.clear();
+        self.posed
+            .extend(xy.iter().zip(z.iter()).map(|(p, &d)| p.extend(d)));
+        let solved: Vec<f64> = z.iter().zip(&self.offset).map(|(d, o)| d - o).collect();
+        self.folds
+            .relieve(&mut self.posed, &self.movable, RELIEF, Some(&solved));
+        for ((d, p), (o, s)) in z
+            .iter_mut()
+            .zip(&self.posed)
+            .zip(self.offset.iter_mut().zip(&solved))
+        {
+            *d = p.z;
+            *o = p.z - s;
+        }
+        self.eased = self.offset.iter().any(|&o| o != 0.0);
+    }
+}
+
 impl ZSolver {
     /// A solver over `rest`; `symbolic` is a factor whose symbolic analysis of `rest.pattern`
     /// can be shared (the analysis is the expensive part of setting up).
@@ -49,6 +168,8 @@ impl ZSolver {
         Ok(ZSolver {
             xy: rest.rest.iter().map(|p| p.truncate()).collect(),
             z: rest.rest.iter().map(|p| p.z).collect(),
+            solved: rest.rest.iter().map(|p| p.z).collect(),
+            relief: Relief::new(&rest),
             search: LayerSearch::new(&rest),
             rest,
             system,
@@ -122,6 +243,14 @@ impl ZSolver {
     pub fn reset(&mut self) {
         self.xy = self.rest.rest.iter().map(|p| p.truncate()).collect();
         self.z = self.rest.rest.iter().map(|p| p.z).collect();
+        self.solved.clone_from(&self.z);
+        self.relief.offset.fill(0.0);
+        self.relief.eased = false;
+    }
+
+    /// The QP's own depth (px) from the last step, before its folds were eased for showing.
+    pub fn solved(&self) -> &[f64] {
+        &self.solved
     }
 
     /// The current layering rows (after the last step).
@@ -149,7 +278,7 @@ impl ZSolver {
                     }
                     // Toward the current depth: with full rotations depth carries the pose
                     // out of the image plane, and a pull toward rest would damp it.
-                    r[i] = b + rest.prox_z[i] * self.z[i];
+                    r[i] = b + rest.prox_z[i] * self.solved[i];
                 }
             }
             // Planar rotations keep depth differentials: the edge part is constant, and the
@@ -178,7 +307,7 @@ impl ZSolver {
         let t2 = clock.now_ms();
         self.times.back_substitution += t2 - t1;
         self.search
-            .rows(&rest, &self.xy, &self.z, &self.order, &mut self.rows);
+            .rows(&rest, &self.xy, &self.solved, &self.order, &mut self.rows);
         let t3 = clock.now_ms();
         self.times.correspondence += t3 - t2;
         let (z, qp) = self.qp.solve(
@@ -193,11 +322,16 @@ impl ZSolver {
         self.times.back_substitution += qp.sweep_ms;
         let displacement = z
             .iter()
-            .zip(&self.z)
+            .zip(&self.solved)
             .map(|(a, b)| (a - b).abs())
             .sum::<f64>()
             / n.max(1) as f64;
-        self.z = z;
+        self.z.clone_from(&z);
+        self.solved = z;
+        let t4 = clock.now_ms();
+        self.relief
+            .ease(&self.xy, &mut self.z, &self.rows, &self.targets);
+        self.times.relief += clock.now_ms() - t4;
         self.last = qp;
         Ok(StepReport {
             iterations: qp.iterations,
@@ -214,7 +348,7 @@ impl ZSolver {
     pub fn energy(&self) -> f64 {
         let rest = &*self.rest;
         let n = rest.vertex_count();
-        let (z, rz) = (&self.z[..n], &rest.rest[..n]);
+        let (z, rz) = (&self.solved[..n], &rest.rest[..n]);
         let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         let mut e = 0.0;
         for i in 0..n {
