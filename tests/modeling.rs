@@ -761,8 +761,12 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
             let mut solver = ArapL::new(rec.model, params).unwrap();
             let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
             assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
-            let m = solver.posed_model();
+            let mut m = solver.posed_model();
             assert_clean(&m, &format!("character {seed}"));
+            // The rule is the QP's: its own depth, before the folds are eased for showing.
+            for (p, &z) in m.positions.iter_mut().zip(solver.z.solved()) {
+                p.z = z;
+            }
             monster_mash::mesh::crease::crease_report(&m).all.max_deg
         };
         let without = settled_max(0.0);
@@ -779,8 +783,9 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
 /// layering holds in front of (or behind) another part can move further than its rim is thick,
 /// and the rim's front and back faces fold onto each other (45 of 200 settled generated
 /// characters had an edge over 150°). The depth shown is the QP's with those folds eased by
-/// moving interior vertices' depth ([`monster_mash::mesh::unfold::FoldRelief`]); the
-/// vertices of every layering row keep the QP's depth, so every row holds exactly as solved.
+/// moving interior and seam vertices' depth ([`monster_mash::mesh::unfold::FoldRelief`]); the
+/// drawn contours and the vertices of every layering row keep the QP's depth, so every row
+/// holds exactly as solved.
 #[test]
 fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
     use monster_mash::mesh::crease::dihedral_angles;
@@ -797,7 +802,7 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
             .map(|e| e.2)
             .fold(0.0, f64::max)
     };
-    for seed in [3, 7, 33, 41, 57] {
+    for seed in [7, 12, 33, 41, 57] {
         let c = monster_mash::fuzz::characters::character(seed);
         let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
         let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
@@ -821,7 +826,7 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
         assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
         for (v, role) in m.vertex_role.iter().enumerate() {
             assert!(
-                *role == VertexRole::Interior || shown[v] == solved[v],
+                matches!(role, VertexRole::Interior | VertexRole::Seam) || shown[v] == solved[v],
                 "character {seed}: vertex {v} ({role:?}) moved"
             );
         }

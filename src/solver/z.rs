@@ -52,10 +52,10 @@ pub struct ZSolver {
 /// Easing the layering's folds (module docs), with its per-frame buffers.
 #[derive(Debug, Clone, Default)]
 struct Relief {
-    /// Watches the edges at drawn contours and seams, where every fold seen lay.
+    /// Watches the edges with both ends on a drawn contour or a seam, where every fold seen lay.
     folds: FoldRelief,
-    /// Interior vertices: the only ones whose depth easing may change.
-    interior: Vec<bool>,
+    /// The vertices whose depth easing may change (those of no row or pin, per frame).
+    free: Vec<bool>,
     movable: Vec<bool>,
     posed: Vec<DVec3>,
     /// Depth shown − depth solved, per vertex, after the last frame.
@@ -78,18 +78,32 @@ const RELIEF: EaseLimits = EaseLimits {
 
 /// The share of last frame's easing a frame starts from. Started from nothing, the easing of
 /// a moving fold jumped 1–5 px (median) from one frame to the next; started from 0.9 of the
-/// last, 0.1–1.2 px, and an easing no longer needed is gone within a second.
+/// last, 0.1–1.2 px, and an easing no longer needed is under 2 % of itself within 40 frames.
 const RELIEF_FADE: f64 = 0.9;
 
 impl Relief {
     fn new(rest: &RestModel) -> Relief {
-        let roles = &rest.model.vertex_role;
-        let interior: Vec<bool> = roles.iter().map(|&r| r == VertexRole::Interior).collect();
+        let model = &rest.model;
+        let roles = &model.vertex_role;
+        let folds = FoldRelief::new(roles.len(), &model.faces, |v| {
+            roles[v as usize] != VertexRole::Interior
+        });
+        // Free: interior and seam vertices, but not the corners of the host triangles an
+        // attached part is tied to (the part would stand off its host).
+        let mut free: Vec<bool> = roles
+            .iter()
+            .map(|&r| matches!(r, VertexRole::Interior | VertexRole::Seam))
+            .collect();
+        for &(_, f, _) in model.attachments.iter().flat_map(|a| &a.anchors) {
+            for &v in model.faces.get(f as usize).into_iter().flatten() {
+                free[v as usize] = false;
+            }
+        }
         Relief {
-            folds: FoldRelief::new(roles.len(), &rest.model.faces, |v| !interior[v as usize]),
-            movable: interior.clone(),
-            offset: vec![0.0; interior.len()],
-            interior,
+            folds,
+            movable: free.clone(),
+            offset: vec![0.0; free.len()],
+            free,
             posed: Vec::new(),
             eased: false,
         }
@@ -101,7 +115,7 @@ impl Relief {
     /// easing no longer needed fades out instead of snapping back.
     fn ease(&mut self, xy: &[DVec2], z: &mut [f64], rows: &[LayerRow], pins: &[(u32, f64)]) {
         let n = z.len();
-        if xy.len() != n || self.interior.len() != n {
+        if xy.len() != n || self.free.len() != n {
             return;
         }
         if self.offset.len() != n {
@@ -118,7 +132,7 @@ impl Relief {
         if !self.eased && !folded(z, &mut self.folds) {
             return;
         }
-        self.movable.copy_from_slice(&self.interior);
+        self.movable.copy_from_slice(&self.free);
         for v in rows
             .iter()
             .flat_map(|r| r.vertices)
