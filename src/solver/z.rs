@@ -26,8 +26,8 @@ pub struct ZSolver {
     pub xy: Vec<DVec2>,
     /// The depth shown (px): the QP's, folds eased.
     pub z: Vec<f64>,
-    /// The QP's own depth, which the next step starts from: easing is for the eye only, so it
-    /// never feeds back into the solve (nor into its settle test).
+    /// The QP's own depth, which the next step starts from: easing is for the eye, so the
+    /// depth solve (its proximal term, the layering search, the settle test) never reads it.
     solved: Vec<f64>,
     relief: Relief,
     rotations: Option<Vec<DQuat>>,
