@@ -784,8 +784,8 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
 /// and the rim's front and back faces fold onto each other (45 of 200 settled generated
 /// characters had an edge over 150°). The depth shown is the QP's with those folds eased by
 /// moving interior and seam vertices' depth ([`monster_mash::mesh::unfold::FoldRelief`]); the
-/// drawn contours and the vertices of every layering row keep the QP's depth, so every row
-/// holds exactly as solved.
+/// drawn contours keep the QP's depth, and a layering row's triangle corners move only while the
+/// row holds as well as solved.
 #[test]
 fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
     use monster_mash::mesh::crease::dihedral_angles;
@@ -818,9 +818,10 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
         );
         assert!(after < 150.0, "character {seed}: eased: {before} → {after}");
         for row in solver.z.rows() {
+            let (a, b) = (row.violation(shown), row.violation(solved));
             assert!(
-                row.violation(shown) == row.violation(solved),
-                "character {seed}: a layering row changed"
+                a <= b.max(0.0) + 1e-9,
+                "character {seed}: a layering row broke: {b} → {a}"
             );
         }
         assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
@@ -834,8 +835,8 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
 }
 
 /// The same while a pin drags a folding character round a circle: what is shown stays within
-/// two edge lengths of the solve at every vertex, the layering rows' vertices keep the solved
-/// depth, and most folded frames are eased (this drag: 63 of 120 frames fold past 150° as
+/// two edge lengths of the solve at every vertex, every layering row holds as well as solved
+/// (its contour vertex keeps the solved depth), and most folded frames are eased (this drag: 63 of 120 frames fold past 150° as
 /// solved, none as shown).
 #[test]
 fn easing_stays_with_the_solve_while_dragging() {
@@ -878,12 +879,13 @@ fn easing_stays_with_the_solve_while_dragging() {
             );
         }
         for row in solver.z.rows() {
-            for &v in &row.vertices {
-                assert_eq!(
-                    shown[v as usize], solved[v as usize],
-                    "frame {f}: row vertex {v}"
-                );
-            }
+            let v = row.vertices[0];
+            assert_eq!(
+                shown[v as usize], solved[v as usize],
+                "frame {f}: contour {v}"
+            );
+            let (a, b) = (row.violation(shown), row.violation(solved));
+            assert!(a <= b.max(0.0) + 1e-9, "frame {f}: a row broke: {b} → {a}");
         }
         solved_folded += usize::from(folds(xy, solved));
         shown_folded += usize::from(folds(xy, shown));

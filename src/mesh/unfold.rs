@@ -119,7 +119,7 @@ pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[boo
         rounds: MAX_ROUNDS,
         reach_edges: f64::INFINITY,
     };
-    relief.relieve(positions, movable, limits, None)
+    relief.relieve(positions, movable, limits, None, &|_, _| true)
 }
 
 /// How much one easing may do.
@@ -208,14 +208,16 @@ impl FoldRelief {
     }
 
     /// Eases the folds on watched edges as [`relieve_folds`] does, within `limits`, the reach
-    /// measured from `origin` (per vertex depth, px; the depth before easing when `None`).
-    /// Returns how many vertices moved.
+    /// measured from `origin` (per vertex depth, px; the depth before easing when `None`); a
+    /// depth tried for vertex `v` is taken only if `admit(v, positions)` holds. Returns how
+    /// many vertices moved.
     pub fn relieve(
         &mut self,
         positions: &mut [DVec3],
         movable: &[bool],
         limits: EaseLimits,
         origin: Option<&[f64]>,
+        admit: &dyn Fn(u32, &[DVec3]) -> bool,
     ) -> usize {
         let n = positions.len();
         if n != self.around.0.keys() || movable.len() != n || origin.is_some_and(|o| o.len() != n) {
@@ -230,7 +232,7 @@ impl FoldRelief {
             faces: &self.faces,
             around: &self.around,
         };
-        ease(mesh, &folded, movable, limits, origin)
+        ease(mesh, &folded, movable, limits, origin, admit)
     }
 }
 
@@ -241,6 +243,7 @@ fn ease(
     movable: &[bool],
     limits: EaseLimits,
     origin: Option<&[f64]>,
+    admit: &dyn Fn(u32, &[DVec3]) -> bool,
 ) -> usize {
     let n = mesh.positions.len();
     let faces = mesh.faces;
@@ -329,8 +332,11 @@ fn ease(
                         continue;
                     }
                     mesh.positions[v as usize].z = *c;
-                    let after = mesh.around_max(v);
                     budget = budget.saturating_sub(1);
+                    if !admit(v, mesh.positions) {
+                        continue;
+                    }
+                    let after = mesh.around_max(v);
                     if after <= best.0 && (after < best.0 || best.1 == z) {
                         best = (after, *c);
                     }

@@ -109,10 +109,11 @@ impl Relief {
         }
     }
 
-    /// `z` eased where the pose folds it. Vertices of a layering row or a depth pin keep their
-    /// depth, so every row holds exactly as the QP left it. The last frame's easing is the
-    /// start, fading: from frame to frame the depth shown moves as the solve does, and an
-    /// easing no longer needed fades out instead of snapping back.
+    /// `z` eased where the pose folds it. A row's contour vertex and a depth pin keep their
+    /// depth; a row's triangle corners move only while the row holds as well as solved. The
+    /// last frame's easing is the start, fading (row vertices start from the solve): from
+    /// frame to frame the depth shown moves as the solve does, and an easing no longer needed
+    /// fades out instead of snapping back.
     fn ease(&mut self, xy: &[DVec2], z: &mut [f64], rows: &[LayerRow], pins: &[(u32, f64)]) {
         let n = z.len();
         if xy.len() != n || self.free.len() != n {
@@ -132,6 +133,7 @@ impl Relief {
         if !self.eased && !folded(z, &mut self.folds) {
             return;
         }
+        // What the last frame's easing carries over to: no row's vertex, no pin.
         self.movable.copy_from_slice(&self.free);
         for v in rows
             .iter()
@@ -160,8 +162,45 @@ impl Relief {
         self.posed
             .extend(xy.iter().zip(z.iter()).map(|(p, &d)| p.extend(d)));
         let solved: Vec<f64> = z.iter().zip(&self.offset).map(|(d, o)| d - o).collect();
-        self.folds
-            .relieve(&mut self.posed, &self.movable, RELIEF, Some(&solved));
+        // What easing may move: the corners of a row's triangle too, while the row holds as
+        // well as solved (as it was, or within 1e-9 px of holding).
+        let rows_of = crate::linalg::buckets::Buckets::build(n, |sink| {
+            for (k, r) in rows.iter().enumerate() {
+                for &v in &r.vertices[1..] {
+                    sink(v as usize, k as u32);
+                }
+            }
+        });
+        self.movable.copy_from_slice(&self.free);
+        for v in rows
+            .iter()
+            .map(|r| r.vertices[0])
+            .chain(pins.iter().map(|p| p.0))
+        {
+            if let Some(m) = self.movable.get_mut(v as usize) {
+                *m = false;
+            }
+        }
+        let allowed: Vec<f64> = rows
+            .iter()
+            .map(|r| r.violation(&solved).max(0.0) + 1e-9)
+            .collect();
+        let admit = |v: u32, p: &[DVec3]| {
+            rows_of.of(v as usize).iter().all(|&k| {
+                let r = &rows[k as usize];
+                let s: f64 = (0..4)
+                    .map(|a| r.coeffs[a] * p[r.vertices[a] as usize].z)
+                    .sum();
+                s - r.bound <= allowed[k as usize]
+            })
+        };
+        self.folds.relieve(
+            &mut self.posed,
+            &self.movable,
+            RELIEF,
+            Some(&solved),
+            &admit,
+        );
         for ((d, p), (o, s)) in z
             .iter_mut()
             .zip(&self.posed)
