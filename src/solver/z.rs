@@ -54,7 +54,9 @@ pub struct ZSolver {
 struct Relief {
     /// Watches the edges with both ends on a drawn contour or a seam, where every fold seen lay.
     folds: FoldRelief,
-    /// The vertices whose depth easing may change (those of no row or pin, per frame).
+    /// The vertices whose depth easing may change: interior and seam vertices, less the
+    /// corners of host triangles an attached part is tied to (and, per frame, pins and rows'
+    /// contour vertices; rows' triangle corners only while their rows hold).
     free: Vec<bool>,
     movable: Vec<bool>,
     posed: Vec<DVec3>,
@@ -67,9 +69,10 @@ struct Relief {
 /// How much easing may do per frame: about a millisecond where a frame is folded everywhere,
 /// and no vertex further than two of its edge lengths from the QP's depth, so the depth shown
 /// stays with the solve. Measured on 200 settled generated characters (45 fold without
-/// easing) and 120 frames of a drag on seven that fold (714 folded frames without): uncapped,
-/// 11 characters folded, but eased vertices wandered up to 330 px in the drag; one edge
-/// length, 19; two, 15 characters and 334 folded frames; half an edge length, 31.
+/// easing) and 120 frames of a drag on seven that fold (714 folded frames without), moving
+/// interior vertices only: uncapped, 11 characters folded, but eased vertices wandered up to
+/// 330 px in the drag; one edge length, 19; two, 15 characters and 334 folded frames; half an
+/// edge length, 31. Two, with seams and rows' triangle corners free too: 4 and 287.
 const RELIEF: EaseLimits = EaseLimits {
     trials: 20_000,
     rounds: 8,
