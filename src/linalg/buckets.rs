@@ -37,12 +37,12 @@ impl<T: Copy + Default> Buckets<T> {
 }
 
 impl<T> Buckets<T> {
-    /// The items of key `k`.
     /// How many keys there are (`keys` given to [`Self::build`]).
     pub fn keys(&self) -> usize {
         self.start.len().saturating_sub(1)
     }
 
+    /// The items of key `k`.
     pub fn of(&self, k: usize) -> &[T] {
         &self.items[self.start[k]..self.start[k + 1]]
     }

@@ -219,12 +219,29 @@ impl FoldRelief {
         origin: Option<&[f64]>,
         admit: &dyn Fn(u32, &[DVec3]) -> bool,
     ) -> usize {
-        let n = positions.len();
-        if n != self.around.0.keys() || movable.len() != n || origin.is_some_and(|o| o.len() != n) {
+        if positions.len() != self.around.0.keys() {
             return 0;
         }
         let folded = self.folded(|v| positions[v as usize]);
-        if folded.is_empty() {
+        self.ease(positions, &folded, movable, limits, origin, admit)
+    }
+
+    /// [`Self::relieve`] for folds already found by [`Self::folded`] at `positions`.
+    pub fn ease(
+        &self,
+        positions: &mut [DVec3],
+        folded: &[u32],
+        movable: &[bool],
+        limits: EaseLimits,
+        origin: Option<&[f64]>,
+        admit: &dyn Fn(u32, &[DVec3]) -> bool,
+    ) -> usize {
+        let n = positions.len();
+        if folded.is_empty()
+            || n != self.around.0.keys()
+            || movable.len() != n
+            || origin.is_some_and(|o| o.len() != n)
+        {
             return 0;
         }
         let mesh = Mesh {
@@ -232,7 +249,7 @@ impl FoldRelief {
             faces: &self.faces,
             around: &self.around,
         };
-        ease(mesh, &folded, movable, limits, origin, admit)
+        ease(mesh, folded, movable, limits, origin, admit)
     }
 }
 

@@ -41,9 +41,14 @@ pub struct LayerRow {
 impl LayerRow {
     /// How far the row is violated (px; ≤ 0 when satisfied).
     pub fn violation(&self, z: &[f64]) -> f64 {
+        self.violation_by(|v| z[v])
+    }
+
+    /// [`Self::violation`] with each vertex's depth (px) from `z_of(vertex)`.
+    pub fn violation_by(&self, z_of: impl Fn(usize) -> f64) -> f64 {
         let mut s = 0.0;
         for a in 0..4 {
-            s += self.coeffs[a] * z[self.vertices[a] as usize];
+            s += self.coeffs[a] * z_of(self.vertices[a] as usize);
         }
         s - self.bound
     }

@@ -12,6 +12,7 @@ use super::pins::first_per_vertex;
 use super::rest::RestModel;
 use super::{Budget, PhaseTimes, StepReport};
 use crate::clock::Clock;
+use crate::linalg::buckets::Buckets;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor};
 use crate::mesh::unfold::{EaseLimits, FoldRelief};
 use crate::mesh::VertexRole;
@@ -112,68 +113,9 @@ impl Relief {
         }
     }
 
-    /// `z` eased where the pose folds it. A row's contour vertex and a depth pin keep their
-    /// depth; a row's triangle corners move only while the row holds as well as solved. The
-    /// last frame's easing is the start, fading (row vertices start from the solve): from
-    /// frame to frame the depth shown moves as the solve does, and an easing no longer needed
-    /// fades out instead of snapping back.
-    fn ease(&mut self, xy: &[DVec2], z: &mut [f64], rows: &[LayerRow], pins: &[(u32, f64)]) {
-        let n = z.len();
-        if xy.len() != n || self.free.len() != n {
-            return;
-        }
-        if self.offset.len() != n {
-            self.offset = vec![0.0; n];
-            self.eased = false;
-        }
-        // Most frames have no fold and nothing to fade: found without building the posed
-        // positions or the movable set.
-        let folded = |z: &[f64], folds: &mut FoldRelief| {
-            !folds
-                .folded(|v| xy[v as usize].extend(z[v as usize]))
-                .is_empty()
-        };
-        if !self.eased && !folded(z, &mut self.folds) {
-            return;
-        }
-        // What the last frame's easing carries over to: no row's vertex, no pin.
-        self.movable.copy_from_slice(&self.free);
-        for v in rows
-            .iter()
-            .flat_map(|r| r.vertices)
-            .chain(pins.iter().map(|p| p.0))
-        {
-            if let Some(m) = self.movable.get_mut(v as usize) {
-                *m = false;
-            }
-        }
-        if self.eased {
-            for ((o, &m), d) in self.offset.iter_mut().zip(&self.movable).zip(z.iter_mut()) {
-                *o = if m && o.abs() > 1e-3 {
-                    *o * RELIEF_FADE
-                } else {
-                    0.0
-                };
-                *d += *o;
-            }
-            if !folded(z, &mut self.folds) {
-                self.eased = self.offset.iter().any(|&o| o != 0.0);
-                return;
-            }
-        }
-        self.posed.clear();
-        self.posed
-            .extend(xy.iter().zip(z.iter()).map(|(p, &d)| p.extend(d)));
-        let solved: Vec<f64> = z.iter().zip(&self.offset).map(|(d, o)| d - o).collect();
-        // What easing may move: the corners of a row's triangle too, while the row holds as
-        // well as solved (as it was, or within 1e-9 px of holding).
-        let rows_of = crate::linalg::buckets::Buckets::build(n, |sink| {
-            for (k, r) in rows.iter().enumerate() {
-                for &v in &r.vertices[1..] {
-                    sink(v as usize, k as u32);
-                }
-            }
-        });
+    /// Sets `movable` for this frame's easing — free vertices less depth pins and the rows'
+    /// contour vertices — and returns the rows through each vertex as a triangle corner.
+    fn prepare(&mut self, rows: &[LayerRow], pins: &[(u32, f64)]) -> Buckets<u32> {
         self.movable.copy_from_slice(&self.free);
         for v in rows
             .iter()
@@ -184,33 +126,89 @@ impl Relief {
                 *m = false;
             }
         }
+        Buckets::build(self.free.len(), |sink| {
+            for (k, r) in rows.iter().enumerate() {
+                for &v in &r.vertices[1..] {
+                    sink(v as usize, k as u32);
+                }
+            }
+        })
+    }
+
+    /// The depth shown, `z` (equal to `solved`, the QP's, on entry), eased where the pose
+    /// folds it. A row's contour vertex and a depth pin keep their depth; a row's triangle
+    /// corners move only while the row holds as well as solved. The last frame's easing is the
+    /// start, fading (row vertices start from the solve): from frame to frame the depth shown
+    /// moves as the solve does, and an easing no longer needed fades out instead of snapping
+    /// back.
+    fn ease(
+        &mut self,
+        xy: &[DVec2],
+        solved: &[f64],
+        z: &mut [f64],
+        rows: &[LayerRow],
+        pins: &[(u32, f64)],
+    ) {
+        let n = z.len();
+        if xy.len() != n || solved.len() != n || self.free.len() != n {
+            return;
+        }
+        if self.offset.len() != n {
+            self.offset = vec![0.0; n];
+            self.eased = false;
+        }
+        // Most frames have nothing to fade and no fold: one scan of the watched edges, and
+        // neither the movable set nor the posed positions is built.
+        let mut corners = None;
+        if self.eased {
+            let rows_of = self.prepare(rows, pins);
+            for v in 0..n {
+                let o = &mut self.offset[v];
+                let carry = self.movable[v] && rows_of.of(v).is_empty();
+                *o = if carry && o.abs() > 1e-3 {
+                    *o * RELIEF_FADE
+                } else {
+                    0.0
+                };
+                z[v] = solved[v] + *o;
+            }
+            corners = Some(rows_of);
+        }
+        let folded = self.folds.folded(|v| xy[v as usize].extend(z[v as usize]));
+        if folded.is_empty() {
+            self.eased = self.offset.iter().any(|&o| o != 0.0);
+            return;
+        }
+        let rows_of = match corners {
+            Some(r) => r,
+            None => self.prepare(rows, pins),
+        };
+        self.posed.clear();
+        self.posed
+            .extend(xy.iter().zip(z.iter()).map(|(p, &d)| p.extend(d)));
+        // A row's triangle corner may move while the row holds as well as solved (as it was,
+        // or within 1e-9 px of holding).
         let allowed: Vec<f64> = rows
             .iter()
-            .map(|r| r.violation(&solved).max(0.0) + 1e-9)
+            .map(|r| r.violation(solved).max(0.0) + 1e-9)
             .collect();
         let admit = |v: u32, p: &[DVec3]| {
-            rows_of.of(v as usize).iter().all(|&k| {
-                let r = &rows[k as usize];
-                let s: f64 = (0..4)
-                    .map(|a| r.coeffs[a] * p[r.vertices[a] as usize].z)
-                    .sum();
-                s - r.bound <= allowed[k as usize]
-            })
+            rows_of
+                .of(v as usize)
+                .iter()
+                .all(|&k| rows[k as usize].violation_by(|u| p[u].z) <= allowed[k as usize])
         };
-        self.folds.relieve(
+        self.folds.ease(
             &mut self.posed,
+            &folded,
             &self.movable,
             RELIEF,
-            Some(&solved),
+            Some(solved),
             &admit,
         );
-        for ((d, p), (o, s)) in z
-            .iter_mut()
-            .zip(&self.posed)
-            .zip(self.offset.iter_mut().zip(&solved))
-        {
-            *d = p.z;
-            *o = p.z - s;
+        for (v, p) in self.posed.iter().enumerate() {
+            z[v] = p.z;
+            self.offset[v] = p.z - solved[v];
         }
         self.eased = self.offset.iter().any(|&o| o != 0.0);
     }
@@ -382,11 +380,16 @@ impl ZSolver {
             .map(|(a, b)| (a - b).abs())
             .sum::<f64>()
             / n.max(1) as f64;
-        self.z.clone_from(&z);
         self.solved = z;
+        self.z.clone_from(&self.solved);
         let t4 = clock.now_ms();
-        self.relief
-            .ease(&self.xy, &mut self.z, &self.rows, &self.targets);
+        self.relief.ease(
+            &self.xy,
+            &self.solved,
+            &mut self.z,
+            &self.rows,
+            &self.targets,
+        );
         self.times.relief += clock.now_ms() - t4;
         self.last = qp;
         Ok(StepReport {
