@@ -74,7 +74,6 @@ export async function waitView(page) {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 
-/** RGB at canvas (sketch) points from a screenshot. */
 /**
  * `count + 1` shots of `points` (as `colorsAt` gives them) while a loop plays: one now, then
  * one each time the loop has gone on a further `step` of its length. Spaced by the app's loop
@@ -92,6 +91,7 @@ export async function shotsAcrossLoop(page, points, count, step = 0.2) {
   return shots;
 }
 
+/** RGB at canvas (sketch) points from a screenshot. */
 export async function colorsAt(page, points) {
   const shot = await page.screenshot();
   const clients = await page.evaluate((pts) => pts.map(([x, y]) => window.__mm.clientFromSketch(x, y)), points);
