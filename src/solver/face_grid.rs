@@ -20,12 +20,14 @@ const MAX_CELLS: f64 = 1.0e6;
 /// A face's cell range, inclusive: (c0, r0, c1, r1); `EMPTY` when a corner is not finite.
 type Range = [u32; 4];
 const EMPTY: Range = [u32::MAX, u32::MAX, 0, 0];
+/// A point that is in no cell (not finite).
+const NO_CELL: [u32; 2] = [u32::MAX, u32::MAX];
 
 #[derive(Debug, Clone, Default)]
 pub struct FaceGrid {
     origin: DVec2,
     cell: f64,
-    /// 1 / `cell`: cells are found by multiplying, in `range_of` and `candidates` alike, so a
+    /// 1 / `cell`: cells are found by multiplying, in `find_point_cells` and `candidates` alike, so a
     /// point inside a face's box always falls in one of the face's cells (both round the same
     /// monotonic way).
     inv_cell: f64,
@@ -35,6 +37,12 @@ pub struct FaceGrid {
     rows: usize,
     cells: Vec<Vec<u32>>,
     range: Vec<Range>,
+    /// Per point, its cell (column, row), clamped to the grid; `NO_CELL` where the point is not
+    /// finite. Found once per point, so that a face's range is three lookups, not three
+    /// conversions (a vertex is a corner of about six faces).
+    point_cell: Vec<[u32; 2]>,
+    /// Per point, whether its cell changed at the last update (or the grid was rebuilt).
+    moved: Vec<bool>,
     /// The cell size asked for (the grid may use a larger one for huge extents).
     wanted_cell: f64,
     /// The points' extent at the last rebuild: a grid far larger than the points is rebuilt.
@@ -66,8 +74,16 @@ impl FaceGrid {
             self.rebuild(points, faces, cell, lo, hi);
             return;
         }
+        let all = self.point_cell.len() != points.len();
+        self.find_point_cells(points);
         for (f, t) in faces.iter().enumerate() {
-            let new = self.range_of(points, t);
+            // Most points stay in their cells from one frame to the next: a face none of whose
+            // corners changed cell keeps its range.
+            let moved = |v: u32| self.moved.get(v as usize).copied().unwrap_or(false);
+            if !(all || moved(t[0]) || moved(t[1]) || moved(t[2])) {
+                continue;
+            }
+            let new = self.range_of(t);
             let old = self.range[f];
             if new == old {
                 continue;
@@ -88,6 +104,8 @@ impl FaceGrid {
         self.wanted_cell = cell;
         self.cells.iter_mut().for_each(Vec::clear);
         self.range.clear();
+        // A new origin and cell size: every point's cell is found afresh.
+        self.point_cell.clear();
         if faces.is_empty() || lo.x > hi.x {
             self.cols = 0;
             self.rows = 0;
@@ -112,31 +130,55 @@ impl FaceGrid {
         self.last_cell = DVec2::new((self.cols - 1) as f64, (self.rows - 1) as f64);
         self.cells.resize(self.cols * self.rows, Vec::new());
         self.cells.truncate(self.cols * self.rows);
+        self.find_point_cells(points);
         for (f, t) in faces.iter().enumerate() {
-            let r = self.range_of(points, t);
+            let r = self.range_of(t);
             for_cells(r, self.cols, |c| self.cells[c].push(f as u32));
             self.range.push(r);
         }
     }
 
-    /// The face's cell range; one pass over the corners, and the cell coordinates clamped as
-    /// floats (this runs for every face every depth frame).
-    #[inline]
-    fn range_of(&self, points: &[DVec2], t: &[u32; 3]) -> Range {
-        let (Some(&a), Some(&b), Some(&c)) = (
-            points.get(t[0] as usize),
-            points.get(t[1] as usize),
-            points.get(t[2] as usize),
-        ) else {
-            return EMPTY;
+    /// Every point's cell, the coordinates clamped as floats (monotonic, so the smallest and
+    /// largest corner cells of a face are the cells of its box's corners).
+    fn find_point_cells(&mut self, points: &[DVec2]) {
+        let (origin, inv_cell, last) = (self.origin, self.inv_cell, self.last_cell);
+        let cell_of = |p: DVec2| {
+            if p.is_finite() {
+                let q = ((p - origin) * inv_cell).clamp(DVec2::ZERO, last);
+                [q.x as u32, q.y as u32]
+            } else {
+                NO_CELL
+            }
         };
-        if !(a.is_finite() & b.is_finite() & c.is_finite()) {
+        if self.point_cell.len() != points.len() {
+            self.point_cell.clear();
+            self.point_cell.extend(points.iter().map(|&p| cell_of(p)));
+            self.moved.clear();
+            self.moved.resize(points.len(), true);
+            return;
+        }
+        for ((c, m), &p) in self.point_cell.iter_mut().zip(&mut self.moved).zip(points) {
+            let new = cell_of(p);
+            *m = new != *c;
+            *c = new;
+        }
+    }
+
+    /// The face's cell range from its corners' cells (this runs for every face every depth
+    /// frame).
+    #[inline]
+    fn range_of(&self, t: &[u32; 3]) -> Range {
+        let cell = |v: u32| self.point_cell.get(v as usize).copied().unwrap_or(NO_CELL);
+        let (a, b, c) = (cell(t[0]), cell(t[1]), cell(t[2]));
+        if a == NO_CELL || b == NO_CELL || c == NO_CELL {
             return EMPTY;
         }
-        let cell =
-            |p: DVec2| ((p - self.origin) * self.inv_cell).clamp(DVec2::ZERO, self.last_cell);
-        let (lo, hi) = (cell(a.min(b).min(c)), cell(a.max(b).max(c)));
-        [lo.x as u32, lo.y as u32, hi.x as u32, hi.y as u32]
+        [
+            a[0].min(b[0]).min(c[0]),
+            a[1].min(b[1]).min(c[1]),
+            a[0].max(b[0]).max(c[0]),
+            a[1].max(b[1]).max(c[1]),
+        ]
     }
 
     /// The faces whose bounding boxes share `p`'s cell (candidates only; any order).
