@@ -68,8 +68,34 @@ impl DenseCholesky {
         self.rows.clear();
     }
 
-    fn truncate(&mut self, m: usize) {
-        self.rows.truncate(m);
+    /// Removes row and column `p` of S from the factor: rows above `p` are unchanged, and the
+    /// rows below satisfy L₂₂' L₂₂'ᵀ = L₂₂ L₂₂ᵀ + x xᵀ with x their old column `p`, a rank-one
+    /// update in (m − p)² / 2 steps — where appending them again would cost their S entries
+    /// and m² / 2 each. False (and the factor cut at `p`, to be appended again) where a pivot
+    /// is not finite and positive.
+    fn delete(&mut self, p: usize) -> bool {
+        if p >= self.rows.len() {
+            return true;
+        }
+        self.rows.remove(p);
+        let mut x: Vec<f64> = self.rows[p..].iter_mut().map(|r| r.remove(p)).collect();
+        let m = self.rows.len();
+        for j in p..m {
+            let (ljj, xj) = (self.rows[j][j], x[j - p]);
+            let r = ljj.hypot(xj);
+            if !(ljj > 0.0 && r.is_finite()) {
+                self.rows.truncate(p);
+                return false;
+            }
+            let (c, s) = (r / ljj, xj / ljj);
+            self.rows[j][j] = r;
+            for i in j + 1..m {
+                let lij = (self.rows[i][j] + s * x[i - p]) / c;
+                self.rows[i][j] = lij;
+                x[i - p] = c * x[i - p] - s * lij;
+            }
+        }
+        true
     }
 
     /// Appends the row [s; s_rr] of S (`s` against the current rows, `diag` its own entry):
@@ -332,12 +358,18 @@ impl DepthQp {
                     report.deferred += 1;
                 }
             }
-            // The factor's rows before the first row that left stay valid (row i of L depends
-            // only on rows ≤ i); the rest are appended again.
-            if let Some(p) = order.iter().position(|&k| !in_w[k]) {
-                order.retain(|&k| in_w[k]);
-                self.chol.truncate(p);
-                slots.truncate(p);
+            // Rows that left are deleted from the factor, last first (row i of L depends only
+            // on rows ≤ i, so the positions below stay valid); where a deletion fails, the
+            // factor is cut there and the rows after it are appended again.
+            for p in (0..order.len()).rev() {
+                if in_w[order[p]] {
+                    continue;
+                }
+                order.remove(p);
+                slots.remove(p);
+                if !self.chol.delete(p) {
+                    slots.truncate(p);
+                }
             }
             let mut listed = vec![false; rows.len()];
             for &k in &order {
@@ -462,5 +494,73 @@ impl DepthQp {
         report.max_violation = rows.iter().map(|r| r.violation(&z)).fold(0.0f64, f64::max);
         report.converged = converged && report.deferred == 0;
         Ok((z, report))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric positive-definite m × m matrix with every entry non-zero.
+    fn spd(m: usize) -> Vec<Vec<f64>> {
+        let b: Vec<Vec<f64>> = (0..m)
+            .map(|i| {
+                (0..m)
+                    .map(|j| ((i * 7 + j * 3) % 11) as f64 / 5.0 - 1.0)
+                    .collect()
+            })
+            .collect();
+        (0..m)
+            .map(|i| {
+                (0..m)
+                    .map(|j| {
+                        let bb: f64 = (0..m).map(|k| b[i][k] * b[j][k]).sum();
+                        bb + if i == j { 1.0 } else { 0.0 }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn factor_of(s: &[Vec<f64>], keep: &[usize]) -> DenseCholesky {
+        let mut c = DenseCholesky::default();
+        for (a, &i) in keep.iter().enumerate() {
+            let row: Vec<f64> = keep[..a].iter().map(|&j| s[i][j]).collect();
+            c.append(&row, s[i][i] / (1.0 + REGULARISATION)).unwrap();
+        }
+        c
+    }
+
+    #[test]
+    fn deleting_a_row_gives_the_factor_of_what_is_left() {
+        let m = 12;
+        let s = spd(m);
+        let mut c = factor_of(&s, &(0..m).collect::<Vec<_>>());
+        let mut keep: Vec<usize> = (0..m).collect();
+        // The last row, a middle one, the first: each leaves L Lᵀ equal to S without it.
+        for p in [m - 1, 5, 0] {
+            assert!(c.delete(p));
+            keep.remove(p);
+            assert_eq!(c.len(), keep.len());
+            for (a, &i) in keep.iter().enumerate() {
+                for (b, &j) in keep.iter().enumerate().take(a + 1) {
+                    let llt: f64 = (0..=b).map(|k| c.rows[a][k] * c.rows[b][k]).sum();
+                    assert!(
+                        (llt - s[i][j]).abs() < 1e-10 * s[i][i].abs().max(1.0),
+                        "after deleting {p}: (L Lᵀ)[{a}][{b}] = {llt}, S = {}",
+                        s[i][j]
+                    );
+                }
+            }
+        }
+        // It solves like a factor built from the rows that are left.
+        let fresh = factor_of(&s, &keep);
+        let b: Vec<f64> = (0..keep.len()).map(|i| i as f64 - 3.0).collect();
+        let (mut x, mut y) = (b.clone(), b);
+        c.solve(&mut x);
+        fresh.solve(&mut y);
+        for (x, y) in x.iter().zip(&y) {
+            assert!((x - y).abs() < 1e-9 * y.abs().max(1.0), "{x} vs {y}");
+        }
     }
 }
