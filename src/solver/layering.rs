@@ -238,7 +238,21 @@ impl LayerSearch {
         }
         let t = rest.model.faces[f as usize];
         let corners = t.map(|u| xy[u as usize]);
-        let w = barycentric(xy[v as usize], corners[0], corners[1], corners[2])?;
+        let p = xy[v as usize];
+        // Most candidates only share a grid cell with `v`: a point outside the triangle's box
+        // is outside the triangle, found without the weights' divisions. A point a distance D
+        // beyond the box along x has a weight below −D / (2 (W + D)) (W the box's width, the
+        // weights summing to 1), so a box widened by 4e-9 of its width and height rejects
+        // only points whose weights miss the −1e-9 tolerance below.
+        let (lo, hi) = (
+            corners[0].min(corners[1]).min(corners[2]),
+            corners[0].max(corners[1]).max(corners[2]),
+        );
+        let slack = 4e-9 * ((hi.x - lo.x) + (hi.y - lo.y));
+        if p.x < lo.x - slack || p.x > hi.x + slack || p.y < lo.y - slack || p.y > hi.y + slack {
+            return None;
+        }
+        let w = barycentric(p, corners[0], corners[1], corners[2])?;
         if w.iter().any(|&x| x < -1e-9) {
             return None;
         }
