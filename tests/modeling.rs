@@ -783,9 +783,9 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
 /// layering holds in front of (or behind) another part can move further than its rim is thick,
 /// and the rim's front and back faces fold onto each other (45 of 200 settled generated
 /// characters had an edge over 150°). The depth shown is the QP's with those folds eased by
-/// moving interior and seam vertices' depth ([`monster_mash::mesh::unfold::FoldRelief`]); the
-/// drawn contours keep the QP's depth, and a layering row's triangle corners move only while the
-/// row holds as well as solved.
+/// moving vertices' depth ([`monster_mash::mesh::unfold::FoldRelief`]); a layering row's
+/// vertices (its contour vertex too) move only while the row holds as well as solved, and an
+/// attachment's vertices keep the QP's depth.
 #[test]
 fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
     use monster_mash::mesh::crease::dihedral_angles;
@@ -825,19 +825,21 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
             );
         }
         assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
-        for (v, role) in m.vertex_role.iter().enumerate() {
-            assert!(
-                matches!(role, VertexRole::Interior | VertexRole::Seam) || shown[v] == solved[v],
-                "character {seed}: vertex {v} ({role:?}) moved"
-            );
+        for &(v, f, _) in m.attachments.iter().flat_map(|a| &a.anchors) {
+            for u in m.faces[f as usize].into_iter().chain([v]) {
+                assert_eq!(
+                    shown[u as usize], solved[u as usize],
+                    "character {seed}: attachment vertex {u} moved"
+                );
+            }
         }
     }
 }
 
 /// The same while a pin drags a folding character round a circle: what is shown stays within
-/// two edge lengths of the solve at every vertex, every layering row holds as well as solved
-/// (its contour vertex keeps the solved depth), and most folded frames are eased (this drag: 63 of 120 frames fold past 150° as
-/// solved, none as shown).
+/// two edge lengths of the solve at every vertex, every layering row holds as well as solved,
+/// and most folded frames are eased (this drag: 63 of 120 frames fold past 150° as solved, none
+/// as shown).
 #[test]
 fn easing_stays_with_the_solve_while_dragging() {
     use monster_mash::mesh::crease::dihedral_angles;
@@ -879,11 +881,6 @@ fn easing_stays_with_the_solve_while_dragging() {
             );
         }
         for row in solver.z.rows() {
-            let v = row.vertices[0];
-            assert_eq!(
-                shown[v as usize], solved[v as usize],
-                "frame {f}: contour {v}"
-            );
             let (a, b) = (row.violation(shown), row.violation(solved));
             assert!(a <= b.max(0.0) + 1e-9, "frame {f}: a row broke: {b} → {a}");
         }

@@ -55,11 +55,14 @@ pub struct ZSolver {
 struct Relief {
     /// Watches the edges with both ends on a drawn contour or a seam, where every fold seen lay.
     folds: FoldRelief,
-    /// The vertices whose depth easing may change: interior and seam vertices, less the
-    /// corners of host triangles an attached part is tied to (and, per frame, pins and rows'
-    /// contour vertices; rows' triangle corners only while their rows hold).
+    /// The vertices whose depth easing may change: all but an attachment's (an attached
+    /// part's anchored vertices and the host triangles' corners they are tied to); per frame,
+    /// less depth pins, and a layering row's vertices only while their rows hold.
     free: Vec<bool>,
     movable: Vec<bool>,
+    /// Interior and seam vertices (not drawn contours), and those of them movable this frame.
+    inner: Vec<bool>,
+    inner_movable: Vec<bool>,
     posed: Vec<DVec3>,
     /// Depth shown − depth solved, per vertex, after the last frame.
     offset: Vec<f64>,
@@ -67,13 +70,17 @@ struct Relief {
     eased: bool,
 }
 
-/// How much easing may do per frame: about a millisecond where a frame is folded everywhere,
-/// and no vertex further than two of its edge lengths from the QP's depth, so the depth shown
-/// stays with the solve. Measured on 200 settled generated characters (45 fold without
+/// How much easing may do per pass (two a frame at most): about a millisecond where a frame
+/// is folded everywhere, and no vertex further than two of its edge lengths from the QP's
+/// depth, so the depth shown stays with the solve. Measured on 200 settled generated characters (45 fold without
 /// easing) and 120 frames of a drag on seven that fold (714 folded frames without), moving
 /// interior vertices only: uncapped, 11 characters folded, but eased vertices wandered up to
 /// 330 px in the drag; one edge length, 19; two, 15 characters and 334 folded frames; half an
-/// edge length, 31. Two, with seams and rows' triangle corners free too: 4 and 287.
+/// edge length, 31. Two, with seams and rows' triangle corners free too: 4 and 287. Then, for
+/// the folds left, a second pass with drawn contours free too (a row's own contour vertex
+/// under its row's rule): 1 and 148 (in one pass with everything free: 2 and 145, but one
+/// of 100 hostile-set characters that had eased folded at 151°). Each pass has these limits.
+/// Measured at the default density.
 const RELIEF: EaseLimits = EaseLimits {
     trials: 20_000,
     rounds: 8,
@@ -92,19 +99,32 @@ impl Relief {
         let folds = FoldRelief::new(roles.len(), &model.faces, |v| {
             roles[v as usize] != VertexRole::Interior
         });
-        // Free: interior and seam vertices, but not the corners of the host triangles an
-        // attached part is tied to (the part would stand off its host).
-        let mut free: Vec<bool> = roles
+        // Free: every vertex but those of an attachment, an attached part's anchored vertices
+        // and the corners of the host triangles they are tied to (the part would stand off its
+        // host). Drawn contours are free too: their depth is not seen in the drawn view, and a
+        // rim that a layering row holds is where most folds left after easing the rest lay.
+        let mut free = vec![true; roles.len()];
+        for &(a, f, _) in model.attachments.iter().flat_map(|a| &a.anchors) {
+            for &v in model
+                .faces
+                .get(f as usize)
+                .into_iter()
+                .flatten()
+                .chain([&a])
+            {
+                if let Some(x) = free.get_mut(v as usize) {
+                    *x = false;
+                }
+            }
+        }
+        let inner: Vec<bool> = roles
             .iter()
             .map(|&r| matches!(r, VertexRole::Interior | VertexRole::Seam))
             .collect();
-        for &(_, f, _) in model.attachments.iter().flat_map(|a| &a.anchors) {
-            for &v in model.faces.get(f as usize).into_iter().flatten() {
-                free[v as usize] = false;
-            }
-        }
         Relief {
             folds,
+            inner_movable: inner.clone(),
+            inner,
             movable: free.clone(),
             offset: vec![0.0; free.len()],
             free,
@@ -113,22 +133,18 @@ impl Relief {
         }
     }
 
-    /// Sets `movable` for this frame's easing — free vertices less depth pins and the rows'
-    /// contour vertices — and returns the rows through each vertex as a triangle corner.
+    /// Sets `movable` for this frame's easing — free vertices less depth pins — and returns
+    /// the rows through each vertex (as the row's contour vertex or a triangle corner).
     fn prepare(&mut self, rows: &[LayerRow], pins: &[(u32, f64)]) -> Buckets<u32> {
         self.movable.copy_from_slice(&self.free);
-        for v in rows
-            .iter()
-            .map(|r| r.vertices[0])
-            .chain(pins.iter().map(|p| p.0))
-        {
+        for &(v, _) in pins {
             if let Some(m) = self.movable.get_mut(v as usize) {
                 *m = false;
             }
         }
         Buckets::build(self.free.len(), |sink| {
             for (k, r) in rows.iter().enumerate() {
-                for &v in &r.vertices[1..] {
+                for &v in &r.vertices {
                     sink(v as usize, k as u32);
                 }
             }
@@ -136,8 +152,8 @@ impl Relief {
     }
 
     /// The depth shown, `z` (equal to `solved`, the QP's, on entry), eased where the pose
-    /// folds it. A row's contour vertex and a depth pin keep their depth; a row's triangle
-    /// corners move only while the row holds as well as solved. The last frame's easing is the
+    /// folds it. A depth pin keeps its depth; a layering row's vertices move only while the
+    /// row holds as well as solved. The last frame's easing is the
     /// start, fading (row vertices start from the solve): from frame to frame the depth shown
     /// moves as the solve does, and an easing no longer needed fades out instead of snapping
     /// back.
@@ -186,8 +202,8 @@ impl Relief {
         self.posed.clear();
         self.posed
             .extend(xy.iter().zip(z.iter()).map(|(p, &d)| p.extend(d)));
-        // A row's triangle corner may move while the row holds as well as solved (as it was,
-        // or within 1e-9 px of holding).
+        // A row's vertex may move while the row holds as well as solved (as it was, or within
+        // 1e-9 px of holding).
         let allowed: Vec<f64> = rows
             .iter()
             .map(|r| r.violation(solved).max(0.0) + 1e-9)
@@ -198,9 +214,23 @@ impl Relief {
                 .iter()
                 .all(|&k| rows[k as usize].violation_by(|u| p[u].z) <= allowed[k as usize])
         };
+        // Interior and seam vertices first, as far as they go; then drawn contours too, for
+        // the folds left.
+        for (k, v) in self.movable.iter().enumerate() {
+            self.inner_movable[k] = *v && self.inner[k];
+        }
         self.folds.ease(
             &mut self.posed,
             &folded,
+            &self.inner_movable,
+            RELIEF,
+            Some(solved),
+            &admit,
+        );
+        let left = self.folds.folded(|v| self.posed[v as usize]);
+        self.folds.ease(
+            &mut self.posed,
+            &left,
             &self.movable,
             RELIEF,
             Some(solved),
