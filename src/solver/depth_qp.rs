@@ -15,8 +15,9 @@
 //! the constrained depth is z = Pᵀ L⁻ᵀ (w₀ − Σ_a λ_a L⁻¹ P c_a), where L⁻¹ P c_a is the sum of
 //! the row's four cached paths. So each active-set iteration solves the small system
 //! S_WW λ = C_W z₀ − d_W and does *one backward sweep* — half a solve — for the z on which
-//! every candidate row is checked. The small Cholesky of S_WW grows by appended rows while
-//! rows only enter (the common case within a frame) and is rebuilt when rows leave.
+//! every candidate row is checked. The small Cholesky of S_WW grows by appended rows as rows
+//! enter, and a row that leaves is deleted from it by a rank-one update of the rows after it.
+//! It is built afresh each frame (the rows' weights move with the pose).
 
 use super::layering::LayerRow;
 use crate::clock::Clock;

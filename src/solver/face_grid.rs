@@ -2,8 +2,8 @@
 //! vertices move instead of rebuilt: the layering search asks "which faces lie under this
 //! contour vertex" every depth frame, and between two frames of a drag most faces stay in the
 //! same cells. Rebuilding a CSR grid over all faces was ~60 % of the search (measured on the
-//! quadruped); an update is one pass that recomputes each face's cell range and moves only the
-//! faces whose range changed.
+//! quadruped); an update finds each point's cell, recomputes the cell range of the faces with a
+//! corner that changed cell, and moves only the faces whose range changed.
 //!
 //! The grid covers the points' bounding box padded on every side, so faces can move a while
 //! before the grid must be rebuilt (when a point leaves it or the points' extent doubles).
@@ -27,9 +27,9 @@ const NO_CELL: [u32; 2] = [u32::MAX, u32::MAX];
 pub struct FaceGrid {
     origin: DVec2,
     cell: f64,
-    /// 1 / `cell`: cells are found by multiplying, in `find_point_cells` and `candidates` alike, so a
-    /// point inside a face's box always falls in one of the face's cells (both round the same
-    /// monotonic way).
+    /// 1 / `cell`: cells are found by multiplying, in `find_point_cells` and `candidates`
+    /// alike, so a point inside a face's box always falls in one of the face's cells (both
+    /// round the same monotonic way).
     inv_cell: f64,
     /// The last column and row, as floats (cell coordinates are clamped to them).
     last_cell: DVec2,

@@ -72,15 +72,15 @@ struct Relief {
 
 /// How much easing may do per pass (two a frame at most): about a millisecond where a frame
 /// is folded everywhere, and no vertex further than two of its edge lengths from the QP's
-/// depth, so the depth shown stays with the solve. Measured on 200 settled generated characters (45 fold without
-/// easing) and 120 frames of a drag on seven that fold (714 folded frames without), moving
-/// interior vertices only: uncapped, 11 characters folded, but eased vertices wandered up to
-/// 330 px in the drag; one edge length, 19; two, 15 characters and 334 folded frames; half an
-/// edge length, 31. Two, with seams and rows' triangle corners free too: 4 and 287. Then, for
-/// the folds left, a second pass with drawn contours free too (a row's own contour vertex
-/// under its row's rule): 1 and 148 (in one pass with everything free: 2 and 145, but one
-/// of 100 hostile-set characters that had eased folded at 151°). Each pass has these limits.
-/// Measured at the default density.
+/// depth, so the depth shown stays with the solve. Measured at the default density on 200
+/// settled generated characters (45 fold without easing) and 120 frames of a drag on seven
+/// that fold (714 folded frames without), moving interior vertices only: uncapped, 11
+/// characters folded, but eased vertices wandered up to 330 px in the drag; one edge length,
+/// 19; two, 15 characters and 334 folded frames; half an edge length, 31. Two, with seams and
+/// rows' triangle corners free too: 4 and 287. Then, for the folds left, a second pass with
+/// drawn contours free too (a row's own contour vertex under its row's rule): 1 and 148 (in
+/// one pass with everything free: 2 and 145, but one of 100 hostile-set characters that had
+/// eased folded at 151°).
 const RELIEF: EaseLimits = EaseLimits {
     trials: 20_000,
     rounds: 8,
@@ -99,8 +99,8 @@ impl Relief {
         let folds = FoldRelief::new(roles.len(), &model.faces, |v| {
             roles[v as usize] != VertexRole::Interior
         });
-        // Free: every vertex but those of an attachment, an attached part's anchored vertices
-        // and the corners of the host triangles they are tied to (the part would stand off its
+        // Free: every vertex but an attachment's, the attached part's anchored vertices and
+        // the corners of the host triangles they are tied to (the part would stand off its
         // host). Drawn contours are free too: their depth is not seen in the drawn view, and a
         // rim that a layering row holds is where most folds left after easing the rest lay.
         let mut free = vec![true; roles.len()];
@@ -153,10 +153,9 @@ impl Relief {
 
     /// The depth shown, `z` (equal to `solved`, the QP's, on entry), eased where the pose
     /// folds it. A depth pin keeps its depth; a layering row's vertices move only while the
-    /// row holds as well as solved. The last frame's easing is the
-    /// start, fading (row vertices start from the solve): from frame to frame the depth shown
-    /// moves as the solve does, and an easing no longer needed fades out instead of snapping
-    /// back.
+    /// row holds as well as solved. The last frame's easing is the start, fading (row vertices
+    /// start from the solve): from frame to frame the depth shown moves as the solve does, and
+    /// an easing no longer needed fades out instead of snapping back.
     fn ease(
         &mut self,
         xy: &[DVec2],
