@@ -802,7 +802,9 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
             .map(|e| e.2)
             .fold(0.0, f64::max)
     };
-    for seed in [7, 12, 33, 41, 57] {
+    // 3 and 5 fold on a rim a layering row holds, which only the pass with drawn contours free
+    // eases (settled, they peaked at 179.2° and 152.1° with interior and seam vertices alone).
+    for seed in [7, 12, 33, 41, 57, 3, 5] {
         let c = monster_mash::fuzz::characters::character(seed);
         let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
         let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
