@@ -119,7 +119,8 @@ pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[boo
         rounds: MAX_ROUNDS,
         reach_edges: f64::INFINITY,
     };
-    relief.relieve(positions, movable, limits, None, &|_, _| true)
+    let folded = relief.folded(|v| positions[v as usize]);
+    relief.ease(positions, &folded, movable, limits, None, &|_, _| true)
 }
 
 /// How much one easing may do.
@@ -207,26 +208,11 @@ impl FoldRelief {
         folded
     }
 
-    /// Eases the folds on watched edges as [`relieve_folds`] does, within `limits`, the reach
-    /// measured from `origin` (per vertex depth, px; the depth before easing when `None`); a
-    /// depth tried for vertex `v` is taken only if `admit(v, positions)` holds. Returns how
-    /// many vertices moved.
-    pub fn relieve(
-        &mut self,
-        positions: &mut [DVec3],
-        movable: &[bool],
-        limits: EaseLimits,
-        origin: Option<&[f64]>,
-        admit: &dyn Fn(u32, &[DVec3]) -> bool,
-    ) -> usize {
-        if positions.len() != self.around.0.keys() {
-            return 0;
-        }
-        let folded = self.folded(|v| positions[v as usize]);
-        self.ease(positions, &folded, movable, limits, origin, admit)
-    }
-
-    /// [`Self::relieve`] for folds already found by [`Self::folded`] at `positions`.
+    /// Eases the folds found by [`Self::folded`] at `positions` as [`relieve_folds`] does:
+    /// free vertices in rings round the `folded` faces step in depth, within `limits`, the
+    /// reach measured from `origin` (per vertex depth, px; the depth before easing when
+    /// `None`); a depth tried for vertex `v` is taken only if `admit(v, positions)` holds.
+    /// Returns how many vertices moved.
     pub fn ease(
         &self,
         positions: &mut [DVec3],
@@ -249,138 +235,126 @@ impl FoldRelief {
             faces: &self.faces,
             around: &self.around,
         };
-        ease(mesh, folded, movable, limits, origin, admit)
-    }
-}
-
-/// The easing itself: free vertices in rings round the `folded` faces step in depth.
-fn ease(
-    mesh: Mesh,
-    folded: &[u32],
-    movable: &[bool],
-    limits: EaseLimits,
-    origin: Option<&[f64]>,
-    admit: &dyn Fn(u32, &[DVec3]) -> bool,
-) -> usize {
-    let n = mesh.positions.len();
-    let faces = mesh.faces;
-    // Rings of free vertices round the folds, each vertex with its ring number.
-    let mut ring = vec![usize::MAX; n];
-    let mut frontier: Vec<u32> = Vec::new();
-    for &f in folded {
-        for &v in &faces[f as usize] {
-            if ring[v as usize] == usize::MAX {
-                ring[v as usize] = 0;
-                frontier.push(v);
-            }
-        }
-    }
-    let mut region = frontier.clone();
-    let mut nb = Vec::new();
-    for r in 1..=MAX_RINGS {
-        let mut next = Vec::new();
-        for &v in &frontier {
-            mesh.neighbours(v, &mut nb);
-            for &u in &nb {
-                if ring[u as usize] == usize::MAX {
-                    ring[u as usize] = r;
-                    next.push(u);
+        let faces = mesh.faces;
+        // Rings of free vertices round the folds, each vertex with its ring number.
+        let mut ring = vec![usize::MAX; n];
+        let mut frontier: Vec<u32> = Vec::new();
+        for &f in folded {
+            for &v in &faces[f as usize] {
+                if ring[v as usize] == usize::MAX {
+                    ring[v as usize] = 0;
+                    frontier.push(v);
                 }
             }
         }
-        region.extend_from_slice(&next);
-        frontier = next;
-    }
-    region.retain(|&v| movable[v as usize]);
-    region.sort_unstable();
+        let mut region = frontier.clone();
+        let mut nb = Vec::new();
+        for r in 1..=MAX_RINGS {
+            let mut next = Vec::new();
+            for &v in &frontier {
+                mesh.neighbours(v, &mut nb);
+                for &u in &nb {
+                    if ring[u as usize] == usize::MAX {
+                        ring[u as usize] = r;
+                        next.push(u);
+                    }
+                }
+            }
+            region.extend_from_slice(&next);
+            frontier = next;
+        }
+        region.retain(|&v| movable[v as usize]);
+        region.sort_unstable();
 
-    let mut moved = vec![false; n];
-    let mut reach = 0;
-    // Trial moves at most: a hostile sketch folded everywhere costs about as much as a few
-    // more passes over the mesh, not rounds × region.
-    let mut budget = limits.trials;
-    let start: Vec<f64> = region
-        .iter()
-        .map(|&v| origin.map_or(mesh.positions[v as usize].z, |o| o[v as usize]))
-        .collect();
-    for _ in 0..limits.rounds {
-        let mut any = false;
-        let mut worst: f64 = 0.0;
-        for (&v, &z_start) in region
+        let mut moved = vec![false; n];
+        let mut reach = 0;
+        // Trial moves at most: a hostile sketch folded everywhere costs about as much as a few
+        // more passes over the mesh, not rounds × region.
+        let mut budget = limits.trials;
+        let start: Vec<f64> = region
             .iter()
-            .zip(&start)
-            .filter(|&(&v, _)| ring[v as usize] <= reach)
-        {
-            let before = mesh.around_max(v);
-            worst = worst.max(before);
-            mesh.neighbours(v, &mut nb);
-            if nb.is_empty() {
-                continue;
-            }
-            let mean = nb
+            .map(|&v| origin.map_or(mesh.positions[v as usize].z, |o| o[v as usize]))
+            .collect();
+        for _ in 0..limits.rounds {
+            let mut any = false;
+            let mut worst: f64 = 0.0;
+            for (&v, &z_start) in region
                 .iter()
-                .map(|&u| mesh.positions[u as usize].z)
-                .sum::<f64>()
-                / nb.len() as f64;
-            let p = mesh.positions[v as usize];
-            if !mean.is_finite() {
-                continue;
-            }
-            let z = p.z;
-            // Towards the neighbours' mean depth eases a tent or a trench; a fold whose two
-            // faces lie on one side of their edge (a knife-edge tip, a child's back face on its
-            // host's front face at the host's rim) opens only by going the other way, so a
-            // fold's own vertices also try steps of up to about their edge length either way.
-            let step_px = nb
-                .iter()
-                .map(|&u| (mesh.positions[u as usize].truncate() - p.truncate()).length())
-                .sum::<f64>()
-                / nb.len() as f64;
-            let fold_here = before > FOLD_DEG;
-            let allowed = if fold_here { before - 1e-6 } else { FOLD_DEG };
-            let mut best = (allowed, z);
-            for t in [1.0, 0.5, 0.25] {
-                let towards = z + t * (mean - z);
-                let tries = [towards, z + t * step_px, z - t * step_px];
-                let count = if fold_here { 3 } else { 1 };
-                for c in tries.iter().take(count) {
-                    if (*c - z).abs() < 1e-9 || (*c - z_start).abs() > limits.reach_edges * step_px
-                    {
-                        continue;
+                .zip(&start)
+                .filter(|&(&v, _)| ring[v as usize] <= reach)
+            {
+                let before = mesh.around_max(v);
+                worst = worst.max(before);
+                mesh.neighbours(v, &mut nb);
+                if nb.is_empty() {
+                    continue;
+                }
+                let mean = nb
+                    .iter()
+                    .map(|&u| mesh.positions[u as usize].z)
+                    .sum::<f64>()
+                    / nb.len() as f64;
+                let p = mesh.positions[v as usize];
+                if !mean.is_finite() {
+                    continue;
+                }
+                let z = p.z;
+                // Towards the neighbours' mean depth eases a tent or a trench; a fold whose two
+                // faces lie on one side of their edge (a knife-edge tip, a child's back face on its
+                // host's front face at the host's rim) opens only by going the other way, so a
+                // fold's own vertices also try steps of up to about their edge length either way.
+                let step_px = nb
+                    .iter()
+                    .map(|&u| (mesh.positions[u as usize].truncate() - p.truncate()).length())
+                    .sum::<f64>()
+                    / nb.len() as f64;
+                let fold_here = before > FOLD_DEG;
+                let allowed = if fold_here { before - 1e-6 } else { FOLD_DEG };
+                let mut best = (allowed, z);
+                for t in [1.0, 0.5, 0.25] {
+                    let towards = z + t * (mean - z);
+                    let tries = [towards, z + t * step_px, z - t * step_px];
+                    let count = if fold_here { 3 } else { 1 };
+                    for c in tries.iter().take(count) {
+                        if (*c - z).abs() < 1e-9
+                            || (*c - z_start).abs() > limits.reach_edges * step_px
+                        {
+                            continue;
+                        }
+                        mesh.positions[v as usize].z = *c;
+                        budget = budget.saturating_sub(1);
+                        if !admit(v, mesh.positions) {
+                            continue;
+                        }
+                        let after = mesh.around_max(v);
+                        if after <= best.0 && (after < best.0 || best.1 == z) {
+                            best = (after, *c);
+                        }
                     }
-                    mesh.positions[v as usize].z = *c;
-                    budget = budget.saturating_sub(1);
-                    if !admit(v, mesh.positions) {
-                        continue;
-                    }
-                    let after = mesh.around_max(v);
-                    if after <= best.0 && (after < best.0 || best.1 == z) {
-                        best = (after, *c);
+                    if !fold_here && best.1 != z {
+                        break;
                     }
                 }
-                if !fold_here && best.1 != z {
-                    break;
+                mesh.positions[v as usize].z = best.1;
+                if best.1 != z {
+                    any = true;
+                    moved[v as usize] = true;
                 }
             }
-            mesh.positions[v as usize].z = best.1;
-            if best.1 != z {
-                any = true;
-                moved[v as usize] = true;
-            }
-        }
-        let still =
-            folded.iter().any(|&f| mesh.face_max(f) > FOLD_DEG) || (worst > FOLD_DEG && any);
-        if !still || budget == 0 {
-            break;
-        }
-        if !any {
-            if reach == MAX_RINGS {
+            let still =
+                folded.iter().any(|&f| mesh.face_max(f) > FOLD_DEG) || (worst > FOLD_DEG && any);
+            if !still || budget == 0 {
                 break;
             }
-            reach += 1;
+            if !any {
+                if reach == MAX_RINGS {
+                    break;
+                }
+                reach += 1;
+            }
         }
+        moved.iter().filter(|&&m| m).count()
     }
-    moved.iter().filter(|&&m| m).count()
 }
 
 #[cfg(test)]

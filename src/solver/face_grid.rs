@@ -74,13 +74,12 @@ impl FaceGrid {
             self.rebuild(points, faces, cell, lo, hi);
             return;
         }
-        let all = self.point_cell.len() != points.len();
         self.find_point_cells(points);
         for (f, t) in faces.iter().enumerate() {
             // Most points stay in their cells from one frame to the next: a face none of whose
             // corners changed cell keeps its range.
             let moved = |v: u32| self.moved.get(v as usize).copied().unwrap_or(false);
-            if !(all || moved(t[0]) || moved(t[1]) || moved(t[2])) {
+            if !(moved(t[0]) || moved(t[1]) || moved(t[2])) {
                 continue;
             }
             let new = self.range_of(t);
