@@ -159,21 +159,43 @@ impl FoldRelief {
     /// Watches every edge with an end point for which `watch` holds.
     pub fn new(vertex_count: usize, faces: &[[u32; 3]], watch: impl Fn(u32) -> bool) -> Self {
         let around = VertexFaces::new(vertex_count, faces);
+        // Each edge's faces, found together: every face's edges grouped by their lower end, so
+        // an edge's two faces lie in one short list (per edge, a search of the faces round one
+        // end read each of them again: half of a reconstruction's fold check).
+        let by_low_end = Buckets::build(vertex_count, |sink| {
+            for (f, t) in faces.iter().enumerate() {
+                for k in 0..3 {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    if a != b && watch(a) && watch(b) {
+                        sink(a.min(b) as usize, (a.max(b), f as u32));
+                    }
+                }
+            }
+        });
         let mut pairs = Vec::new();
-        for (f, t) in faces.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                if a > b || !(watch(a) && watch(b)) {
+        for v in 0..vertex_count {
+            let edges = by_low_end.of(v);
+            for (i, &(high, f)) in edges.iter().enumerate() {
+                // The first of an edge's entries pairs it when there are exactly two.
+                if edges[..i].iter().any(|&(h, _)| h == high) {
                     continue;
                 }
-                if let Some(g) = around.across(faces, f as u32, a, b) {
-                    pairs.push((f as u32, g));
+                let mut others = edges[i + 1..].iter().filter(|&&(h, _)| h == high);
+                if let (Some(&(_, g)), None) = (others.next(), others.next()) {
+                    pairs.push((f, g));
                 }
             }
         }
-        let mut watched_faces: Vec<u32> = pairs.iter().flat_map(|&(f, g)| [f, g]).collect();
-        watched_faces.sort_unstable();
-        watched_faces.dedup();
+        // Sorted and without repeats by a mark per face (sorting the pairs' faces cost a third
+        // of the check).
+        let mut watched = vec![false; faces.len()];
+        for &(f, g) in &pairs {
+            watched[f as usize] = true;
+            watched[g as usize] = true;
+        }
+        let watched_faces: Vec<u32> = (0..faces.len() as u32)
+            .filter(|&f| watched[f as usize])
+            .collect();
         FoldRelief {
             faces: faces.to_vec(),
             around,
@@ -360,6 +382,38 @@ impl FoldRelief {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_edge_with_two_faces_is_watched_once_and_others_not_at_all() {
+        // A tetrahedron: six edges, each between two faces.
+        let tet = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]];
+        let r = FoldRelief::new(4, &tet, |_| true);
+        assert_eq!(r.pairs.len(), 6);
+        let mut edges: Vec<(u32, u32)> = r
+            .pairs
+            .iter()
+            .map(|&(f, g)| {
+                let shared: Vec<u32> = tet[f as usize]
+                    .iter()
+                    .copied()
+                    .filter(|v| tet[g as usize].contains(v))
+                    .collect();
+                assert_eq!(shared.len(), 2, "{f} and {g} share an edge");
+                (shared[0].min(shared[1]), shared[0].max(shared[1]))
+            })
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        assert_eq!(edges.len(), 6);
+        assert_eq!(r.watched_faces, vec![0, 1, 2, 3]);
+        // Three faces on edge (0, 1), one face alone on each other edge: nothing to pair.
+        let fin = [[0, 1, 2], [1, 0, 3], [0, 1, 4]];
+        assert!(FoldRelief::new(5, &fin, |_| true).pairs.is_empty());
+        // Edges with an unwatched end are left out.
+        let r = FoldRelief::new(4, &tet, |v| v != 3);
+        assert_eq!(r.pairs.len(), 3);
+        assert_eq!(r.watched_faces, vec![0, 1, 2, 3]);
+    }
 
     /// A tent: a ridge of two free vertices 6 px high between two fixed ones 1 px to either
     /// side, inside a flat ring of fixed vertices — the shape two seam ends side by side leave.
