@@ -12,6 +12,20 @@ use crate::linalg::sparse_spd::{SolveError, SpdFactor};
 use glam::{DMat3, DQuat, DVec2, DVec3};
 use std::sync::Arc;
 
+/// Each edge of `rest`'s adjacency once, with its weighted rest edge from the lower end.
+fn rest_edges_once(rest: &RestModel) -> Vec<(u32, u32, DVec2)> {
+    let mut out = Vec::with_capacity(rest.adj.len() / 2);
+    for i in 0..rest.vertex_count() {
+        for k in rest.adj_ptr[i] as usize..rest.adj_ptr[i + 1] as usize {
+            let j = rest.adj[k];
+            if j as usize > i {
+                out.push((i as u32, j, rest.weighted_edge[k]));
+            }
+        }
+    }
+    out
+}
+
 /// The xy solver. Positions are model-space px.
 pub struct XySolver {
     rest: Arc<RestModel>,
@@ -32,6 +46,12 @@ pub struct XySolver {
     /// Breathing: the factor on each rest edge vector (per adjacency entry) and the rest
     /// sums built with it; `None` at rest size.
     breath: Option<(Vec<f64>, Vec<DVec2>)>,
+    /// Each edge once, `(i, j, w_ij e_ij)` with `i < j` (e_ij the rest edge i − j): the planar
+    /// fit's two sums (`e·d` and `e×d`) are the same for an edge at either end (both vectors
+    /// change sign), so at rest size each edge's are made once and added to both.
+    edges: Vec<(u32, u32, DVec2)>,
+    /// Per vertex the planar fit's sums (Σ e·d, Σ e×d).
+    fit_sums: Vec<DVec2>,
 }
 
 impl XySolver {
@@ -48,12 +68,14 @@ impl XySolver {
             rhs: vec![0.0; 2 * n],
             work: Vec::new(),
             before: Vec::with_capacity(n),
-            rest,
             system,
             targets: Vec::new(),
             iteration_ms: 0.0,
             times: PhaseTimes::default(),
             breath: None,
+            edges: rest_edges_once(&rest),
+            fit_sums: vec![DVec2::ZERO; n],
+            rest,
         })
     }
 
@@ -205,7 +227,45 @@ impl XySolver {
                 self.planar_pass(rhs, |k| sigma[k], &half);
                 self.breath = Some((sigma, half));
             }
-            None => self.planar_pass(rhs, |_| 1.0, &rest.half_edge_sum),
+            None => self.planar_pass_at_rest(rhs),
+        }
+    }
+
+    /// [`Self::planar_pass`] at rest size: the fit's sums made once per edge.
+    fn planar_pass_at_rest(&mut self, rhs: &mut [f64]) {
+        let rest = &*self.rest;
+        let n = rest.vertex_count();
+        let xy = &self.xy[..n];
+        // Zero between passes: each vertex's sums are taken as they are read.
+        let sums = &mut self.fit_sums[..n];
+        for &(i, j, e) in &self.edges {
+            let d = xy[i as usize] - xy[j as usize];
+            let fit = DVec2::new(e.dot(d), e.perp_dot(d));
+            sums[i as usize] += fit;
+            sums[j as usize] += fit;
+        }
+        let (ptr, adj, we) = (&rest.adj_ptr[..], &rest.adj[..], &rest.weighted_edge[..]);
+        let we = &we[..adj.len()];
+        let half_sum = &rest.half_edge_sum[..n];
+        let rhs = &mut rhs.as_chunks_mut::<2>().0[..n];
+        for ((r, p), &prox) in rhs.iter_mut().zip(xy).zip(&rest.prox[..n]) {
+            r[0] += prox * p.x;
+            r[1] += prox * p.y;
+        }
+        for i in 0..n {
+            let (a, b) = (ptr[i] as usize, ptr[i + 1] as usize);
+            let f = std::mem::take(&mut sums[i]);
+            let (c, s) = rotations::planar([f.x, f.y, 0.0, 0.0]);
+            self.planar[i] = (c, s);
+            let h = half_sum[i];
+            rhs[i][0] += c * h.x - s * h.y;
+            rhs[i][1] += s * h.x + c * h.y;
+            let (hc, hs) = (0.5 * c, 0.5 * s);
+            for (&j, &e) in adj[a..b].iter().zip(&we[a..b]) {
+                let r = &mut rhs[j as usize];
+                r[0] -= hc * e.x - hs * e.y;
+                r[1] -= hs * e.x + hc * e.y;
+            }
         }
     }
 
