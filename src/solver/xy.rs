@@ -396,3 +396,49 @@ pub fn mean_displacement(a: &[DVec2], b: &[DVec2]) -> f64 {
     }
     a.iter().zip(b).map(|(p, q)| p.distance(*q)).sum::<f64>() / a.len() as f64
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::NoClock;
+    use crate::reconstruct::{reconstruct, ReconstructParams};
+    use crate::solver::SolverParams;
+
+    /// The fit made once per edge gives what the per-vertex fit gives, on a mesh far from rest
+    /// (each vertex moved its own way, so every rotation and sum differs).
+    #[test]
+    fn the_fit_made_once_per_edge_matches_the_fit_made_at_each_end() {
+        let c = crate::fuzz::characters::character(7);
+        let rec = reconstruct(&c.sketch, &ReconstructParams::default(), &NoClock).unwrap();
+        let rest = Arc::new(RestModel::new(rec.model, SolverParams::default()));
+        let symbolic = rest.analyse().unwrap();
+        let mut xy = XySolver::new(Arc::clone(&rest), &symbolic).unwrap();
+        let n = rest.vertex_count();
+        for (v, p) in xy.xy.iter_mut().enumerate() {
+            let t = v as f64 * 0.37;
+            *p = DVec2::new(
+                p.x * 1.1 + 3.0 * t.sin(),
+                p.y * 0.9 + 2.0 * t.cos() + 0.01 * p.x,
+            );
+        }
+        let mut once = vec![0.0; 2 * n];
+        xy.planar_pass_at_rest(&mut once);
+        let rotations_once = xy.planar.clone();
+        let mut each = vec![0.0; 2 * n];
+        xy.planar_pass(&mut each, |_| 1.0, &rest.half_edge_sum);
+        let scale = each.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in once.iter().zip(&each) {
+            assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
+        let mut turned = 0;
+        for ((c0, s0), (c1, s1)) in rotations_once.iter().zip(&xy.planar) {
+            assert!((c0 - c1).abs() < 1e-12 && (s0 - s1).abs() < 1e-12);
+            turned += usize::from(s0.abs() > 1e-3);
+        }
+        assert!(turned > n / 2, "{turned} of {n} rotated");
+        // And again: the sums were left at zero for the next pass.
+        let mut again = vec![0.0; 2 * n];
+        xy.planar_pass_at_rest(&mut again);
+        assert_eq!(again, once);
+    }
+}
