@@ -219,9 +219,8 @@ impl XySolver {
     /// plus, for each neighbour j, (w_ij/2) R_j e_ij, which vertex j scatters to i as soon as
     /// R_j is known. One pass over the edges instead of two, and no rotation is read back.
     fn local_planar_with_rhs(&mut self, rhs: &mut [f64]) {
-        // Two instances of one loop: at rest size the edge factor is the constant 1 and the
-        // loop is the one without breathing (no per-edge branch or load in the hot path).
-        let rest = Arc::clone(&self.rest);
+        // Breathing scales each rest edge by a factor of its own; at rest size there is none,
+        // and each edge's fit is made once for both its ends.
         match self.breath.take() {
             Some((sigma, half)) => {
                 self.planar_pass(rhs, |k| sigma[k], &half);
