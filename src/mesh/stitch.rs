@@ -26,7 +26,7 @@
 
 use super::rim::{grade_towards_crotch, grade_towards_silhouette};
 use super::triangulate::{
-    triangulate_side_with_rims, Density, TriangulateError, DEFAULT_INTERIOR_EDGE,
+    triangulate_outline_side, Density, OutlineMesh, TriangulateError, DEFAULT_INTERIOR_EDGE,
 };
 use super::{Seam, Surface, VertexRole};
 use crate::clock::Clock;
@@ -209,20 +209,22 @@ pub fn assemble(
             .flatten()
             .map(|id| id.is_some_and(|id| ids.a.vertex_role[id as usize] == VertexRole::Contour))
             .collect();
+        let t0 = clock.now_ms();
+        let outline = OutlineMesh::new(&loops, density, Some(&silhouette))
+            .map_err(|_| StitchError::Part(p))?;
         let triangulate = |rs: &[usize]| {
             let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
-            let mut mesh = triangulate_side_with_rims(&loops, &seams, density, Some(&silhouette))
-                .map_err(|e| match e {
-                TriangulateError::Outline => StitchError::Part(p),
-                TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
-            })?;
+            let mut mesh =
+                triangulate_outline_side(&outline, &seams, density).map_err(|e| match e {
+                    TriangulateError::Outline => StitchError::Part(p),
+                    TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
+                })?;
             // Rim rings are fixed points to the grading, like the seams.
             let first_steiner =
                 mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;
             grade_towards_silhouette(&mut mesh, &loop_lengths, &silhouette, first_steiner);
             Ok(mesh)
         };
-        let t0 = clock.now_ms();
         let front = triangulate(&front_runs)?;
         let back = if back_runs.is_empty() && front_runs.is_empty() {
             front.clone()

@@ -109,7 +109,63 @@ pub fn triangulate_side_with_rims(
     density: &Density,
     rim: Option<&[bool]>,
 ) -> Result<SideMesh, TriangulateError> {
-    let mut cdt = outline_cdt(loops)?;
+    triangulate_outline_side(&OutlineMesh::new(loops, density, rim)?, seams, density)
+}
+
+/// A part's outline triangulated alone, with the local widths its rim rings are graded to:
+/// what both sides of a part start from. A part hosting seams on both sides is triangulated
+/// twice (each side has its own seams); the outline is bulk-loaded once.
+#[derive(Clone)]
+pub struct OutlineMesh<'a> {
+    loops: &'a [&'a [DVec2]],
+    cdt: Cdt,
+    /// Per own loop point, whether it is a rim and the part's half-width there; `None` where
+    /// no rim rings go in.
+    rim: Option<(&'a [bool], Vec<f64>)>,
+    /// Per face of `cdt`, whether it is inside the region (with `rim` only).
+    inside: Vec<bool>,
+}
+
+impl<'a> OutlineMesh<'a> {
+    /// The outline of `loops` (even–odd, canvas px); `rim` as for
+    /// [`triangulate_side_with_rims`].
+    pub fn new(
+        loops: &'a [&'a [DVec2]],
+        density: &Density,
+        rim: Option<&'a [bool]>,
+    ) -> Result<Self, TriangulateError> {
+        let cdt = outline_cdt(loops)?;
+        let own = cdt.num_vertices();
+        let (rim, inside) = match rim {
+            Some(rim) if density.rim_rings && rim.len() == own => {
+                let inner = inner_faces(&cdt);
+                let widths = local_half_widths(&cdt, &inner, own);
+                let mut inside = vec![false; cdt.num_all_faces()];
+                for f in &inner {
+                    inside[f.index()] = true;
+                }
+                (Some((rim, widths)), inside)
+            }
+            _ => (None, Vec::new()),
+        };
+        Ok(OutlineMesh {
+            loops,
+            cdt,
+            rim,
+            inside,
+        })
+    }
+}
+
+/// One side of `outline`'s part, with `seams` (open polylines strictly inside the region) as
+/// extra constraint chains; see [`triangulate_side_with_rims`].
+pub fn triangulate_outline_side(
+    outline: &OutlineMesh,
+    seams: &[&[DVec2]],
+    density: &Density,
+) -> Result<SideMesh, TriangulateError> {
+    let loops = outline.loops;
+    let mut cdt = outline.cdt.clone();
     let mut hint = None;
     let mut insert = |cdt: &mut Cdt, p: DVec2| -> Option<usize> {
         let expected = cdt.num_vertices();
@@ -121,25 +177,17 @@ pub fn triangulate_side_with_rims(
         (h.index() == expected).then_some(expected)
     };
     let own = cdt.num_vertices();
-    let rings = match rim {
-        Some(rim) if density.rim_rings && rim.len() == own => {
-            let inner = inner_faces(&cdt);
-            let widths = local_half_widths(&cdt, &inner, own);
-            let mut inside = vec![false; cdt.num_all_faces()];
-            for f in &inner {
-                inside[f.index()] = true;
-            }
-            // Only points strictly inside a triangle of the region (a ring cut short by a tight
-            // bend could leave it).
-            super::rim::ring_points(loops, rim, &widths, seams)
-                .into_iter()
-                .filter(|&p| match cdt.locate(p2(p)) {
-                    spade::PositionInTriangulation::OnFace(f) => inside[f.index()],
-                    _ => false,
-                })
-                .collect()
-        }
-        _ => Vec::new(),
+    let rings: Vec<DVec2> = match &outline.rim {
+        // Only points strictly inside a triangle of the region (a ring cut short by a tight
+        // bend could leave it).
+        Some((rim, widths)) => super::rim::ring_points(loops, rim, widths, seams)
+            .into_iter()
+            .filter(|&p| match cdt.locate(p2(p)) {
+                spade::PositionInTriangulation::OnFace(f) => outline.inside[f.index()],
+                _ => false,
+            })
+            .collect(),
+        None => Vec::new(),
     };
     // Seam points go in as plain vertices first: spade's outer-face detection (used to keep
     // refinement inside the region) counts constraint crossings and misreads open chains. The
