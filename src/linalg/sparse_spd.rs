@@ -197,9 +197,19 @@ struct Triangular {
 
 impl Triangular {
     /// From faer's simplicial factor: column pointers, row indices (diagonal first in each
-    /// column) and values; `perm_fwd[i]` is the original index of permuted row i.
-    fn new(col_ptr: &[usize], row_idx: &[usize], values: &[f64], perm_fwd: &[usize]) -> Self {
-        let n = col_ptr.len() - 1;
+    /// column) and values; `perm_fwd[i]` is the original index of permuted row i. `None`
+    /// unless every strict row index of column j lies in `j + 1..n` and the permutation has n
+    /// entries below n: the sweeps index by these rows unchecked.
+    fn new(
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        values: &[f64],
+        perm_fwd: &[usize],
+    ) -> Option<Self> {
+        let n = col_ptr.len().checked_sub(1)?;
+        if perm_fwd.len() != n || perm_fwd.iter().any(|&p| p >= n) || n > u32::MAX as usize {
+            return None;
+        }
         let strict = values.len().saturating_sub(n);
         let mut t = Triangular {
             perm: perm_fwd.iter().map(|&p| p as u32).collect(),
@@ -220,6 +230,8 @@ impl Triangular {
                 let i = row_idx[k];
                 if i == j {
                     t.inv_diag[j] = 1.0 / values[k];
+                } else if i <= j || i >= n {
+                    return None;
                 } else {
                     t.col_rows.push(i as u32);
                     t.col_vals.push(values[k]);
@@ -228,7 +240,7 @@ impl Triangular {
             }
             t.col_ptr.push(t.col_rows.len() as u32);
         }
-        t
+        Some(t)
     }
 
     /// Solves L Lᵀ y = y in place for `K` interleaved columns (`y` is n × K, row-major, in the
@@ -242,17 +254,17 @@ impl Triangular {
     /// L y = y in place (scatter down each column).
     fn forward<const K: usize>(&self, y: &mut [f64]) {
         let n = self.inv_diag.len();
-        let y = &mut y[..n * K];
+        let y = &mut y.as_chunks_mut::<K>().0[..n];
         for j in 0..n {
             let d = self.inv_diag[j];
-            let mut yj = [0.0; K];
-            for c in 0..K {
-                yj[c] = y[j * K + c] * d;
-                y[j * K + c] = yj[c];
-            }
+            let yj = y[j].map(|v| v * d);
+            y[j] = yj;
             let (a, b) = (self.col_ptr[j] as usize, self.col_ptr[j + 1] as usize);
             for (&i, &l) in self.col_rows[a..b].iter().zip(&self.col_vals[a..b]) {
-                let yi = &mut y[i as usize * K..i as usize * K + K];
+                // SAFETY: `Triangular::new` admits no row index at or past n, and `y` has n
+                // rows. Unchecked, the two-column inner loop is 10 instructions, not 12: the
+                // solves are a third of a frame.
+                let yi = unsafe { y.get_unchecked_mut(i as usize) };
                 for c in 0..K {
                     yi[c] -= l * yj[c];
                 }
@@ -263,18 +275,19 @@ impl Triangular {
     /// Lᵀ y = y in place (gather along each column, last column first).
     fn backward<const K: usize>(&self, y: &mut [f64]) {
         let n = self.inv_diag.len();
-        let y = &mut y[..n * K];
+        let y = &mut y.as_chunks_mut::<K>().0[..n];
         for j in (0..n).rev() {
             let (a, b) = (self.col_ptr[j] as usize, self.col_ptr[j + 1] as usize);
             let mut acc = [0.0; K];
             for (&i, &l) in self.col_rows[a..b].iter().zip(&self.col_vals[a..b]) {
-                let yi = &y[i as usize * K..i as usize * K + K];
+                // SAFETY: as in `forward`.
+                let yi = unsafe { y.get_unchecked(i as usize) };
                 for c in 0..K {
                     acc[c] += l * yi[c];
                 }
             }
             let d = self.inv_diag[j];
-            let yj = &mut y[j * K..j * K + K];
+            let yj = &mut y[j];
             for c in 0..K {
                 yj[c] = (yj[c] - acc[c]) * d;
             }
@@ -447,12 +460,15 @@ impl SpdFactor {
                 &identity
             }
         };
-        self.numeric = Some(Triangular::new(
-            simplicial.col_ptr(),
-            simplicial.row_idx(),
-            &l_values,
-            perm_fwd,
-        ));
+        self.numeric = Some(
+            Triangular::new(
+                simplicial.col_ptr(),
+                simplicial.row_idx(),
+                &l_values,
+                perm_fwd,
+            )
+            .ok_or_else(|| SolveError::Build("the factor's row indices are out of order".into()))?,
+        );
         self.numeric_count += 1;
         Ok(())
     }
@@ -663,7 +679,35 @@ impl SpdFactor {
 
 #[cfg(test)]
 mod tests {
-    use super::SpdPattern;
+    use super::{SpdPattern, Triangular};
+
+    /// The sweeps read rows unchecked, so a factor with a row index out of place is refused.
+    #[test]
+    fn a_factor_with_a_row_out_of_place_is_refused() {
+        // L of a 3 × 3 system: column 0 has rows 0, 1, 2; column 1 rows 1, 2; column 2 row 2.
+        let col_ptr = [0, 3, 5, 6];
+        let values = [2.0, 0.5, 0.25, 1.5, 0.1, 1.0];
+        let good = Triangular::new(&col_ptr, &[0, 1, 2, 1, 2, 2], &values, &[2, 0, 1]).unwrap();
+        let mut y = [1.0, 2.0, 3.0];
+        good.sweep::<1>(&mut y);
+        // L Lᵀ y gives back the right-hand side.
+        let l = [[2.0, 0.0, 0.0], [0.5, 1.5, 0.0], [0.25, 0.1, 1.0]];
+        let lt_y: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|k| l[k][i] * y[k]).sum())
+            .collect();
+        for (i, b) in [1.0, 2.0, 3.0].iter().enumerate() {
+            let l_lt_y: f64 = (0..3).map(|k| l[i][k] * lt_y[k]).sum();
+            assert!((l_lt_y - b).abs() < 1e-12, "row {i}: {l_lt_y}");
+        }
+        for rows in [[0, 1, 3, 1, 2, 2], [0, 1, 2, 1, 0, 2], [0, 1, 2, 1, 2, 7]] {
+            assert!(
+                Triangular::new(&col_ptr, &rows, &values, &[2, 0, 1]).is_none(),
+                "{rows:?}"
+            );
+        }
+        assert!(Triangular::new(&col_ptr, &[0, 1, 2, 1, 2, 2], &values, &[2, 0, 3]).is_none());
+        assert!(Triangular::new(&col_ptr, &[0, 1, 2, 1, 2, 2], &values, &[2, 0]).is_none());
+    }
 
     #[test]
     fn a_pattern_holds_each_pair_once_in_order_with_the_diagonal_first() {
