@@ -214,11 +214,10 @@ pub fn assemble(
             .map_err(|_| StitchError::Part(p))?;
         let triangulate = |rs: &[usize]| {
             let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
-            let mut mesh =
-                triangulate_outline_side(&outline, &seams, density).map_err(|e| match e {
-                    TriangulateError::Outline => StitchError::Part(p),
-                    TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
-                })?;
+            let mut mesh = triangulate_outline_side(&outline, &seams).map_err(|e| match e {
+                TriangulateError::Outline => StitchError::Part(p),
+                TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
+            })?;
             // Rim rings are fixed points to the grading, like the seams.
             let first_steiner =
                 mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;

@@ -109,15 +109,16 @@ pub fn triangulate_side_with_rims(
     density: &Density,
     rim: Option<&[bool]>,
 ) -> Result<SideMesh, TriangulateError> {
-    triangulate_outline_side(&OutlineMesh::new(loops, density, rim)?, seams, density)
+    triangulate_outline_side(&OutlineMesh::new(loops, density, rim)?, seams)
 }
 
 /// A part's outline triangulated alone, with the local widths its rim rings are graded to:
 /// what both sides of a part start from. A part hosting seams on both sides is triangulated
 /// twice (each side has its own seams); the outline is bulk-loaded once.
-#[derive(Clone)]
 pub struct OutlineMesh<'a> {
     loops: &'a [&'a [DVec2]],
+    /// The density both sides are refined to (it also decides whether rim rings go in).
+    density: Density,
     cdt: Cdt,
     /// Per own loop point, whether it is a rim and the part's half-width there; `None` where
     /// no rim rings go in.
@@ -150,6 +151,7 @@ impl<'a> OutlineMesh<'a> {
         };
         Ok(OutlineMesh {
             loops,
+            density: *density,
             cdt,
             rim,
             inside,
@@ -162,9 +164,8 @@ impl<'a> OutlineMesh<'a> {
 pub fn triangulate_outline_side(
     outline: &OutlineMesh,
     seams: &[&[DVec2]],
-    density: &Density,
 ) -> Result<SideMesh, TriangulateError> {
-    let loops = outline.loops;
+    let (loops, density) = (outline.loops, &outline.density);
     let mut cdt = outline.cdt.clone();
     let mut hint = None;
     let mut insert = |cdt: &mut Cdt, p: DVec2| -> Option<usize> {
