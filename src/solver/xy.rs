@@ -26,6 +26,14 @@ fn rest_edges_once(rest: &RestModel) -> Vec<(u32, u32, DVec2)> {
     out
 }
 
+/// The proximity term's share of the right-hand side, εM_i x_i, added to each vertex's (x, y).
+fn add_proximity(rhs: &mut [[f64; 2]], xy: &[DVec2], prox: &[f64]) {
+    for ((r, p), &prox) in rhs.iter_mut().zip(xy).zip(prox) {
+        r[0] += prox * p.x;
+        r[1] += prox * p.y;
+    }
+}
+
 /// The xy solver. Positions are model-space px.
 pub struct XySolver {
     rest: Arc<RestModel>,
@@ -247,10 +255,9 @@ impl XySolver {
         let we = &we[..adj.len()];
         let half_sum = &rest.half_edge_sum[..n];
         let rhs = &mut rhs.as_chunks_mut::<2>().0[..n];
-        for ((r, p), &prox) in rhs.iter_mut().zip(xy).zip(&rest.prox[..n]) {
-            r[0] += prox * p.x;
-            r[1] += prox * p.y;
-        }
+        add_proximity(rhs, xy, &rest.prox[..n]);
+        // The scatter below is `planar_pass`'s, written out: shared through an inlined helper
+        // it cost 2 % more instructions in this loop (callgrind).
         for i in 0..n {
             let (a, b) = (ptr[i] as usize, ptr[i + 1] as usize);
             let f = std::mem::take(&mut sums[i]);
@@ -280,10 +287,7 @@ impl XySolver {
         let half_sum = &half_sum[..n];
         // The right-hand side as one (x, y) pair per vertex: one bounds check per scatter.
         let rhs = &mut rhs.as_chunks_mut::<2>().0[..n];
-        for ((r, p), &prox) in rhs.iter_mut().zip(xy).zip(&rest.prox[..n]) {
-            r[0] += prox * p.x;
-            r[1] += prox * p.y;
-        }
+        add_proximity(rhs, xy, &rest.prox[..n]);
         for i in 0..n {
             let (a, b) = (ptr[i] as usize, ptr[i + 1] as usize);
             let (adj_i, we_i) = (&adj[a..b], &we[a..b]);
