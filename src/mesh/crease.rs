@@ -14,11 +14,11 @@
 //! front and 126 from the back too), so the figure a user sees is a different one from the figure
 //! of every edge.
 
+use super::topology::edges_with_two_faces;
 use super::Model;
 use crate::geometry::triangle_grid::{cell_of_two_mean_edges, TriangleGrid};
 use glam::{DVec2, DVec3};
 use serde::Serialize;
-use std::collections::HashMap;
 
 /// Which kind of edge a dihedral angle belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,26 +88,11 @@ pub fn normals_angle_deg(n1: DVec3, n2: DVec3) -> f64 {
 /// The angle (degrees) between the normals of the two faces on every edge that has exactly
 /// two, with the edge's end points. Degenerate faces count as flat.
 pub fn dihedral_angles(positions: &[DVec3], faces: &[[u32; 3]]) -> Vec<(u32, u32, f64)> {
-    let mut by_edge: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(faces.len() * 2);
-    for (fi, f) in faces.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (f[k], f[(k + 1) % 3]);
-            let e = by_edge.entry((a.min(b), a.max(b))).or_insert((u32::MAX, 0));
-            if e.0 == u32::MAX {
-                e.0 = fi as u32;
-            } else if e.1 == 0 {
-                e.1 = fi as u32 + 1;
-            } else {
-                e.1 = u32::MAX; // non-manifold: no single dihedral angle
-            }
-        }
-    }
     let normals: Vec<DVec3> = faces.iter().map(|&f| face_normal(positions, f)).collect();
-    let mut out: Vec<(u32, u32, f64)> = by_edge
+    let mut out: Vec<(u32, u32, f64)> = edges_with_two_faces(positions.len(), faces, |_, _| true)
         .into_iter()
-        .filter(|(_, (_, g))| *g != 0 && *g != u32::MAX)
-        .map(|((a, b), (f, g))| {
-            let angle = normals_angle_deg(normals[f as usize], normals[g as usize - 1]);
+        .map(|(a, b, f, g)| {
+            let angle = normals_angle_deg(normals[f as usize], normals[g as usize]);
             (a, b, angle)
         })
         .collect();

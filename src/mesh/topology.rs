@@ -1,8 +1,47 @@
 //! Topology checks on triangle meshes: what "closed, oriented, manifold" means, measured.
 
+use crate::linalg::buckets::Buckets;
 use glam::DVec3;
 use serde::Serialize;
 use std::collections::HashMap;
+
+/// Every edge (a, b) with exactly two faces, as `(a, b, f, g)` with `a < b` and `f < g`, for
+/// the edges whose ends `keep` admits; by `a`, then by where the edge first appears.
+///
+/// Faces' edges are grouped by their lower end (a counting sort, no hash map), so an edge's
+/// faces lie in one short list: on 12,800 faces a few tenths of a millisecond, which the fold
+/// check of every reconstruction and every model load pays.
+pub fn edges_with_two_faces(
+    vertex_count: usize,
+    faces: &[[u32; 3]],
+    keep: impl Fn(u32, u32) -> bool,
+) -> Vec<(u32, u32, u32, u32)> {
+    let by_low_end = Buckets::build(vertex_count, |sink| {
+        for (f, t) in faces.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                if a != b && keep(a, b) {
+                    sink(a.min(b) as usize, (a.max(b), f as u32));
+                }
+            }
+        }
+    });
+    let mut out = Vec::new();
+    for a in 0..vertex_count {
+        let edges = by_low_end.of(a);
+        for (i, &(b, f)) in edges.iter().enumerate() {
+            // The first of an edge's entries pairs it when there are exactly two.
+            if edges[..i].iter().any(|&(h, _)| h == b) {
+                continue;
+            }
+            let mut others = edges[i + 1..].iter().filter(|&&(h, _)| h == b);
+            if let (Some(&(_, g)), None) = (others.next(), others.next()) {
+                out.push((a as u32, b, f, g));
+            }
+        }
+    }
+    out
+}
 
 /// Counts that say whether a mesh is a set of clean closed surfaces.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]

@@ -13,6 +13,7 @@
 //! seams, layering and attachments do not move.
 
 use super::crease::{face_normal, normals_angle_deg};
+use super::topology::edges_with_two_faces;
 use crate::linalg::buckets::Buckets;
 use glam::DVec3;
 
@@ -156,36 +157,14 @@ pub struct FoldRelief {
 }
 
 impl FoldRelief {
-    /// Watches every edge with an end point for which `watch` holds.
+    /// Watches every edge both of whose end points `watch` admits.
     pub fn new(vertex_count: usize, faces: &[[u32; 3]], watch: impl Fn(u32) -> bool) -> Self {
         let around = VertexFaces::new(vertex_count, faces);
-        // Each edge's faces, found together: every face's edges grouped by their lower end, so
-        // an edge's two faces lie in one short list (per edge, a search of the faces round one
-        // end read each of them again: half of a reconstruction's fold check).
-        let by_low_end = Buckets::build(vertex_count, |sink| {
-            for (f, t) in faces.iter().enumerate() {
-                for k in 0..3 {
-                    let (a, b) = (t[k], t[(k + 1) % 3]);
-                    if a != b && watch(a) && watch(b) {
-                        sink(a.min(b) as usize, (a.max(b), f as u32));
-                    }
-                }
-            }
-        });
-        let mut pairs = Vec::new();
-        for v in 0..vertex_count {
-            let edges = by_low_end.of(v);
-            for (i, &(high, f)) in edges.iter().enumerate() {
-                // The first of an edge's entries pairs it when there are exactly two.
-                if edges[..i].iter().any(|&(h, _)| h == high) {
-                    continue;
-                }
-                let mut others = edges[i + 1..].iter().filter(|&&(h, _)| h == high);
-                if let (Some(&(_, g)), None) = (others.next(), others.next()) {
-                    pairs.push((f, g));
-                }
-            }
-        }
+        let pairs: Vec<(u32, u32)> =
+            edges_with_two_faces(vertex_count, faces, |a, b| watch(a) && watch(b))
+                .into_iter()
+                .map(|(_, _, f, g)| (f, g))
+                .collect();
         // Sorted and without repeats by a mark per face (sorting the pairs' faces cost a third
         // of the check).
         let mut watched = vec![false; faces.len()];
