@@ -22,7 +22,7 @@ use monster_mash::solver::layer_order::LayerOrder;
 use monster_mash::solver::pin_set::{PinSet, PinsMessage};
 use monster_mash::solver::xy::XySolver;
 use monster_mash::solver::z::ZSolver;
-use monster_mash::solver::{Budget, RestModel, SolverParams, StepReport};
+use monster_mash::solver::{Budget, PhaseTimes, RestModel, SolverParams, StepReport};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
@@ -61,6 +61,19 @@ fn report(r: &StepReport) -> JsValue {
     set(&o, "displacement", r.displacement);
     set(&o, "converged", r.converged);
     set(&o, "ms", r.ms);
+    o.into()
+}
+
+/// The phase times (ms) a solver half has summed since they were last taken: what
+/// `scripts/bench-wasm.mjs` prints per phase, the wasm counterpart of `mm bench`'s.
+fn times_object(t: PhaseTimes) -> JsValue {
+    let o = js_sys::Object::new();
+    set(&o, "rotationFit", t.rotation_fit);
+    set(&o, "rhs", t.rhs);
+    set(&o, "backSubstitution", t.back_substitution);
+    set(&o, "correspondence", t.correspondence);
+    set(&o, "activeSet", t.active_set);
+    set(&o, "relief", t.relief);
     o.into()
 }
 
@@ -285,6 +298,13 @@ impl XyWorker {
         Ok(report(&r))
     }
 
+    /// The phase times (ms) of the steps since the last call (rotation fit, right-hand side,
+    /// back-substitution), and starts them again from zero.
+    #[wasm_bindgen(js_name = takeTimes)]
+    pub fn take_times(&mut self) -> JsValue {
+        times_object(std::mem::take(&mut self.solver.times))
+    }
+
     /// Jiggle: whether the springs run (Animate playing) or rest (nothing jiggles).
     #[wasm_bindgen(js_name = setJiggle)]
     pub fn set_jiggle(&mut self, active: bool) {
@@ -425,6 +445,14 @@ impl ZWorker {
             .step(Budget::ms(budget_ms), &clock())
             .map_err(err)?;
         Ok(report(&r))
+    }
+
+    /// The phase times (ms) of the steps since the last call (right-hand side,
+    /// back-substitution, correspondence search, active set, fold easing), and starts them
+    /// again from zero.
+    #[wasm_bindgen(js_name = takeTimes)]
+    pub fn take_times(&mut self) -> JsValue {
+        times_object(std::mem::take(&mut self.solver.times))
     }
 
     /// A copy of the current depth (px, into the screen).
