@@ -58,6 +58,9 @@ pub struct QpReport {
 struct DenseCholesky {
     /// Row i of L holds its i + 1 entries (lower triangle).
     rows: Vec<Vec<f64>>,
+    /// Row buffers no longer in use, for the next rows (the factor is rebuilt every frame:
+    /// in wasm, allocating its ~120 rows each frame was a few per cent of the depth step).
+    spare: Vec<Vec<f64>>,
 }
 
 impl DenseCholesky {
@@ -66,7 +69,14 @@ impl DenseCholesky {
     }
 
     fn clear(&mut self) {
-        self.rows.clear();
+        self.spare.append(&mut self.rows);
+    }
+
+    /// Keeps the first `len` rows; the rest become spare buffers.
+    fn truncate(&mut self, len: usize) {
+        if len < self.rows.len() {
+            self.spare.extend(self.rows.drain(len..));
+        }
     }
 
     /// Removes row and column `p` of S from the factor: rows above `p` are unchanged, and the
@@ -78,14 +88,15 @@ impl DenseCholesky {
         if p >= self.rows.len() {
             return true;
         }
-        self.rows.remove(p);
+        let gone = self.rows.remove(p);
+        self.spare.push(gone);
         let mut x: Vec<f64> = self.rows[p..].iter_mut().map(|r| r.remove(p)).collect();
         let m = self.rows.len();
         for j in p..m {
             let (ljj, xj) = (self.rows[j][j], x[j - p]);
             let r = ljj.hypot(xj);
             if !(ljj > 0.0 && r.is_finite()) {
-                self.rows.truncate(p);
+                self.truncate(p);
                 return false;
             }
             let (c, s) = (r / ljj, xj / ljj);
@@ -103,7 +114,9 @@ impl DenseCholesky {
     /// the new row of L is s solved against L, its pivot what is left of the diagonal.
     fn append(&mut self, s: &[f64], diag: f64) -> Result<(), SolveError> {
         let m = self.rows.len();
-        let mut l = Vec::with_capacity(m + 1);
+        let mut l = self.spare.pop().unwrap_or_default();
+        l.clear();
+        l.reserve(m + 1);
         let mut sum_sq = 0.0;
         for j in 0..m {
             let lj = &self.rows[j];
@@ -113,6 +126,7 @@ impl DenseCholesky {
         }
         let pivot = diag * (1.0 + REGULARISATION) - sum_sq;
         if !(pivot > 0.0 && pivot.is_finite()) {
+            self.spare.push(l);
             return Err(SolveError::NotPositiveDefinite);
         }
         l.push(pivot.sqrt());
@@ -156,6 +170,12 @@ pub struct DepthQp {
     chol: DenseCholesky,
     /// Bumped whenever the cache starts over (slots change meaning).
     generation: u64,
+    /// The last solve's depth (px), and the buffers of each solve, kept from frame to frame
+    /// (n values each, written whole by every solve).
+    depth: Vec<f64>,
+    w: Vec<f64>,
+    /// The S entries of a row entering the factor.
+    s_row: Vec<f64>,
 }
 
 /// Σ a_i b_i with four partial sums (independent chains the CPU can overlap; a plain fold is
@@ -302,8 +322,14 @@ impl DepthQp {
         acc
     }
 
+    /// The constrained depth (px) of the last solve (empty after one that failed).
+    pub fn depth(&self) -> &[f64] {
+        &self.depth
+    }
+
     /// Solves the QP. `w0 = L⁻¹ P r` is the forward half of the unconstrained solve (see the
-    /// module notes; [`SpdFactor::forward_permuted`]); returns the constrained depth.
+    /// module notes; [`SpdFactor::forward_permuted`]); the constrained depth is then
+    /// [`Self::depth`].
     pub fn solve(
         &mut self,
         rows: &[LayerRow],
@@ -312,7 +338,7 @@ impl DepthQp {
         max_iterations: usize,
         clock: &dyn Clock,
         deadline: f64,
-    ) -> Result<(Vec<f64>, QpReport), SolveError> {
+    ) -> Result<QpReport, SolveError> {
         let mut report = QpReport {
             candidates: rows.len(),
             ..Default::default()
@@ -327,8 +353,14 @@ impl DepthQp {
         let mut slots: Vec<[usize; 4]> = Vec::new();
         self.chol.clear();
         let mut lambda = vec![0.0; rows.len()];
-        let mut z = vec![0.0; n];
-        let mut w = vec![0.0; n];
+        let (mut z, mut w, mut s_row) = (
+            std::mem::take(&mut self.depth),
+            std::mem::take(&mut self.w),
+            std::mem::take(&mut self.s_row),
+        );
+        // A solve that fails part way leaves them taken: the next one allocates them again.
+        z.resize(n, 0.0);
+        w.resize(n, 0.0);
         // z₀ at each slot, computed once per frame when first needed (NaN until then).
         let mut z0_slot: Vec<f64> = Vec::new();
         let mut mu: Vec<f64> = Vec::new();
@@ -381,13 +413,15 @@ impl DepthQp {
                 let k = order[self.chol.len()];
                 let sk = rows[k].vertices.map(|v| self.slot(v).unwrap_or(0));
                 let ck = &rows[k].coeffs;
-                let s: Vec<f64> = order[..self.chol.len()]
-                    .iter()
-                    .zip(&slots)
-                    .map(|(&j, sj)| self.s_entry(ck, &sk, &rows[j].coeffs, sj))
-                    .collect();
+                s_row.clear();
+                s_row.extend(
+                    order[..self.chol.len()]
+                        .iter()
+                        .zip(&slots)
+                        .map(|(&j, sj)| self.s_entry(ck, &sk, &rows[j].coeffs, sj)),
+                );
                 let diag = self.s_entry(ck, &sk, ck, &sk);
-                self.chol.append(&s, diag)?;
+                self.chol.append(&s_row, diag)?;
                 slots.push(sk);
             }
             lambda.iter_mut().for_each(|l| *l = 0.0);
@@ -487,14 +521,19 @@ impl DepthQp {
             w.copy_from_slice(w0);
             factor.backward_into(&mut w, &mut z)?;
         }
-        self.prev_active = (0..rows.len())
-            .filter(|&k| in_w[k] && lambda[k] > 0.0)
-            .map(|k| rows[k].key)
-            .collect();
+        self.prev_active.clear();
+        self.prev_active.extend(
+            (0..rows.len())
+                .filter(|&k| in_w[k] && lambda[k] > 0.0)
+                .map(|k| rows[k].key),
+        );
         report.active = self.prev_active.len();
         report.max_violation = rows.iter().map(|r| r.violation(&z)).fold(0.0f64, f64::max);
         report.converged = converged && report.deferred == 0;
-        Ok((z, report))
+        self.depth = z;
+        self.w = w;
+        self.s_row = s_row;
+        Ok(report)
     }
 }
 

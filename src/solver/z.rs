@@ -41,6 +41,8 @@ pub struct ZSolver {
     /// rotations and no breathing r is the same every frame, and its forward sweep (a fifth
     /// of the depth step's sparse work) is skipped.
     w0_of: (Vec<f64>, usize),
+    /// The right-hand side of each step (kept to avoid allocating per frame).
+    rhs: Vec<f64>,
     pub last: QpReport,
     pub times: PhaseTimes,
     /// Breathing: the factor on each rest edge vector (per adjacency entry) and the planar
@@ -262,6 +264,7 @@ impl ZSolver {
             qp: DepthQp::default(),
             w0: Vec::new(),
             w0_of: (Vec::new(), usize::MAX),
+            rhs: Vec::new(),
             last: QpReport::default(),
             times: PhaseTimes::default(),
             breath: None,
@@ -347,7 +350,9 @@ impl ZSolver {
         let deadline = start + budget.ms;
         let rest = Arc::clone(&self.rest);
         let n = rest.vertex_count();
-        let mut r = vec![0.0; n];
+        let mut r = std::mem::take(&mut self.rhs);
+        r.clear();
+        r.resize(n, 0.0);
         let sigma = self.breath.as_ref().map(|b| &b.0[..]);
         match &self.rotations {
             Some(rot) => {
@@ -385,15 +390,17 @@ impl ZSolver {
         let factorizations = self.system.factorizations();
         if self.w0_of.1 != factorizations || self.w0_of.0 != r {
             self.system.factor.forward_permuted(&r, &mut self.w0)?;
-            self.w0_of = (r, factorizations);
+            self.w0_of.0.clone_from(&r);
+            self.w0_of.1 = factorizations;
         }
+        self.rhs = r;
         let t2 = clock.now_ms();
         self.times.back_substitution += t2 - t1;
         self.search
             .rows(&rest, &self.xy, &self.solved, &self.order, &mut self.rows);
         let t3 = clock.now_ms();
         self.times.correspondence += t3 - t2;
-        let (z, qp) = self.qp.solve(
+        let qp = self.qp.solve(
             &self.rows,
             &self.w0,
             &self.system.factor,
@@ -403,13 +410,15 @@ impl ZSolver {
         )?;
         self.times.active_set += clock.now_ms() - t3 - qp.sweep_ms;
         self.times.back_substitution += qp.sweep_ms;
+        let z = self.qp.depth();
         let displacement = z
             .iter()
             .zip(&self.solved)
             .map(|(a, b)| (a - b).abs())
             .sum::<f64>()
             / n.max(1) as f64;
-        self.solved = z;
+        self.solved.clear();
+        self.solved.extend_from_slice(z);
         self.z.clone_from(&self.solved);
         let t4 = clock.now_ms();
         self.relief.ease(
