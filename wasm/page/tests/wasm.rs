@@ -1,6 +1,7 @@
 //! wasm-bindgen tests, run in headless Chromium (`cargo test --target wasm32-unknown-unknown
 //! --test wasm`): the core gives the same mesh in wasm as natively, the worker objects'
-//! protocol (pins bound on the settled model, xy → z exchange) round-trips, the editor takes
+//! protocol (pins bound on the settled model, xy → z exchange) round-trips, their phase times
+//! are sound, the editor takes
 //! pointer events across the boundary, and an offscreen render returns the expected pixels (on
 //! WebGL2: `--features webgl`, as scripts/test.sh runs them; without it, the WebGPU-only module
 //! refuses WebGL2 before it touches the canvas).
@@ -78,6 +79,57 @@ fn worker_objects_bind_pins_on_the_settled_model_and_round_trip_xy_and_z() {
     let violation = get(&report, "maxViolation").as_f64().unwrap();
     assert!(violation < 0.01, "violation {violation}");
     assert!(xy.set_pins("not json").is_err());
+}
+
+/// The phase times a worker hands out (`takeTimes`, what `scripts/bench-wasm.mjs` prints): each
+/// at least zero, together within the steps' own time, the longest seen (the rotation fit and
+/// the solves of xy, the layering search of z: a millisecond or more at the default size), and
+/// zero once taken.
+#[wasm_bindgen_test]
+fn worker_phase_times_fit_in_the_steps_and_start_again_once_taken() {
+    let phases = |t: &JsValue, names: &[&str]| -> Vec<f64> {
+        names.iter().map(|k| get(t, k).as_f64().unwrap()).collect()
+    };
+    let xy_names = ["rotationFit", "rhs", "backSubstitution"];
+    let z_names = [
+        "rhs",
+        "backSubstitution",
+        "correspondence",
+        "activeSet",
+        "relief",
+    ];
+    let mut xy = XyWorker::new(QUADRUPED, f64::NAN, false).unwrap();
+    let mut z = ZWorker::from_packet(&xy.packet().to_vec()).unwrap();
+    xy.settled(&z.z().to_vec()).unwrap();
+    xy.set_pins(r#"{"pins":[{"id":1,"at":[500,340],"to":[440,360]}]}"#)
+        .unwrap();
+    // The settle's and the setup's times are not the steps'.
+    xy.take_times();
+    z.take_times();
+    let (mut xy_ms, mut z_ms) = (0.0, 0.0);
+    for _ in 0..5 {
+        xy_ms += get(&xy.step(1e9).unwrap(), "ms").as_f64().unwrap();
+        z.set_xy(&xy.xy().to_vec());
+        z_ms += get(&z.step(1e9).unwrap(), "ms").as_f64().unwrap();
+    }
+    for (t, names, total, big) in [
+        (xy.take_times(), &xy_names[..], xy_ms, &[0, 2][..]),
+        (z.take_times(), &z_names[..], z_ms, &[2][..]),
+    ] {
+        let p = phases(&t, names);
+        assert!(p.iter().all(|&x| x.is_finite() && x >= 0.0), "{p:?}");
+        let sum: f64 = p.iter().sum();
+        assert!(sum <= total + 1e-6, "phases {sum} ms, steps {total} ms");
+        for &k in big {
+            assert!(p[k] > 0.0, "{} was not timed: {p:?}", names[k]);
+        }
+    }
+    for (t, names) in [
+        (xy.take_times(), &xy_names[..]),
+        (z.take_times(), &z_names[..]),
+    ] {
+        assert!(phases(&t, names).iter().all(|&x| x == 0.0), "taken twice");
+    }
 }
 
 #[wasm_bindgen_test]
