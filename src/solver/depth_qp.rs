@@ -322,9 +322,16 @@ impl DepthQp {
         acc
     }
 
-    /// The constrained depth (px) of the last solve (empty after one that failed).
+    /// The constrained depth (px) of the last solve, until [`Self::swap_depth`] hands it on
+    /// (empty after a solve that failed).
     pub fn depth(&self) -> &[f64] {
         &self.depth
+    }
+
+    /// Hands the last solve's depth to `out` by swapping buffers: `out`'s old values become
+    /// the next solve's buffer, which that solve writes whole.
+    pub fn swap_depth(&mut self, out: &mut Vec<f64>) {
+        std::mem::swap(&mut self.depth, out);
     }
 
     /// Solves the QP. `w0 = L⁻¹ P r` is the forward half of the unconstrained solve (see the

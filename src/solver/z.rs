@@ -41,7 +41,8 @@ pub struct ZSolver {
     /// rotations and no breathing r is the same every frame, and its forward sweep (a fifth
     /// of the depth step's sparse work) is skipped.
     w0_of: (Vec<f64>, usize),
-    /// The right-hand side of each step (kept to avoid allocating per frame).
+    /// The buffer each step's right-hand side is built in (swapped with `w0_of`'s when that
+    /// one is replaced), so no step allocates one.
     rhs: Vec<f64>,
     pub last: QpReport,
     pub times: PhaseTimes,
@@ -390,7 +391,8 @@ impl ZSolver {
         let factorizations = self.system.factorizations();
         if self.w0_of.1 != factorizations || self.w0_of.0 != r {
             self.system.factor.forward_permuted(&r, &mut self.w0)?;
-            self.w0_of.0.clone_from(&r);
+            // The old right-hand side becomes the next step's buffer.
+            std::mem::swap(&mut self.w0_of.0, &mut r);
             self.w0_of.1 = factorizations;
         }
         self.rhs = r;
@@ -410,15 +412,15 @@ impl ZSolver {
         )?;
         self.times.active_set += clock.now_ms() - t3 - qp.sweep_ms;
         self.times.back_substitution += qp.sweep_ms;
-        let z = self.qp.depth();
-        let displacement = z
+        let displacement = self
+            .qp
+            .depth()
             .iter()
             .zip(&self.solved)
             .map(|(a, b)| (a - b).abs())
             .sum::<f64>()
             / n.max(1) as f64;
-        self.solved.clear();
-        self.solved.extend_from_slice(z);
+        self.qp.swap_depth(&mut self.solved);
         self.z.clone_from(&self.solved);
         let t4 = clock.now_ms();
         self.relief.ease(

@@ -1,10 +1,9 @@
 //! wasm-bindgen tests, run in headless Chromium (`cargo test --target wasm32-unknown-unknown
 //! --test wasm`): the core gives the same mesh in wasm as natively, the worker objects'
 //! protocol (pins bound on the settled model, xy → z exchange) round-trips, their phase times
-//! are sound, the editor takes
-//! pointer events across the boundary, and an offscreen render returns the expected pixels (on
-//! WebGL2: `--features webgl`, as scripts/test.sh runs them; without it, the WebGPU-only module
-//! refuses WebGL2 before it touches the canvas).
+//! are sound, the editor takes pointer events across the boundary, and an offscreen render
+//! returns the expected pixels (on WebGL2: `--features webgl`, as scripts/test.sh runs them;
+//! without it, the WebGPU-only module refuses WebGL2 before it touches the canvas).
 #![cfg(target_arch = "wasm32")]
 
 use mm_worker::workers::{XyWorker, ZWorker};
