@@ -25,6 +25,7 @@ pub mod geometry;
 pub mod inflate;
 pub mod linalg;
 pub mod mesh;
+pub mod parallel;
 pub mod reconstruct;
 pub mod sketch;
 pub mod solver;

@@ -1105,3 +1105,34 @@ fn the_front_view_figures_leave_out_what_is_covered() {
         "and the blob's front under it is not: {r3:?}"
     );
 }
+
+/// Natively the parts are triangulated on several threads ([`monster_mash::parallel`]); in the
+/// browser in order on one. Both must give the same model, bit for bit, warnings included.
+#[test]
+fn parts_triangulated_across_threads_give_the_single_threaded_model_bit_for_bit() {
+    use monster_mash::fuzz::characters::character;
+    use monster_mash::parallel::in_order;
+    let mut sketches = vec![quadruped()];
+    sketches.extend((0..12).map(|seed| character(seed).sketch));
+    for (i, s) in sketches.iter().enumerate() {
+        let params = ReconstructParams::default();
+        let threaded = reconstruct(s, &params, &NoClock);
+        let alone = in_order(|| reconstruct(s, &params, &NoClock));
+        match (threaded, alone) {
+            (Ok(a), Ok(b)) => {
+                let bits = |m: &monster_mash::mesh::Model| -> Vec<u64> {
+                    m.positions
+                        .iter()
+                        .flat_map(|p| p.to_array().map(f64::to_bits))
+                        .collect()
+                };
+                assert_eq!(a.model.faces, b.model.faces, "sketch {i}");
+                assert_eq!(bits(&a.model), bits(&b.model), "sketch {i}");
+                assert_eq!(a.model.face_surface, b.model.face_surface, "sketch {i}");
+                assert_eq!(a.warnings, b.warnings, "sketch {i}");
+                assert!(a.model.vertex_count() > 100, "sketch {i} modelled");
+            }
+            (a, b) => panic!("sketch {i}: {:?} vs {:?}", a.err(), b.err()),
+        }
+    }
+}

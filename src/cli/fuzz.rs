@@ -180,8 +180,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&case) = cases.get(i) else { break };
                     let t0 = clock.now_ms();
+                    // With several jobs every core is already busy: each case stays on its
+                    // job's thread.
+                    let run = || run_case(case, &params, &clock, creases);
                     let result = catch_unwind(AssertUnwindSafe(|| {
-                        run_case(case, &params, &clock, creases)
+                        if jobs > 1 {
+                            crate::parallel::in_order(run)
+                        } else {
+                            run()
+                        }
                     }));
                     let ms = clock.now_ms() - t0;
                     let (case_seed, hostile) = match case {

@@ -26,7 +26,8 @@
 
 use super::rim::{grade_towards_crotch, grade_towards_silhouette};
 use super::triangulate::{
-    triangulate_outline_side, Density, OutlineMesh, TriangulateError, DEFAULT_INTERIOR_EDGE,
+    triangulate_outline_side, Density, OutlineMesh, SideMesh, TriangulateError,
+    DEFAULT_INTERIOR_EDGE,
 };
 use super::{Seam, Surface, VertexRole};
 use crate::clock::Clock;
@@ -89,6 +90,38 @@ impl Ids {
         self.a.vertex_role.push(role);
         id
     }
+}
+
+/// Below this many outline points in all (see [`triangulation_cost`]), a character's parts
+/// are triangulated on the calling thread: a small sketch takes well under a millisecond.
+const TRIANGULATION_WORTH_THREADS: f64 = 600.0;
+
+/// A triangulated side, or why the part or one of its seams could not be.
+type SideResult = Result<SideMesh, StitchError>;
+
+/// One side of part `p`, from its triangulated `outline`, with the runs `rs` (indices into
+/// `runs`) it hosts cut in as seams and its interior graded towards the drawn contour
+/// (`silhouette`, per own loop point).
+fn triangulate_side(
+    outline: &OutlineMesh,
+    outlines: &[Option<Outline>],
+    runs: &[Run],
+    rs: &[usize],
+    p: usize,
+    silhouette: &[bool],
+) -> SideResult {
+    let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
+    let mut mesh = triangulate_outline_side(outline, &seams).map_err(|e| match e {
+        TriangulateError::Outline => StitchError::Part(p),
+        TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
+    })?;
+    let loop_lengths: Vec<usize> = outlines[p]
+        .as_ref()
+        .map_or(Vec::new(), |o| o.loops.iter().map(|l| l.len()).collect());
+    // Rim rings are fixed points to the grading, like the seams.
+    let first_steiner = mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;
+    grade_towards_silhouette(&mut mesh, &loop_lengths, silhouette, first_steiner);
+    Ok(mesh)
 }
 
 fn angle(v: DVec2) -> f64 {
@@ -190,47 +223,96 @@ pub fn assemble(
         lips.push(l);
     }
 
-    for (p, o) in outlines.iter().enumerate() {
-        let Some(o) = o else { continue };
-        // Triangulate once when neither side hosts a seam (the usual case for limbs).
-        let hosted = |side: Side| -> Vec<usize> {
-            runs.iter()
-                .enumerate()
-                .filter(|(_, r)| r.host == p && r.side == side)
-                .map(|(i, _)| i)
+    // Every part's sides are triangulated on their own (spread over the cores natively), then
+    // numbered into the assembly in part order.
+    let modelled: Vec<usize> = (0..outlines.len())
+        .filter(|&p| outlines[p].is_some())
+        .collect();
+    let silhouettes: Vec<Vec<bool>> = modelled
+        .iter()
+        .map(|&p| {
+            // Not the joining contour next to a seam end: that is where the part grows out of
+            // its host.
+            shared[p]
+                .iter()
+                .flatten()
+                .map(|id| {
+                    id.is_some_and(|id| ids.a.vertex_role[id as usize] == VertexRole::Contour)
+                })
                 .collect()
+        })
+        .collect();
+    let loops: Vec<Vec<&[DVec2]>> = modelled
+        .iter()
+        .map(|&p| {
+            outlines[p].as_ref().map_or(Vec::new(), |o| {
+                o.loops.iter().map(|l| l.points.as_slice()).collect()
+            })
+        })
+        .collect();
+    let parts: Vec<usize> = (0..modelled.len()).collect();
+    let t0 = clock.now_ms();
+    let outline_meshes = crate::parallel::ordered_map(
+        &parts,
+        |&m| loops[m].iter().map(|l| l.len()).sum::<usize>() as f64,
+        TRIANGULATION_WORTH_THREADS,
+        |&m| OutlineMesh::new(&loops[m], density, Some(&silhouettes[m])),
+    );
+    // Then each side (a part hosting no seam is triangulated once, for both).
+    let hosted = |p: usize, side: Side| -> Vec<usize> {
+        runs.iter()
+            .enumerate()
+            .filter(|(_, r)| r.host == p && r.side == side)
+            .map(|(i, _)| i)
+            .collect()
+    };
+    let mut side_jobs: Vec<(usize, Vec<usize>)> = Vec::new();
+    for (m, &p) in modelled.iter().enumerate() {
+        if outline_meshes[m].is_err() {
+            continue;
+        }
+        let (front_runs, back_runs) = (hosted(p, Side::Front), hosted(p, Side::Back));
+        let both = front_runs.is_empty() && back_runs.is_empty();
+        side_jobs.push((m, front_runs));
+        if !both {
+            side_jobs.push((m, back_runs));
+        }
+    }
+    let side_meshes = crate::parallel::ordered_map(
+        &side_jobs,
+        |(m, rs)| {
+            let seam_points: usize = rs.iter().map(|&r| runs[r].points(outlines).len()).sum();
+            (loops[*m].iter().map(|l| l.len()).sum::<usize>() + seam_points) as f64
+        },
+        TRIANGULATION_WORTH_THREADS,
+        |(m, rs)| match &outline_meshes[*m] {
+            Ok(outline) => {
+                triangulate_side(outline, outlines, runs, rs, modelled[*m], &silhouettes[*m])
+            }
+            Err(_) => Err(StitchError::Part(modelled[*m])),
+        },
+    );
+    ids.a.triangulation_ms += clock.now_ms() - t0;
+    let mut per_part: Vec<Vec<(SideResult, Vec<usize>)>> = std::iter::repeat_with(Vec::new)
+        .take(modelled.len())
+        .collect();
+    for ((m, rs), mesh) in side_jobs.into_iter().zip(side_meshes) {
+        per_part[m].push((mesh, rs));
+    }
+    for ((m, &p), sides) in modelled.iter().enumerate().zip(per_part) {
+        if outline_meshes[m].is_err() {
+            return Err(StitchError::Part(p));
+        }
+        let mut sides = sides.into_iter();
+        let (front, front_runs) = match sides.next() {
+            Some((mesh, rs)) => (mesh?, rs),
+            None => return Err(StitchError::Part(p)),
         };
-        let loops: Vec<&[DVec2]> = o.loops.iter().map(|l| l.points.as_slice()).collect();
-        let (front_runs, back_runs) = (hosted(Side::Front), hosted(Side::Back));
-        let loop_lengths: Vec<usize> = o.loops.iter().map(|l| l.len()).collect();
-        // Not the joining contour next to a seam end: that is where the part grows out of its host.
-        let silhouette: Vec<bool> = shared[p]
-            .iter()
-            .flatten()
-            .map(|id| id.is_some_and(|id| ids.a.vertex_role[id as usize] == VertexRole::Contour))
-            .collect();
-        let t0 = clock.now_ms();
-        let outline = OutlineMesh::new(&loops, density, Some(&silhouette))
-            .map_err(|_| StitchError::Part(p))?;
-        let triangulate = |rs: &[usize]| {
-            let seams: Vec<&[DVec2]> = rs.iter().map(|&r| runs[r].points(outlines)).collect();
-            let mut mesh = triangulate_outline_side(&outline, &seams).map_err(|e| match e {
-                TriangulateError::Outline => StitchError::Part(p),
-                TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
-            })?;
-            // Rim rings are fixed points to the grading, like the seams.
-            let first_steiner =
-                mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;
-            grade_towards_silhouette(&mut mesh, &loop_lengths, &silhouette, first_steiner);
-            Ok(mesh)
+        let (back, back_runs) = match sides.next() {
+            Some((mesh, rs)) => (mesh?, rs),
+            None => (front.clone(), Vec::new()),
         };
-        let front = triangulate(&front_runs)?;
-        let back = if back_runs.is_empty() && front_runs.is_empty() {
-            front.clone()
-        } else {
-            triangulate(&back_runs)?
-        };
-        ids.a.triangulation_ms += clock.now_ms() - t0;
+        let Some(o) = &outlines[p] else { continue };
         for (side, mesh, rs) in [
             (Side::Front, &front, &front_runs),
             (Side::Back, &back, &back_runs),
