@@ -152,6 +152,10 @@ pub fn reconstruct(
     })
 }
 
+/// Below this much drawn stroke in all (px; clean-up resamples every 2 px), the strokes are
+/// cleaned on the calling thread.
+const CLEANUP_WORTH_THREADS: f64 = 1500.0;
+
 /// Solves the depth over some faces of an assembly, with per-part inflation factors.
 type DepthSolver<'a> =
     &'a dyn Fn(&Assembly, &[usize], &[f64]) -> Result<(Vec<f64>, InflateTimes), DepthFailure>;
@@ -180,8 +184,18 @@ fn reconstruct_with(
 
     let params = &budgeted(sketch, params, &mut warnings);
     let mut outlines: Vec<Option<Outline>> = Vec::with_capacity(sketch.parts.len());
-    for (i, part) in sketch.parts.iter().enumerate() {
-        if !(part.inflation.is_finite() && part.inflation > 0.0) {
+    // Each stroke is cleaned on its own (spread over the cores natively).
+    let cleaned = crate::parallel::ordered_map(
+        &sketch.parts,
+        |part| limits::stroke_extent(&part.points).0,
+        CLEANUP_WORTH_THREADS,
+        |part| {
+            (part.inflation.is_finite() && part.inflation > 0.0)
+                .then(|| clean_stroke(&part.points, &params.cleanup))
+        },
+    );
+    for ((i, part), cleaned) in sketch.parts.iter().enumerate().zip(cleaned) {
+        let Some(cleaned) = cleaned else {
             warn(
                 &mut warnings,
                 i,
@@ -189,8 +203,8 @@ fn reconstruct_with(
             );
             outlines.push(None);
             continue;
-        }
-        match clean_stroke(&part.points, &params.cleanup) {
+        };
+        match cleaned {
             Ok(c) => {
                 for n in c.notes {
                     warn(&mut warnings, i, n);
