@@ -44,6 +44,53 @@ where
     shared_map(items, &order, threads, &f)
 }
 
+/// `a()` and `b()`, `a` on a helper thread where `worth_threads` and threads can be started
+/// (otherwise both in order here). A panic in either reaches the caller.
+pub fn join<A, B>(
+    worth_threads: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B,
+) -> (A, B)
+where
+    A: Send,
+{
+    if !worth_threads || IN_ORDER.with(|c| c.get()) || available_threads() < 2 {
+        return (a(), b());
+    }
+    helper_join(a, b)
+}
+
+#[cfg(target_arch = "wasm32")]
+fn helper_join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+    (a(), b())
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn helper_join<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> (A, B) {
+    use std::sync::Mutex;
+    // Borrowed by the helper; where no helper starts, `a` is still in it and runs here.
+    let slot = Mutex::new(Some(a));
+    let take = || match slot.lock() {
+        Ok(mut s) => s.take(),
+        Err(poisoned) => poisoned.into_inner().take(),
+    };
+    std::thread::scope(|scope| {
+        let helper = std::thread::Builder::new()
+            .spawn_scoped(scope, || take().map(|a| a()))
+            .ok();
+        let rb = b();
+        let ra = helper.and_then(|h| match h.join() {
+            Ok(ra) => ra,
+            Err(panic) => std::panic::resume_unwind(panic),
+        });
+        let ra = match ra {
+            Some(ra) => ra,
+            None => take().map(|a| a()).expect("`a` runs exactly once"),
+        };
+        (ra, rb)
+    })
+}
+
 thread_local! {
     /// Set inside [`in_order`].
     static IN_ORDER: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
@@ -190,6 +237,24 @@ mod tests {
             !IN_ORDER.with(|c| c.get()),
             "the setting ends with the call"
         );
+    }
+
+    #[test]
+    fn join_gives_both_results_threaded_or_in_order() {
+        let f = |k: u64| (0..300_000u64).fold(k, |a, b| a.wrapping_mul(6364136223846793005) ^ b);
+        let expected = (f(1), f(2));
+        assert_eq!(join(true, || f(1), || f(2)), expected);
+        assert_eq!(join(false, || f(1), || f(2)), expected);
+        assert_eq!(in_order(|| join(true, || f(1), || f(2))), expected);
+        let me = std::thread::current().id();
+        let (ta, tb) = in_order(|| {
+            join(
+                true,
+                || std::thread::current().id(),
+                || std::thread::current().id(),
+            )
+        });
+        assert_eq!((ta, tb), (me, me));
     }
 
     #[test]

@@ -22,6 +22,10 @@ use laplacian::{half_cot_weights, voronoi_corner_areas};
 /// radius R the profile is sqrt(c/4)·sqrt(R² − r²) = 0.707·sqrt(R² − r²).
 pub const INFLATION_AMOUNT: f64 = 2.0;
 
+/// Unknowns from which the symbolic analysis is worth a second thread (it takes about 1 µs an
+/// unknown; starting a thread tens of µs).
+const ANALYSE_ALONGSIDE_FROM: usize = 500;
+
 /// Pair penalty relative to the mean diagonal: pairs end up equal to ~1e-6 px.
 const PAIR_STIFFNESS: f64 = 1.0e7;
 
@@ -67,8 +71,6 @@ pub fn inflate_depth(
             count += 1;
         }
     }
-    let half_w = half_cot_weights(positions, faces);
-    let corner = voronoi_corner_areas(positions, faces);
     let edges = faces
         .iter()
         .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
@@ -78,32 +80,16 @@ pub fn inflate_depth(
             (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
         });
     let pattern = SpdPattern::from_edges(count, edges);
-    let mut values = vec![0.0; pattern.nnz()];
-    let mut rhs = vec![0.0; count];
-    for ((f, w), (ca, &c)) in faces.iter().zip(&half_w).zip(corner.iter().zip(face_c)) {
-        for k in 0..3 {
-            let (i, j) = (f[(k + 1) % 3] as usize, f[(k + 2) % 3] as usize);
-            let (ui, uj) = (unknown[i], unknown[j]);
-            if ui != usize::MAX {
-                values[pattern.diagonal(ui)] += w[k];
-            }
-            if uj != usize::MAX {
-                values[pattern.diagonal(uj)] += w[k];
-            }
-            if ui != usize::MAX && uj != usize::MAX {
-                if let Some(e) = pattern.index(ui, uj) {
-                    values[e] -= w[k];
-                }
-            }
-            let uk = unknown[f[k] as usize];
-            if uk != usize::MAX {
-                rhs[uk] += c * ca[k];
-            }
-        }
-    }
+    // The symbolic analysis (fill-reducing ordering) needs only the pattern: natively it runs
+    // on a second core while the Laplacian's values are assembled, and its time is counted in
+    // the Laplacian's phase.
+    let (factor, (mut values, mut rhs)) = crate::parallel::join(
+        count >= ANALYSE_ALONGSIDE_FROM,
+        || SpdFactor::analyse(pattern.clone()),
+        || poisson_system(&pattern, positions, faces, face_c, &unknown),
+    );
     lap(&mut times.laplacian);
-
-    let mut factor = SpdFactor::analyse(pattern)?;
+    let mut factor = factor?;
     factor.factor(&values)?;
     lap(&mut times.factorisation);
     factor.solve_in_place(&mut rhs, 1)?;
@@ -159,4 +145,41 @@ pub fn inflate_depth(
     }
     lap(&mut times.seam_closing);
     Ok(z)
+}
+
+/// The Poisson system's lower-triangle values over `pattern` and its right-hand side, for the
+/// unknowns numbered by `unknown` (`usize::MAX`: held at 0).
+fn poisson_system(
+    pattern: &SpdPattern,
+    positions: &[DVec3],
+    faces: &[[u32; 3]],
+    face_c: &[f64],
+    unknown: &[usize],
+) -> (Vec<f64>, Vec<f64>) {
+    let half_w = half_cot_weights(positions, faces);
+    let corner = voronoi_corner_areas(positions, faces);
+    let mut values = vec![0.0; pattern.nnz()];
+    let mut rhs = vec![0.0; pattern.size()];
+    for ((f, w), (ca, &c)) in faces.iter().zip(&half_w).zip(corner.iter().zip(face_c)) {
+        for k in 0..3 {
+            let (i, j) = (f[(k + 1) % 3] as usize, f[(k + 2) % 3] as usize);
+            let (ui, uj) = (unknown[i], unknown[j]);
+            if ui != usize::MAX {
+                values[pattern.diagonal(ui)] += w[k];
+            }
+            if uj != usize::MAX {
+                values[pattern.diagonal(uj)] += w[k];
+            }
+            if ui != usize::MAX && uj != usize::MAX {
+                if let Some(e) = pattern.index(ui, uj) {
+                    values[e] -= w[k];
+                }
+            }
+            let uk = unknown[f[k] as usize];
+            if uk != usize::MAX {
+                rhs[uk] += c * ca[k];
+            }
+        }
+    }
+    (values, rhs)
 }
