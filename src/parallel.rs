@@ -110,6 +110,11 @@ pub fn in_order<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
+/// How many threads an [`ordered_map`] may use here (1 on wasm32).
+pub fn threads() -> usize {
+    available_threads()
+}
+
 #[cfg(target_arch = "wasm32")]
 fn available_threads() -> usize {
     1

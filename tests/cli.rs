@@ -442,3 +442,30 @@ fn fuzz_prints_one_line_of_counts() {
         "{stderr}"
     );
 }
+
+#[test]
+fn bench_says_how_many_threads_reconstructed_and_one_thread_means_one() {
+    let (code, stdout, stderr) = mm(&["bench", "--runs", "1", "--only", "modeling"]);
+    assert_eq!(code, 0, "{stderr}");
+    let threads = |out: &str| -> usize {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with("threads for the reconstruction: "))
+            .unwrap_or_else(|| panic!("no threads line in {out}"));
+        line["threads for the reconstruction: ".len()..]
+            .split_whitespace()
+            .next()
+            .and_then(|n| n.parse().ok())
+            .expect("a count")
+    };
+    let expected = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(monster_mash::parallel::MAX_THREADS);
+    assert_eq!(threads(&stdout), expected);
+    let (code, stdout, stderr) =
+        mm(&["bench", "--runs", "1", "--only", "modeling", "--one-thread"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(threads(&stdout), 1);
+    assert!(stdout.contains("inflate/total@default"));
+}

@@ -5,7 +5,7 @@
 //!                        [--settle none|depth]
 //! mm pose SKETCH.json --out POSED.obj|POSED.glb [--space export|canvas]
 //!                        [--rotations planar|full] [--frames N]
-//! mm bench [--json] [--runs N] [SKETCH.json]
+//! mm bench [--json] [--runs N] [--only modeling|solver] [--big] [--one-thread] [SKETCH.json]
 //! mm fuzz [--count N] [--seed S] [--density PX] [--hostile N] [--jobs J] [--dump DIR]
 //! ```
 //! Statistics go to stdout as JSON lines; messages go to stderr; exit status 1 on failure.

@@ -274,7 +274,7 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
 }
 
 pub fn run(args: &[String]) -> Result<(), String> {
-    let a = Args::parse(args, &["runs", "only"], &["json", "big"])?;
+    let a = Args::parse(args, &["runs", "only"], &["json", "big", "one-thread"])?;
     let runs = a.number("runs")?.map(|r| r as usize).unwrap_or(15).max(1);
     let (modeling, solver) = match a.value("only") {
         None => (true, true),
@@ -292,14 +292,32 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
         None => QUADRUPED.to_string(),
     };
-    let mut rows = Vec::new();
-    if modeling {
-        rows.extend(modeling_rows(&text, runs)?);
-    }
-    if solver {
-        rows.extend(solver_rows(&text, (runs * 4).max(20), a.has("big"))?);
-    }
+    // `--one-thread`: everything in order on one core, as in a browser worker.
+    let one_thread = a.has("one-thread");
+    let measure = || -> Result<Vec<Row>, String> {
+        let mut rows = Vec::new();
+        if modeling {
+            rows.extend(modeling_rows(&text, runs)?);
+        }
+        if solver {
+            rows.extend(solver_rows(&text, (runs * 4).max(20), a.has("big"))?);
+        }
+        Ok(rows)
+    };
+    let rows = if one_thread {
+        crate::parallel::in_order(measure)?
+    } else {
+        measure()?
+    };
     print_rows(&rows, a.has("json"));
+    if !a.has("json") {
+        let threads = if one_thread {
+            1
+        } else {
+            crate::parallel::threads()
+        };
+        println!("threads for the reconstruction: {threads} (a browser worker uses 1)");
+    }
     Ok(())
 }
 

@@ -45,7 +45,7 @@ pub const USAGE: &str = "usage:
   mm export PROJECT --out ANIM.glb|FRAMES/|POSE.obj|POSE.glb [--fps N] [--cycles K]
             [--space export|canvas] [--time S] [--density PX] [--rotations planar|full]
             [--tolerance PX] [--float] [--texture]
-  mm bench [--json] [--runs N] [--only modeling|solver] [--big] [SKETCH.json]
+  mm bench [--json] [--runs N] [--only modeling|solver] [--big] [--one-thread] [SKETCH.json]
   mm fuzz [--count N] [--seed S] [--density PX] [--hostile N] [--jobs J] [--dump DIR] [--crease [--settle]]";
 
 /// Flag parsing shared by the subcommands: `--name value` pairs, bare `--switch`es, positionals.
