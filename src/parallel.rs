@@ -17,7 +17,8 @@ pub const MAX_THREADS: usize = 4;
 /// a long item does not start last and leave the other threads idle. Items whose total cost is
 /// under `worth_threads` run in order on the calling thread (starting a thread takes tens of
 /// µs). Where threads cannot be started the calling thread does everything; a panic in `f`
-/// reaches the caller as it would without threads.
+/// reaches the caller (where several items panic, which one's payload arrives may differ from
+/// the in-order run).
 pub fn ordered_map<T, R, F>(
     items: &[T],
     cost: impl Fn(&T) -> f64,
@@ -29,17 +30,15 @@ where
     R: Send,
     F: Fn(&T) -> R + Sync,
 {
-    let total: f64 = items.iter().map(&cost).sum();
-    let threads = if IN_ORDER.with(|c| c.get()) {
-        1
-    } else {
-        available_threads().min(items.len())
-    };
-    if threads <= 1 || total < worth_threads {
+    let threads = threads().min(items.len());
+    if threads <= 1 {
+        return items.iter().map(f).collect();
+    }
+    let costs: Vec<f64> = items.iter().map(cost).collect();
+    if costs.iter().sum::<f64>() < worth_threads {
         return items.iter().map(f).collect();
     }
     let mut order: Vec<usize> = (0..items.len()).collect();
-    let costs: Vec<f64> = items.iter().map(&cost).collect();
     order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]));
     shared_map(items, &order, threads, &f)
 }
@@ -54,7 +53,7 @@ pub fn join<A, B>(
 where
     A: Send,
 {
-    if !worth_threads || IN_ORDER.with(|c| c.get()) || available_threads() < 2 {
+    if !worth_threads || threads() < 2 {
         return (a(), b());
     }
     helper_join(a, b)
@@ -67,13 +66,10 @@ fn helper_join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
 
 #[cfg(not(target_arch = "wasm32"))]
 fn helper_join<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> (A, B) {
-    use std::sync::Mutex;
+    use std::sync::{Mutex, PoisonError};
     // Borrowed by the helper; where no helper starts, `a` is still in it and runs here.
     let slot = Mutex::new(Some(a));
-    let take = || match slot.lock() {
-        Ok(mut s) => s.take(),
-        Err(poisoned) => poisoned.into_inner().take(),
-    };
+    let take = || slot.lock().unwrap_or_else(PoisonError::into_inner).take();
     std::thread::scope(|scope| {
         let helper = std::thread::Builder::new()
             .spawn_scoped(scope, || take().map(|a| a()))
@@ -110,9 +106,14 @@ pub fn in_order<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
-/// How many threads an [`ordered_map`] may use here (1 on wasm32).
+/// The most threads an [`ordered_map`] started here may use: 1 on wasm32 and inside
+/// [`in_order`] (small work stays on one thread whatever this says).
 pub fn threads() -> usize {
-    available_threads()
+    if IN_ORDER.with(|c| c.get()) {
+        1
+    } else {
+        available_threads()
+    }
 }
 
 #[cfg(target_arch = "wasm32")]

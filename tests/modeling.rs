@@ -1111,7 +1111,15 @@ fn the_front_view_figures_leave_out_what_is_covered() {
 #[test]
 fn parts_triangulated_across_threads_give_the_single_threaded_model_bit_for_bit() {
     use monster_mash::fuzz::characters::character;
-    use monster_mash::parallel::in_order;
+    use monster_mash::parallel::{in_order, threads};
+    // On one core both runs are in order and the comparison says nothing; CI has two.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert!(
+        threads() >= 2 || cores < 2,
+        "{cores} cores, {} threads",
+        threads()
+    );
+    assert_eq!(in_order(threads), 1);
     let mut sketches = vec![quadruped()];
     sketches.extend((0..12).map(|seed| character(seed).sketch));
     for (i, s) in sketches.iter().enumerate() {

@@ -294,7 +294,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     };
     // `--one-thread`: everything in order on one core, as in a browser worker.
     let one_thread = a.has("one-thread");
-    let measure = || -> Result<Vec<Row>, String> {
+    let measure = || -> Result<(Vec<Row>, usize), String> {
         let mut rows = Vec::new();
         if modeling {
             rows.extend(modeling_rows(&text, runs)?);
@@ -302,20 +302,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
         if solver {
             rows.extend(solver_rows(&text, (runs * 4).max(20), a.has("big"))?);
         }
-        Ok(rows)
+        Ok((rows, crate::parallel::threads()))
     };
-    let rows = if one_thread {
+    let (rows, threads) = if one_thread {
         crate::parallel::in_order(measure)?
     } else {
         measure()?
     };
     print_rows(&rows, a.has("json"));
     if !a.has("json") {
-        let threads = if one_thread {
-            1
-        } else {
-            crate::parallel::threads()
-        };
         println!("threads for the reconstruction: {threads} (a browser worker uses 1)");
     }
     Ok(())

@@ -59,7 +59,8 @@ pub struct Assembly {
     pub closure_pairs: Vec<(u32, u32)>,
     /// Seams in unmerged ids: `vertices` = ends + lip A, `closed` = ends + other-side copies.
     pub seams: Vec<Seam>,
-    /// Time spent inside spade (ms), for the benchmark's phase split.
+    /// Wall time (ms) of the part and side triangulations (spade, spread over the cores
+    /// natively), for the benchmark's phase split.
     pub triangulation_ms: f64,
 }
 
@@ -99,11 +100,12 @@ const TRIANGULATION_WORTH_THREADS: f64 = 600.0;
 /// A triangulated side, or why the part or one of its seams could not be.
 type SideResult = Result<SideMesh, StitchError>;
 
-/// One side of part `p`, from its triangulated `outline`, with the runs `rs` (indices into
-/// `runs`) it hosts cut in as seams and its interior graded towards the drawn contour
+/// One side of part `p` (whose cleaned outline is `own`), from its triangulated `outline`, with
+/// the runs `rs` (indices into `runs`) it hosts cut in as seams and its interior graded towards the drawn contour
 /// (`silhouette`, per own loop point).
 fn triangulate_side(
     outline: &OutlineMesh,
+    own: &Outline,
     outlines: &[Option<Outline>],
     runs: &[Run],
     rs: &[usize],
@@ -115,9 +117,7 @@ fn triangulate_side(
         TriangulateError::Outline => StitchError::Part(p),
         TriangulateError::Seam(i) => StitchError::Seam(rs[i]),
     })?;
-    let loop_lengths: Vec<usize> = outlines[p]
-        .as_ref()
-        .map_or(Vec::new(), |o| o.loops.iter().map(|l| l.len()).collect());
+    let loop_lengths: Vec<usize> = own.loops.iter().map(|l| l.len()).collect();
     // Rim rings are fixed points to the grading, like the seams.
     let first_steiner = mesh.own + seams.iter().map(|s| s.len()).sum::<usize>() + mesh.rings;
     grade_towards_silhouette(&mut mesh, &loop_lengths, silhouette, first_steiner);
@@ -225,12 +225,14 @@ pub fn assemble(
 
     // Every part's sides are triangulated on their own (spread over the cores natively), then
     // numbered into the assembly in part order.
-    let modelled: Vec<usize> = (0..outlines.len())
-        .filter(|&p| outlines[p].is_some())
+    let modelled: Vec<(usize, &Outline)> = outlines
+        .iter()
+        .enumerate()
+        .filter_map(|(p, o)| o.as_ref().map(|o| (p, o)))
         .collect();
     let silhouettes: Vec<Vec<bool>> = modelled
         .iter()
-        .map(|&p| {
+        .map(|&(p, _)| {
             // Not the joining contour next to a seam end: that is where the part grows out of
             // its host.
             shared[p]
@@ -244,21 +246,19 @@ pub fn assemble(
         .collect();
     let loops: Vec<Vec<&[DVec2]>> = modelled
         .iter()
-        .map(|&p| {
-            outlines[p].as_ref().map_or(Vec::new(), |o| {
-                o.loops.iter().map(|l| l.points.as_slice()).collect()
-            })
-        })
+        .map(|(_, o)| o.loops.iter().map(|l| l.points.as_slice()).collect())
         .collect();
+    let own_points = |m: usize| loops[m].iter().map(|l| l.len()).sum::<usize>();
     let parts: Vec<usize> = (0..modelled.len()).collect();
     let t0 = clock.now_ms();
     let outline_meshes = crate::parallel::ordered_map(
         &parts,
-        |&m| loops[m].iter().map(|l| l.len()).sum::<usize>() as f64,
+        |&m| own_points(m) as f64,
         TRIANGULATION_WORTH_THREADS,
         |&m| OutlineMesh::new(&loops[m], density, Some(&silhouettes[m])),
     );
-    // Then each side (a part hosting no seam is triangulated once, for both).
+    // Then each side (a part hosting no seam is triangulated once, for both), as
+    // (index into `modelled`, the outline, the runs the side hosts).
     let hosted = |p: usize, side: Side| -> Vec<usize> {
         runs.iter()
             .enumerate()
@@ -266,53 +266,49 @@ pub fn assemble(
             .map(|(i, _)| i)
             .collect()
     };
-    let mut side_jobs: Vec<(usize, Vec<usize>)> = Vec::new();
-    for (m, &p) in modelled.iter().enumerate() {
-        if outline_meshes[m].is_err() {
+    let mut side_jobs: Vec<(usize, &OutlineMesh, Vec<usize>)> = Vec::new();
+    for (m, &(p, _)) in modelled.iter().enumerate() {
+        let Ok(outline) = &outline_meshes[m] else {
             continue;
-        }
+        };
         let (front_runs, back_runs) = (hosted(p, Side::Front), hosted(p, Side::Back));
         let both = front_runs.is_empty() && back_runs.is_empty();
-        side_jobs.push((m, front_runs));
+        side_jobs.push((m, outline, front_runs));
         if !both {
-            side_jobs.push((m, back_runs));
+            side_jobs.push((m, outline, back_runs));
         }
     }
     let side_meshes = crate::parallel::ordered_map(
         &side_jobs,
-        |(m, rs)| {
+        |(m, _, rs)| {
             let seam_points: usize = rs.iter().map(|&r| runs[r].points(outlines).len()).sum();
-            (loops[*m].iter().map(|l| l.len()).sum::<usize>() + seam_points) as f64
+            (own_points(*m) + seam_points) as f64
         },
         TRIANGULATION_WORTH_THREADS,
-        |(m, rs)| match &outline_meshes[*m] {
-            Ok(outline) => {
-                triangulate_side(outline, outlines, runs, rs, modelled[*m], &silhouettes[*m])
-            }
-            Err(_) => Err(StitchError::Part(modelled[*m])),
+        |&(m, outline, ref rs)| {
+            let (p, o) = modelled[m];
+            triangulate_side(outline, o, outlines, runs, rs, p, &silhouettes[m])
         },
     );
+    // Wall time of both maps, spade's share of the stitching.
     ids.a.triangulation_ms += clock.now_ms() - t0;
     let mut per_part: Vec<Vec<(SideResult, Vec<usize>)>> = std::iter::repeat_with(Vec::new)
         .take(modelled.len())
         .collect();
-    for ((m, rs), mesh) in side_jobs.into_iter().zip(side_meshes) {
+    for ((m, _, rs), mesh) in side_jobs.into_iter().zip(side_meshes) {
         per_part[m].push((mesh, rs));
     }
-    for ((m, &p), sides) in modelled.iter().enumerate().zip(per_part) {
-        if outline_meshes[m].is_err() {
-            return Err(StitchError::Part(p));
-        }
+    // In part order, the first failure first, as when the parts were triangulated in turn.
+    for ((&(p, o), outline), sides) in modelled.iter().zip(&outline_meshes).zip(per_part) {
         let mut sides = sides.into_iter();
-        let (front, front_runs) = match sides.next() {
-            Some((mesh, rs)) => (mesh?, rs),
-            None => return Err(StitchError::Part(p)),
+        let (front, front_runs) = match (outline, sides.next()) {
+            (Ok(_), Some((mesh, rs))) => (mesh?, rs),
+            _ => return Err(StitchError::Part(p)),
         };
         let (back, back_runs) = match sides.next() {
             Some((mesh, rs)) => (mesh?, rs),
             None => (front.clone(), Vec::new()),
         };
-        let Some(o) = &outlines[p] else { continue };
         for (side, mesh, rs) in [
             (Side::Front, &front, &front_runs),
             (Side::Back, &back, &back_runs),
