@@ -273,23 +273,40 @@ impl Triangular {
     }
 
     /// Lᵀ y = y in place (gather along each column, last column first).
+    ///
+    /// Each column's dot product goes into four partial sums, entry k into sum k mod 4: one
+    /// running sum made every multiply-add wait for the one before (the sweep is bound by that
+    /// latency, not by arithmetic or memory).
     fn backward<const K: usize>(&self, y: &mut [f64]) {
         let n = self.inv_diag.len();
         let y = &mut y.as_chunks_mut::<K>().0[..n];
         for j in (0..n).rev() {
             let (a, b) = (self.col_ptr[j] as usize, self.col_ptr[j + 1] as usize);
-            let mut acc = [0.0; K];
-            for (&i, &l) in self.col_rows[a..b].iter().zip(&self.col_vals[a..b]) {
+            let (rows, vals) = (&self.col_rows[a..b], &self.col_vals[a..b]);
+            let mut acc = [[0.0; K]; 4];
+            let (rows4, rows_left) = rows.as_chunks::<4>();
+            let (vals4, vals_left) = vals.as_chunks::<4>();
+            for (r, v) in rows4.iter().zip(vals4) {
+                for lane in 0..4 {
+                    // SAFETY: as in `forward`.
+                    let yi = unsafe { y.get_unchecked(r[lane] as usize) };
+                    for c in 0..K {
+                        acc[lane][c] += v[lane] * yi[c];
+                    }
+                }
+            }
+            for (lane, (&i, &l)) in rows_left.iter().zip(vals_left).enumerate() {
                 // SAFETY: as in `forward`.
                 let yi = unsafe { y.get_unchecked(i as usize) };
                 for c in 0..K {
-                    acc[c] += l * yi[c];
+                    acc[lane][c] += l * yi[c];
                 }
             }
             let d = self.inv_diag[j];
             let yj = &mut y[j];
             for c in 0..K {
-                yj[c] = (yj[c] - acc[c]) * d;
+                let dot = (acc[0][c] + acc[1][c]) + (acc[2][c] + acc[3][c]);
+                yj[c] = (yj[c] - dot) * d;
             }
         }
     }
