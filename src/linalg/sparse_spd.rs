@@ -7,9 +7,10 @@
 //! Solves are the solver's hottest loop (8 columns of back-substitution per xy frame, 2–4 per
 //! depth frame, and batches of unit columns when the depth QP caches A⁻¹ entries), so the factor
 //! is copied once per factorisation into a layout made for them: u32 indices, the reciprocal
-//! diagonal, L by rows for the forward sweep and by columns for the backward sweep (both
-//! gathers, no scattered stores), and right-hand sides interleaved (row-major, `k` values per
-//! vertex) so one index load serves every column. That is about twice as fast as faer's
+//! diagonal, L by columns (the forward sweep scatters down each column, the backward sweep
+//! gathers along it in four partial sums; a second copy by rows, for a gathering forward sweep,
+//! was faster on small meshes and slower on large ones, `docs/PERFORMANCE.md`), and right-hand
+//! sides interleaved (row-major, `k` values per vertex) so one index load serves every column. That is about twice as fast as faer's
 //! general simplicial solve on these meshes (measured; `docs/PERFORMANCE.md`).
 
 use super::buckets::Buckets;
