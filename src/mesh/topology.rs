@@ -1,6 +1,5 @@
 //! Topology checks on triangle meshes: what "closed, oriented, manifold" means, measured.
 
-use crate::linalg::buckets::Buckets;
 use glam::DVec3;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -16,28 +15,60 @@ pub fn edges_with_two_faces(
     faces: &[[u32; 3]],
     keep: impl Fn(u32, u32) -> bool,
 ) -> Vec<(u32, u32, u32, u32)> {
-    let by_low_end = Buckets::build(vertex_count, |sink| {
-        for (f, t) in faces.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                if a != b && keep(a, b) {
-                    sink(a.min(b) as usize, (a.max(b), f as u32));
-                }
+    // Counting sort by the lower end, written out: through `Buckets`' sink (a `dyn FnMut`
+    // per item) it cost twice as long.
+    let half_edges = |f: &[u32; 3]| {
+        let f = *f;
+        [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])]
+    };
+    let mut start = vec![0u32; vertex_count + 1];
+    for f in faces {
+        for (a, b) in half_edges(f) {
+            let lo = a.min(b) as usize;
+            if a != b && lo < vertex_count && keep(a, b) {
+                start[lo + 1] += 1;
             }
         }
-    });
-    let mut out = Vec::new();
+    }
+    for v in 0..vertex_count {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut entries = vec![(0u32, 0u32); start[vertex_count] as usize];
+    for (fi, f) in faces.iter().enumerate() {
+        for (a, b) in half_edges(f) {
+            let lo = a.min(b) as usize;
+            if a != b && lo < vertex_count && keep(a, b) {
+                entries[fill[lo] as usize] = (a.max(b), fi as u32);
+                fill[lo] += 1;
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(entries.len() / 2);
+    // Per other end b of the current lower end's edges: its first face, and how many faces
+    // the edge has (reset as each edge is written out, so all n entries start each list
+    // clear). A per-list sort or a scan for each entry's other half spent most of its time on
+    // mispredicted branches.
+    let mut first = vec![u32::MAX; vertex_count];
+    let mut second = vec![u32::MAX; vertex_count];
+    let mut count = vec![0u8; vertex_count];
     for a in 0..vertex_count {
-        let edges = by_low_end.of(a);
-        for (i, &(b, f)) in edges.iter().enumerate() {
-            // The first of an edge's entries pairs it when there are exactly two.
-            if edges[..i].iter().any(|&(h, _)| h == b) {
-                continue;
+        let edges = &entries[start[a] as usize..start[a + 1] as usize];
+        for &(b, f) in edges {
+            let b = b as usize;
+            match count[b] {
+                0 => first[b] = f,
+                1 => second[b] = f,
+                _ => {}
             }
-            let mut others = edges[i + 1..].iter().filter(|&&(h, _)| h == b);
-            if let (Some(&(_, g)), None) = (others.next(), others.next()) {
-                out.push((a as u32, b, f, g));
+            count[b] = count[b].saturating_add(1);
+        }
+        for &(b, _) in edges {
+            let bi = b as usize;
+            if count[bi] == 2 {
+                out.push((a as u32, b, first[bi], second[bi]));
             }
+            count[bi] = 0;
         }
     }
     out
@@ -201,4 +232,45 @@ fn count_nonmanifold_vertices(vertex_count: usize, faces: &[[u32; 3]]) -> usize 
         }
     }
     bad
+}
+
+#[cfg(test)]
+mod tests {
+    use super::edges_with_two_faces;
+
+    #[test]
+    fn only_edges_with_exactly_two_faces_are_paired_in_first_appearance_order() {
+        // A tetrahedron (every edge has two faces) plus a fin on edge (0, 1) (three faces
+        // there) and a lone triangle (edges with one face).
+        let faces = [
+            [0, 2, 1],
+            [0, 1, 3],
+            [1, 2, 3],
+            [0, 3, 2],
+            [0, 1, 4],
+            [5, 6, 7],
+        ];
+        let e = edges_with_two_faces(8, &faces, |_, _| true);
+        assert_eq!(
+            e,
+            vec![
+                (0, 2, 0, 3),
+                (0, 3, 1, 3),
+                (1, 2, 0, 2),
+                (1, 3, 1, 2),
+                (2, 3, 2, 3)
+            ]
+        );
+        // `keep` drops edges by their ends.
+        let without_3 = edges_with_two_faces(8, &faces, |a, b| a != 3 && b != 3);
+        assert_eq!(without_3, vec![(0, 2, 0, 3), (1, 2, 0, 2)]);
+        // A vertex shared by many faces (a fan of 200 round vertex 0) is linear, not quadratic,
+        // and every spoke but the open ends pairs.
+        let fan: Vec<[u32; 3]> = (0..200u32).map(|k| [0, k + 1, k + 2]).collect();
+        let spokes = edges_with_two_faces(202, &fan, |_, _| true);
+        assert_eq!(spokes.len(), 199);
+        assert!(spokes
+            .iter()
+            .all(|&(a, b, f, g)| a == 0 && g == f + 1 && b == g + 1));
+    }
 }
