@@ -114,13 +114,19 @@ impl Mesh<'_> {
 /// Returns how many vertices moved. Folds that no such move eases are left as they are.
 pub fn relieve_folds(positions: &mut [DVec3], faces: &[[u32; 3]], movable: &[bool]) -> usize {
     let n = positions.len();
-    let mut relief = FoldRelief::new(n, faces, |_| true);
+    // Most models have no fold: the vertex → face table that easing needs is built only once
+    // one is found (a third of this check's time on the quadruped).
+    let mut relief = FoldRelief::watching(n, faces, |_| true);
+    let folded = relief.folded(|v| positions[v as usize]);
+    if folded.is_empty() {
+        return 0;
+    }
+    relief.around = VertexFaces::new(n, faces);
     let limits = EaseLimits {
         trials: 8 * n + 20_000,
         rounds: MAX_ROUNDS,
         reach_edges: f64::INFINITY,
     };
-    let folded = relief.folded(|v| positions[v as usize]);
     relief.ease(positions, &folded, movable, limits, None, &|_, _| true)
 }
 
@@ -159,7 +165,15 @@ pub struct FoldRelief {
 impl FoldRelief {
     /// Watches every edge both of whose end points `watch` admits.
     pub fn new(vertex_count: usize, faces: &[[u32; 3]], watch: impl Fn(u32) -> bool) -> Self {
-        let around = VertexFaces::new(vertex_count, faces);
+        FoldRelief {
+            around: VertexFaces::new(vertex_count, faces),
+            ..Self::watching(vertex_count, faces, watch)
+        }
+    }
+
+    /// [`Self::new`] without the vertex → face table: enough for [`Self::folded`], not for
+    /// [`Self::ease`] (which then eases nothing).
+    fn watching(vertex_count: usize, faces: &[[u32; 3]], watch: impl Fn(u32) -> bool) -> Self {
         let pairs: Vec<(u32, u32)> =
             edges_with_two_faces(vertex_count, faces, |a, b| watch(a) && watch(b))
                 .into_iter()
@@ -177,7 +191,7 @@ impl FoldRelief {
             .collect();
         FoldRelief {
             faces: faces.to_vec(),
-            around,
+            around: VertexFaces::default(),
             pairs,
             watched_faces,
             normal: vec![DVec3::ZERO; faces.len()],
