@@ -1,5 +1,6 @@
 //! Topology checks on triangle meshes: what "closed, oriented, manifold" means, measured.
 
+use crate::linalg::buckets::Buckets;
 use glam::DVec3;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -15,45 +16,35 @@ pub fn edges_with_two_faces(
     faces: &[[u32; 3]],
     keep: impl Fn(u32, u32) -> bool,
 ) -> Vec<(u32, u32, u32, u32)> {
-    // Counting sort by the lower end, written out: through `Buckets`' sink (a `dyn FnMut`
-    // per item) it cost twice as long.
-    let half_edges = |f: &[u32; 3]| {
-        let f = *f;
-        [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])]
-    };
-    let mut start = vec![0u32; vertex_count + 1];
-    for f in faces {
-        for (a, b) in half_edges(f) {
-            let lo = a.min(b) as usize;
-            if a != b && lo < vertex_count && keep(a, b) {
-                start[lo + 1] += 1;
+    let by_low_end = Buckets::build(vertex_count, |sink| {
+        for (f, t) in faces.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                if a != b && keep(a, b) {
+                    sink(a.min(b) as usize, (a.max(b), f as u32));
+                }
             }
         }
-    }
-    for v in 0..vertex_count {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut entries = vec![(0u32, 0u32); start[vertex_count] as usize];
-    for (fi, f) in faces.iter().enumerate() {
-        for (a, b) in half_edges(f) {
-            let lo = a.min(b) as usize;
-            if a != b && lo < vertex_count && keep(a, b) {
-                entries[fill[lo] as usize] = (a.max(b), fi as u32);
-                fill[lo] += 1;
-            }
-        }
-    }
-    let mut out = Vec::with_capacity(entries.len() / 2);
+    });
+    // About one pair per two half-edges on a closed mesh.
+    let mut out = Vec::with_capacity(faces.len() * 3 / 2);
     // Per other end b of the current lower end's edges: its first face, and how many faces
-    // the edge has (reset as each edge is written out, so all n entries start each list
+    // the edge has (reset as each edge is written out, so every entry starts each list
     // clear). A per-list sort or a scan for each entry's other half spent most of its time on
     // mispredicted branches.
-    let mut first = vec![u32::MAX; vertex_count];
-    let mut second = vec![u32::MAX; vertex_count];
-    let mut count = vec![0u8; vertex_count];
+    // Sized by the largest index in `faces`: an upper end past `vertex_count` still pairs.
+    let ends = faces
+        .iter()
+        .flatten()
+        .map(|&v| v as usize + 1)
+        .max()
+        .unwrap_or(0)
+        .max(vertex_count);
+    let mut first = vec![u32::MAX; ends];
+    let mut second = vec![u32::MAX; ends];
+    let mut count = vec![0u8; ends];
     for a in 0..vertex_count {
-        let edges = &entries[start[a] as usize..start[a + 1] as usize];
+        let edges = by_low_end.of(a);
         for &(b, f) in edges {
             let b = b as usize;
             match count[b] {
@@ -272,5 +263,9 @@ mod tests {
         assert!(spokes
             .iter()
             .all(|&(a, b, f, g)| a == 0 && g == f + 1 && b == g + 1));
+        // A face naming a vertex past `vertex_count` (bad input) does not panic, and its
+        // edges still pair by their lower end.
+        let beyond = edges_with_two_faces(2, &[[0, 1, 5], [1, 0, 5]], |_, _| true);
+        assert_eq!(beyond, vec![(0, 1, 0, 1), (0, 5, 0, 1), (1, 5, 0, 1)]);
     }
 }
