@@ -182,14 +182,26 @@ fn reconstruct_with(
         })
     };
 
-    let params = &budgeted(sketch, params, &mut warnings);
+    // Each stroke's length and area bound, for the vertex budget and for sharing the clean-up.
+    let extents: Vec<(f64, f64)> = sketch
+        .parts
+        .iter()
+        .map(|p| limits::stroke_extent(&p.points))
+        .collect();
+    let params = &budgeted(sketch, &extents, params, &mut warnings);
     let mut outlines: Vec<Option<Outline>> = Vec::with_capacity(sketch.parts.len());
     // Each stroke is cleaned on its own (spread over the cores natively).
+    let parts: Vec<(&_, f64)> = sketch
+        .parts
+        .iter()
+        .zip(&extents)
+        .map(|(p, e)| (p, e.0))
+        .collect();
     let cleaned = crate::parallel::ordered_map(
-        &sketch.parts,
-        |part| limits::stroke_extent(&part.points).0,
+        &parts,
+        |&(_, length)| length,
         CLEANUP_WORTH_THREADS,
-        |part| {
+        |&(part, _)| {
             (part.inflation.is_finite() && part.inflation > 0.0)
                 .then(|| clean_stroke(&part.points, &params.cleanup))
         },
@@ -325,17 +337,13 @@ fn reconstruct_with(
 }
 
 /// The parameters scaled so the model stays under [`limits::VERTEX_BUDGET`]; a warning on the
-/// largest part says so when they had to be.
+/// largest part says so when they had to be. `extents`: per part, [`limits::stroke_extent`].
 fn budgeted(
     sketch: &Sketch,
+    extents: &[(f64, f64)],
     params: &ReconstructParams,
     warnings: &mut Vec<PartWarning>,
 ) -> ReconstructParams {
-    let extents: Vec<(f64, f64)> = sketch
-        .parts
-        .iter()
-        .map(|p| limits::stroke_extent(&p.points))
-        .collect();
     let (length, area) = extents
         .iter()
         .fold((0.0, 0.0), |(l, a), e| (l + e.0, a + e.1));

@@ -10,8 +10,9 @@
 //! diagonal, L by columns (the forward sweep scatters down each column, the backward sweep
 //! gathers along it in four partial sums; a second copy by rows, for a gathering forward sweep,
 //! was faster on small meshes and slower on large ones, `docs/PERFORMANCE.md`), and right-hand
-//! sides interleaved (row-major, `k` values per vertex) so one index load serves every column. That is about twice as fast as faer's
-//! general simplicial solve on these meshes (measured; `docs/PERFORMANCE.md`).
+//! sides interleaved (row-major, `k` values per vertex) so one index load serves every column.
+//! That is about twice as fast as faer's general simplicial solve on these meshes (measured;
+//! `docs/PERFORMANCE.md`).
 
 use super::buckets::Buckets;
 use faer::dyn_stack::{MemBuffer, MemStack};

@@ -101,8 +101,8 @@ const TRIANGULATION_WORTH_THREADS: f64 = 600.0;
 type SideResult = Result<SideMesh, StitchError>;
 
 /// One side of part `p` (whose cleaned outline is `own`), from its triangulated `outline`, with
-/// the runs `rs` (indices into `runs`) it hosts cut in as seams and its interior graded towards the drawn contour
-/// (`silhouette`, per own loop point).
+/// the runs `rs` (indices into `runs`) it hosts cut in as seams and its interior graded towards
+/// the drawn contour (`silhouette`, per own loop point).
 fn triangulate_side(
     outline: &OutlineMesh,
     own: &Outline,
