@@ -1,5 +1,5 @@
 //! ARAP-L: fixed points, rigid motions, monotone energy, depth order after settling and posing,
-//! the split solver on two threads, scripted drags, and bad pins.
+//! the split solver on two threads, the overlapped halves, scripted drags, and bad pins.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -11,6 +11,7 @@ use monster_mash::clock::{FakeClock, NoClock};
 use monster_mash::mesh::Model;
 use monster_mash::sketch::{PinSpec, Side, Sketch};
 use monster_mash::solver::layer_order::LayerOrder;
+use monster_mash::solver::overlapped::Overlapped;
 use monster_mash::solver::pins::{bind, pick_grid, targets, PinError};
 use monster_mash::solver::xy::XySolver;
 use monster_mash::solver::z::ZSolver;
@@ -289,6 +290,89 @@ fn scripted_drag_keeps_depth_order_every_frame_without_refactorising() {
         .count() as f64;
     let centre = (c / n).truncate();
     assert!(centre.x < 290.0 && centre.y < 250.0, "head centre {centre}");
+}
+
+#[test]
+fn overlapped_halves_give_each_frame_of_the_sequential_solve_bit_for_bit() {
+    let s = quadruped();
+    let mut sequential = settled(&s);
+    let m = sequential.posed_model();
+    let grid = pick_grid(&m);
+    let head = bind(&m, &grid, &pin_spec(DVec2::new(300.0, 250.0), None)).unwrap();
+    let body = bind(&m, &grid, &pin_spec(DVec2::new(500.0, 340.0), None)).unwrap();
+    let body_face = m.faces[body.face as usize];
+    let frames = 12;
+    // The head dragged, the body held with a depth target that moves too (an xyz pin): the
+    // depth half must solve each frame with that frame's depth pins, not the newest.
+    let pins_at = |f: usize| {
+        let t = f as f64 / frames as f64;
+        let (mut p, _) = targets(
+            &m,
+            &[
+                (
+                    head,
+                    Some(head.point.truncate() + DVec2::new(-80.0, -60.0) * t),
+                ),
+                (body, None),
+            ],
+        );
+        for pin in p.iter_mut() {
+            if let Some(k) = body_face.iter().position(|&v| v == pin.0) {
+                pin.2 = Some(body.corners[k].z - 6.0 * t);
+            }
+        }
+        p
+    };
+    let four = Budget {
+        ms: f64::INFINITY,
+        iterations: Some(4),
+    };
+    let mut expect = Vec::new();
+    for f in 0..frames {
+        sequential.set_pins(&pins_at(f)).unwrap();
+        expect.push((
+            sequential.step(four, &NoClock).unwrap(),
+            sequential.positions(),
+        ));
+    }
+    let mut overlapped = Overlapped::new(settled(&s));
+    let mut got = Vec::new();
+    for f in 0..frames {
+        if let Some(r) = overlapped.frame(&pins_at(f), four, &NoClock).unwrap() {
+            got.push((r, overlapped.positions()));
+        }
+    }
+    assert_eq!(got.len(), frames - 1, "the first call completes no frame");
+    let (solver, last) = overlapped.finish(&NoClock).unwrap();
+    got.push((last.expect("a frame in flight"), solver.positions()));
+    let bits = |p: &[DVec3]| -> Vec<[u64; 3]> {
+        p.iter()
+            .map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+            .collect()
+    };
+    for (f, ((re, pe), (rg, pg))) in expect.iter().zip(&got).enumerate() {
+        assert!(bits(pe) == bits(pg), "frame {f}: positions differ");
+        assert_eq!(
+            (re.iterations, re.active_constraints, re.converged),
+            (rg.iterations, rg.active_constraints, rg.converged),
+            "frame {f}"
+        );
+        assert_eq!(
+            re.max_violation.to_bits(),
+            rg.max_violation.to_bits(),
+            "frame {f}"
+        );
+    }
+    // The drag moved the head and the depth pin held the body's point.
+    let (first, last) = (&expect[0].1, &expect[frames - 1].1);
+    let v = m.faces[head.face as usize][0] as usize;
+    let moved = (last[v] - first[v]).truncate();
+    assert!(moved.length() > 20.0, "head moved {moved}");
+    let t = (frames - 1) as f64 / frames as f64;
+    for (k, &v) in body_face.iter().enumerate() {
+        let dz = last[v as usize].z - (body.corners[k].z - 6.0 * t);
+        assert!(dz.abs() < 1e-3, "depth pin off by {dz} px");
+    }
 }
 
 #[test]

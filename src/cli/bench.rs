@@ -135,8 +135,11 @@ const SOLVER_SIZES: [(&str, f64, bool); 4] = [
 /// the layering update and depth QP, and per-phase times per frame. The xy and z halves are
 /// timed apart too (`xy_step`, `z_step`: what each worker does per step), and the vertex
 /// normals the renderer needs per frame (`normals`, computed by the core's `vertex_normals`).
+/// `frame_overlapped` is the same drag with the halves on two cores, frame k's depth beside
+/// frame k + 1's xy: the time from one completed frame to the next (as `frame` on one thread).
 pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, String> {
     use crate::formats::space::vertex_normals;
+    use crate::solver::overlapped::Overlapped;
     use crate::solver::pins::{bind, pick_grid, targets};
     use crate::solver::{ArapL, Budget, SolverParams};
     let clock = SystemClock::default();
@@ -200,8 +203,8 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
             ms: f64::INFINITY,
             iterations: Some(4),
         };
-        for f in 0..frames + warmup {
-            // 0 → 1 → 0 … along each pin's drag, 40 frames a sweep.
+        // 0 → 1 → 0 … along each pin's drag, 40 frames a sweep.
+        let pins_at = |f: usize, model: &crate::mesh::Model| {
             let phase = (f % 80) as f64 / 40.0;
             let t = if phase <= 1.0 { phase } else { 2.0 - phase };
             let pins: Vec<_> = bound
@@ -211,7 +214,10 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
                     (*b, Some(b.point.truncate() + (to - p.at) * t))
                 })
                 .collect();
-            let (tg, _) = targets(&solver.rest.model, &pins);
+            targets(model, &pins).0
+        };
+        for f in 0..frames + warmup {
+            let tg = pins_at(f, &solver.rest.model);
             solver.set_pins(&tg).map_err(|e| e.to_string())?;
             let _ = solver.take_times();
             // One whole frame as `ArapL::step` does it (planar rotations), with each half timed.
@@ -250,6 +256,20 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
                 }
             }
         }
+        // The same drag with the halves overlapped (frame k's depth beside frame k + 1's xy,
+        // as the page's two workers run them): the time between completed frames.
+        let mut overlapped = Overlapped::new(solver);
+        let mut interval_ms = Vec::new();
+        for f in 0..frames + warmup + 1 {
+            let tg = pins_at(f, &overlapped.solver().rest.model);
+            let t0 = clock.now_ms();
+            let done = overlapped
+                .frame(&tg, iterations, &clock)
+                .map_err(|e| e.to_string())?;
+            if f > warmup && done.is_some() {
+                interval_ms.push(clock.now_ms() - t0);
+            }
+        }
         for (name, samples) in phases {
             rows.push(Row {
                 name: format!("solver/{name}@{label}"),
@@ -262,6 +282,7 @@ pub fn solver_rows(text: &str, frames: usize, big: bool) -> Result<Vec<Row>, Str
             ("z_step", z_ms),
             ("normals", normals_ms),
             ("frame", frame_ms),
+            ("frame_overlapped", interval_ms),
         ] {
             rows.push(Row {
                 name: format!("solver/{name}@{label}"),

@@ -2,7 +2,9 @@
 //!
 //! - [`xy::XySolver`]: ARAP with hard pins, planar rotations by default (full 3D as an option);
 //! - [`z::ZSolver`]: depth with the layering inequalities, given the latest xy;
-//! - [`ArapL`]: both in one thread, for the command line and tests.
+//! - [`ArapL`]: both in one thread, for the command line and tests;
+//! - [`overlapped::Overlapped`]: both overlapped on two cores, frame k's depth beside frame
+//!   k + 1's xy, as the page's two workers run them.
 //!
 //! Each has `step(budget, clock) -> StepReport`. The clock is the caller's (never
 //! `Instant::now()` here: it panics on wasm32). Positions are model-space px.
@@ -13,6 +15,7 @@ pub mod face_grid;
 pub mod jiggle;
 pub mod layer_order;
 pub mod layering;
+pub mod overlapped;
 pub mod pin_set;
 pub mod pinned;
 pub mod pins;
