@@ -1,6 +1,7 @@
 //! Inflation (paper eqs. 4–7): a Poisson height field over the stitched domain, zero on drawn
 //! contours and free (natural condition) on open seams, turned into a rounded profile by a signed
 //! square root — then the other-side seams are closed.
+//! The held vertices cut the system into independent pieces, solved apart (`pieces`).
 //!
 //! Seam closing (modeling notes, "Stitching"): joining the child's other side to the host's other
 //! lip *before* inflating would force one height field through the other and the square root
@@ -12,6 +13,7 @@
 //! factorisation. The pairs are then merged into single vertices.
 
 pub mod laplacian;
+mod pieces;
 
 use crate::clock::Clock;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
@@ -71,6 +73,29 @@ pub fn inflate_depth(
             count += 1;
         }
     }
+    let live: Vec<(usize, usize)> = pairs
+        .iter()
+        .filter_map(|&(a, b)| {
+            let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
+            (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
+        })
+        .collect();
+    let depth_of = |h: f64| -h.signum() * h.abs().sqrt();
+    if live.is_empty() {
+        // No pair to close after the solve (every closing pair is held at 0 today): the
+        // system is block diagonal over the pieces the held vertices cut, solved apart.
+        // (It times its own phases; the lap below only restarts the stopwatch.)
+        let h = pieces::solve_by_piece(positions, faces, face_c, &unknown, count, clock, times)?;
+        lap(&mut 0.0);
+        let mut z = vec![0.0; n];
+        for v in 0..n {
+            if unknown[v] != usize::MAX {
+                z[v] = depth_of(h[unknown[v]]);
+            }
+        }
+        lap(&mut times.solve);
+        return Ok(z);
+    }
     let edges = faces
         .iter()
         .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
@@ -96,20 +121,12 @@ pub fn inflate_depth(
     let mut z = vec![0.0; n];
     for v in 0..n {
         if unknown[v] != usize::MAX {
-            let h = rhs[unknown[v]];
-            z[v] = -h.signum() * h.abs().sqrt();
+            z[v] = depth_of(rhs[unknown[v]]);
         }
     }
     lap(&mut times.solve);
 
-    let live: Vec<(usize, usize)> = pairs
-        .iter()
-        .filter_map(|&(a, b)| {
-            let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
-            (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
-        })
-        .collect();
-    if !live.is_empty() {
+    {
         let zu: Vec<f64> = (0..n)
             .filter(|&v| unknown[v] != usize::MAX)
             .map(|v| z[v])
