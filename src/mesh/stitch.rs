@@ -249,16 +249,11 @@ pub fn assemble(
         .map(|(_, o)| o.loops.iter().map(|l| l.points.as_slice()).collect())
         .collect();
     let own_points = |m: usize| loops[m].iter().map(|l| l.len()).sum::<usize>();
-    let parts: Vec<usize> = (0..modelled.len()).collect();
     let t0 = clock.now_ms();
-    let outline_meshes = crate::parallel::ordered_map(
-        &parts,
-        |&m| own_points(m) as f64,
-        TRIANGULATION_WORTH_THREADS,
-        |&m| OutlineMesh::new(&loops[m], density, Some(&silhouettes[m])),
-    );
-    // Then each side (a part hosting no seam is triangulated once, for both), as
-    // (index into `modelled`, the outline, the runs the side hosts).
+    // Each side of each part (a part hosting no seam is triangulated once, for both), as
+    // (index into `modelled`, the runs the side hosts), in one map: a part's outline is
+    // triangulated by the first of its sides to start, and a second side started meanwhile
+    // waits for it. Two maps, outlines then sides, left a core idle between them.
     let hosted = |p: usize, side: Side| -> Vec<usize> {
         runs.iter()
             .enumerate()
@@ -266,36 +261,49 @@ pub fn assemble(
             .map(|(i, _)| i)
             .collect()
     };
-    let mut side_jobs: Vec<(usize, &OutlineMesh, Vec<usize>)> = Vec::new();
+    let mut side_jobs: Vec<(usize, Vec<usize>)> = Vec::new();
     for (m, &(p, _)) in modelled.iter().enumerate() {
-        let Ok(outline) = &outline_meshes[m] else {
-            continue;
-        };
         let (front_runs, back_runs) = (hosted(p, Side::Front), hosted(p, Side::Back));
         let both = front_runs.is_empty() && back_runs.is_empty();
-        side_jobs.push((m, outline, front_runs));
+        side_jobs.push((m, front_runs));
         if !both {
-            side_jobs.push((m, outline, back_runs));
+            side_jobs.push((m, back_runs));
         }
     }
+    let outline_cells: Vec<std::sync::OnceLock<_>> = std::iter::repeat_with(Default::default)
+        .take(modelled.len())
+        .collect();
     let side_meshes = crate::parallel::ordered_map(
         &side_jobs,
-        |(m, _, rs)| {
+        |(m, rs)| {
             let seam_points: usize = rs.iter().map(|&r| runs[r].points(outlines).len()).sum();
             (own_points(*m) + seam_points) as f64
         },
         TRIANGULATION_WORTH_THREADS,
-        |&(m, outline, ref rs)| {
+        |&(m, ref rs)| {
             let (p, o) = modelled[m];
-            triangulate_side(outline, o, outlines, runs, rs, p, &silhouettes[m])
+            let outline = outline_cells[m]
+                .get_or_init(|| OutlineMesh::new(&loops[m], density, Some(&silhouettes[m])));
+            match outline {
+                Ok(outline) => triangulate_side(outline, o, outlines, runs, rs, p, &silhouettes[m]),
+                Err(_) => Err(StitchError::Part(p)),
+            }
         },
     );
+    let outline_meshes: Vec<_> = outline_cells
+        .into_iter()
+        .map(|c| {
+            c.into_inner()
+                .ok_or(TriangulateError::Outline)
+                .and_then(|r| r)
+        })
+        .collect();
     // Wall time of both maps, spade's share of the stitching.
     ids.a.triangulation_ms += clock.now_ms() - t0;
     let mut per_part: Vec<Vec<(SideResult, Vec<usize>)>> = std::iter::repeat_with(Vec::new)
         .take(modelled.len())
         .collect();
-    for ((m, _, rs), mesh) in side_jobs.into_iter().zip(side_meshes) {
+    for ((m, rs), mesh) in side_jobs.into_iter().zip(side_meshes) {
         per_part[m].push((mesh, rs));
     }
     // In part order, the first failure first, as when the parts were triangulated in turn.
