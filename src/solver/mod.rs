@@ -77,6 +77,11 @@ pub struct PhaseTimes {
     pub relief: f64,
 }
 
+/// Vertices from which the two halves are set up on two cores: each half's set-up (its numeric
+/// factorisation, and the depth half's fold and layering indexes) takes about 0.6 µs a vertex
+/// (quadruped, 6,410 vertices: 3.7 and 4.0 ms), starting a thread tens of µs.
+const SET_UP_ALONGSIDE_FROM: usize = 1000;
+
 /// The combined solver: xy then z, one thread.
 pub struct ArapL {
     pub rest: Arc<RestModel>,
@@ -88,9 +93,16 @@ impl ArapL {
     pub fn new(model: Model, params: SolverParams) -> Result<ArapL, SolveError> {
         let rest = Arc::new(RestModel::new(model, params));
         let symbolic = rest.analyse()?;
+        // The halves' numeric factorisations are independent: natively the depth half's is
+        // made on a second core.
+        let (z, xy) = crate::parallel::join(
+            rest.vertex_count() >= SET_UP_ALONGSIDE_FROM,
+            || z::ZSolver::new(Arc::clone(&rest), &symbolic),
+            || xy::XySolver::new(Arc::clone(&rest), &symbolic),
+        );
         Ok(ArapL {
-            xy: xy::XySolver::new(Arc::clone(&rest), &symbolic)?,
-            z: z::ZSolver::new(Arc::clone(&rest), &symbolic)?,
+            xy: xy?,
+            z: z?,
             rest,
         })
     }
