@@ -5,7 +5,8 @@
 // worker runs in one step, 24) and one depth step on its xy. Prints one JSON line, in ms: the
 // medians and minima of an xy iteration and a depth step, a frame as `mm bench` counts it (four
 // xy iterations and a depth step), and each phase's median per frame (the xy phases scaled to
-// four iterations), named as in `mm bench`.
+// four iterations), named as in `mm bench`; and nine more builds once warm, phase by phase
+// (`rebuild_ms`, see below).
 // Usage: node scripts/bench-wasm.mjs [frames=160] [module dir=dist/pkg/worker]
 import { readFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
@@ -58,10 +59,43 @@ for (let f = 0; f < frames + warmup; f++) {
     phases.relief.push(tz.relief);
   }
 }
-const round = (x) => +x.toFixed(3);
+// Edit → settled in both workers, again once the module is warm (the first build above also
+// pays for compiling the module's code paths), in the workers' order: worker xy builds the model
+// (`XyBuild`: the reconstruction and the rest), hands the packet to worker z, which sets up its
+// half and settles the depth (`ZWorker.fromPacket`) while worker xy sets up its own
+// (`XyWorker.fromBuild`: rest data, symbolic analysis, factorisation). Here they run in turn;
+// in the page the two set-ups overlap, so edit → settled is the build plus the longer one.
+const builds = [];
+const reconstructions = [];
+const xySetUps = [];
+const depthSetUps = [];
+const editToSettled = [];
+for (let k = 0; k < 9; k++) {
+  const a = performance.now();
+  const built = new wasm.XyBuild(fixture, NaN);
+  const b = performance.now();
+  reconstructions.push(built.mesh().buildMs);
+  const zw = wasm.ZWorker.fromPacket(built.packet());
+  const c = performance.now();
+  const w = wasm.XyWorker.fromBuild(built, false);
+  const d = performance.now();
+  builds.push(b - a);
+  depthSetUps.push(c - b);
+  xySetUps.push(d - c);
+  editToSettled.push(b - a + Math.max(c - b, d - c));
+  w.free();
+  zw.free();
+}
+const stat = (v) => ({ median: round(median(v)), min: round(Math.min(...v)) });
+function round(x) { return +x.toFixed(3); }
 console.log(JSON.stringify({
   name: 'wasm/solver@default', module: dir, frames,
   build_ms: round(t1 - t0), settle_ms: round(t2 - t1),
+  rebuild_ms: {
+    build: stat(builds), of_which_reconstruction: stat(reconstructions),
+    xy_set_up: stat(xySetUps), depth_set_up_and_settle: stat(depthSetUps),
+    edit_to_settled: stat(editToSettled),
+  },
   xy_iteration_ms_median: round(median(xyPerIteration)), xy_iteration_ms_min: round(Math.min(...xyPerIteration)),
   z_step_ms_median: round(median(zStep)), z_step_ms_min: round(Math.min(...zStep)),
   frame_ms_median_4_iterations: round(4 * median(xyPerIteration) + median(zStep)),

@@ -6,7 +6,7 @@
 // With full 3D rotations (the project's setting) the halves are coupled: each xy goes to worker z
 // with the rotations fitted for it, and worker z sends each depth back; xy fits on the newest
 // depth it has and never waits for one (a depth that moved wakes it like a pin does).
-import init, { XyWorker, installPanicHook, injectPanic } from '../dist/pkg/worker/mm_worker.js';
+import init, { XyBuild, XyWorker, installPanicHook, injectPanic } from '../dist/pkg/worker/mm_worker.js';
 
 let solver = null;
 let zPort = null;
@@ -127,15 +127,16 @@ self.onmessage = async (e) => {
       solver = null;
       partScales = null;
       generation = m.generation;
-      const s = new XyWorker(m.sketch, m.density ?? NaN, m.fullRotations === true);
-      const mesh = s.mesh();
-      solver = s;
-      credits = MAX_CREDITS;
-      // Worker z settles this model rather than building it again.
-      const packet = s.packet();
+      const built = new XyBuild(m.sketch, m.density ?? NaN);
+      // Worker z settles this model rather than building it again, and starts while this
+      // worker sets up its own half (nothing from z is read before this handler returns).
+      const packet = built.packet();
       zPort?.postMessage({ type: 'model', generation, packet }, [packet.buffer]);
+      const mesh = built.mesh();
       self.postMessage({ type: 'built', generation, mesh },
         [mesh.positions.buffer, mesh.indices.buffer, mesh.facePart.buffer, mesh.faceSide.buffer]);
+      solver = XyWorker.fromBuild(built, m.fullRotations === true);
+      credits = MAX_CREDITS;
       if (settledLater?.generation === generation) settle(settledLater);
       wake();
     } else if (m.type === 'frame') {

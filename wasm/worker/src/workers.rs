@@ -134,13 +134,51 @@ pub struct XyWorker {
     jiggled: Option<Vec<DVec2>>,
 }
 
+/// Worker xy's model before its solver: the packet can go to worker z, and the mesh to the
+/// page, while worker xy sets up its half ([`XyWorker::from_build`]) — worker z's set-up and
+/// settle then run beside it instead of after it.
+#[wasm_bindgen]
+pub struct XyBuild {
+    built: Built,
+}
+
+#[wasm_bindgen]
+impl XyBuild {
+    /// Builds the model of `sketch_json` at `density` (px; NaN: the default).
+    #[wasm_bindgen(constructor)]
+    pub fn new(sketch_json: &str, density: f64) -> Result<XyBuild, JsValue> {
+        Ok(XyBuild {
+            built: build(sketch_json, density)?,
+        })
+    }
+
+    /// The rest mesh (see `mesh_object`).
+    pub fn mesh(&self) -> JsValue {
+        let (model, warnings, build_ms, _) = &self.built;
+        mesh_object(model, warnings, *build_ms)
+    }
+
+    /// The model as bytes for worker z (`ZWorker::fromPacket`), to be transferred.
+    pub fn packet(&self) -> js_sys::Uint8Array {
+        js_sys::Uint8Array::from(&monster_mash::mesh::packet::encode(&self.built.0)[..])
+    }
+}
+
 #[wasm_bindgen]
 impl XyWorker {
     /// Builds the model of `sketch_json` at `density` (px; NaN: the default) and a solver with
-    /// full 3D rotations (`full_rotations`) or rotations about the view axis.
+    /// full 3D rotations (`full_rotations`) or rotations about the view axis (one call for
+    /// [`XyBuild::new`] and [`Self::from_build`]).
     #[wasm_bindgen(constructor)]
     pub fn new(sketch_json: &str, density: f64, full_rotations: bool) -> Result<XyWorker, JsValue> {
-        let (model, warnings, build_ms, jiggle) = build(sketch_json, density)?;
+        XyWorker::from_build(XyBuild::new(sketch_json, density)?, full_rotations)
+    }
+
+    /// The solver for a built model (which it takes over), with full 3D rotations
+    /// (`full_rotations`) or rotations about the view axis.
+    #[wasm_bindgen(js_name = fromBuild)]
+    pub fn from_build(build: XyBuild, full_rotations: bool) -> Result<XyWorker, JsValue> {
+        let (model, warnings, build_ms, jiggle) = build.built;
         let params = SolverParams {
             full_rotations,
             ..SolverParams::default()
