@@ -73,10 +73,12 @@ const editToSettled = [];
 for (let k = 0; k < 9; k++) {
   const a = performance.now();
   const built = new wasm.XyBuild(fixture, NaN);
+  const packet = built.packet();
   const b = performance.now();
-  reconstructions.push(built.mesh().buildMs);
-  const zw = wasm.ZWorker.fromPacket(built.packet());
+  const zw = wasm.ZWorker.fromPacket(packet);
   const c = performance.now();
+  // The mesh for the page: worker xy makes it before its set-up, so it is timed with that.
+  reconstructions.push(built.mesh().buildMs);
   const w = wasm.XyWorker.fromBuild(built, false);
   const d = performance.now();
   builds.push(b - a);

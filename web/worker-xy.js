@@ -129,7 +129,8 @@ self.onmessage = async (e) => {
       generation = m.generation;
       const built = new XyBuild(m.sketch, m.density ?? NaN);
       // Worker z settles this model rather than building it again, and starts while this
-      // worker sets up its own half (nothing from z is read before this handler returns).
+      // worker sets up its own half (nothing from z is read before this handler returns). If
+      // that set-up fails, the page gets a buildError after 'built', as when worker z fails.
       const packet = built.packet();
       zPort?.postMessage({ type: 'model', generation, packet }, [packet.buffer]);
       const mesh = built.mesh();

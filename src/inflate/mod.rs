@@ -1,7 +1,8 @@
 //! Inflation (paper eqs. 4–7): a Poisson height field over the stitched domain, zero on drawn
 //! contours and free (natural condition) on open seams, turned into a rounded profile by a signed
 //! square root — then the other-side seams are closed.
-//! The held vertices cut the system into independent pieces, solved apart (`pieces`).
+//! Without pairs to close (every closing pair is held at 0 today) the held vertices cut the
+//! system into independent pieces, solved apart (`pieces`).
 //!
 //! Seam closing (modeling notes, "Stitching"): joining the child's other side to the host's other
 //! lip *before* inflating would force one height field through the other and the square root
@@ -126,39 +127,38 @@ pub fn inflate_depth(
     }
     lap(&mut times.solve);
 
-    {
-        let zu: Vec<f64> = (0..n)
-            .filter(|&v| unknown[v] != usize::MAX)
-            .map(|v| z[v])
-            .collect();
-        let mut rhs = vec![0.0; count];
-        factor.pattern().mul_add(&values, &zu, &mut rhs);
-        let mean_diag = (0..count)
-            .map(|i| values[factor.pattern().diagonal(i)])
-            .sum::<f64>()
-            / count as f64;
-        let kappa = PAIR_STIFFNESS * mean_diag.abs().max(1e-9);
-        for &(a, b) in &live {
-            let p = factor.pattern();
-            let (da, db, ab) = (p.diagonal(a), p.diagonal(b), p.index(a, b));
-            values[da] += kappa;
-            values[db] += kappa;
-            if let Some(ab) = ab {
-                values[ab] -= kappa;
-            }
+    // Seam closing: the penalty re-solve keeping the inflated height differences.
+    let zu: Vec<f64> = (0..n)
+        .filter(|&v| unknown[v] != usize::MAX)
+        .map(|v| z[v])
+        .collect();
+    let mut rhs = vec![0.0; count];
+    factor.pattern().mul_add(&values, &zu, &mut rhs);
+    let mean_diag = (0..count)
+        .map(|i| values[factor.pattern().diagonal(i)])
+        .sum::<f64>()
+        / count as f64;
+    let kappa = PAIR_STIFFNESS * mean_diag.abs().max(1e-9);
+    for &(a, b) in &live {
+        let p = factor.pattern();
+        let (da, db, ab) = (p.diagonal(a), p.diagonal(b), p.index(a, b));
+        values[da] += kappa;
+        values[db] += kappa;
+        if let Some(ab) = ab {
+            values[ab] -= kappa;
         }
-        factor.factor(&values)?;
-        factor.solve_in_place(&mut rhs, 1)?;
-        for v in 0..n {
-            if unknown[v] != usize::MAX {
-                z[v] = rhs[unknown[v]];
-            }
+    }
+    factor.factor(&values)?;
+    factor.solve_in_place(&mut rhs, 1)?;
+    for v in 0..n {
+        if unknown[v] != usize::MAX {
+            z[v] = rhs[unknown[v]];
         }
-        for &(a, b) in pairs {
-            let m = 0.5 * (z[a as usize] + z[b as usize]);
-            z[a as usize] = m;
-            z[b as usize] = m;
-        }
+    }
+    for &(a, b) in pairs {
+        let m = 0.5 * (z[a as usize] + z[b as usize]);
+        z[a as usize] = m;
+        z[b as usize] = m;
     }
     lap(&mut times.seam_closing);
     Ok(z)
@@ -199,4 +199,70 @@ fn poisson_system(
         }
     }
     (values, rhs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::NoClock;
+
+    /// A flat mesh for `inflate_depth`: positions, faces, per-face constants, held flags.
+    type Flat = (Vec<DVec3>, Vec<[u32; 3]>, Vec<f64>, Vec<bool>);
+
+    /// Two separate 5 × 5 grids of 10 px squares, borders held, the second pushed up four times
+    /// harder; and the two centres.
+    fn two_grids() -> (Flat, (u32, u32)) {
+        let k = 5;
+        let (mut positions, mut faces, mut face_c, mut fixed) = (vec![], vec![], vec![], vec![]);
+        for (g, c) in [(0usize, 2.0), (1, 8.0)] {
+            let base = positions.len() as u32;
+            let id = |x: usize, y: usize| base + (y * k + x) as u32;
+            for y in 0..k {
+                for x in 0..k {
+                    let at = DVec3::new(100.0 * g as f64 + 10.0 * x as f64, 10.0 * y as f64, 0.0);
+                    positions.push(at);
+                    fixed.push(x == 0 || y == 0 || x == k - 1 || y == k - 1);
+                }
+            }
+            for y in 0..k - 1 {
+                for x in 0..k - 1 {
+                    faces.push([id(x, y), id(x + 1, y), id(x + 1, y + 1)]);
+                    faces.push([id(x, y), id(x + 1, y + 1), id(x, y + 1)]);
+                    face_c.extend([c, c]);
+                }
+            }
+        }
+        let centre = (k / 2 * k + k / 2) as u32;
+        (
+            (positions, faces, face_c, fixed),
+            (centre, (k * k) as u32 + centre),
+        )
+    }
+
+    #[test]
+    fn a_live_closing_pair_ends_at_one_depth_between_its_two_sides() {
+        let ((positions, faces, face_c, fixed), (a, b)) = two_grids();
+        let solve = |pairs: &[(u32, u32)]| {
+            let mut times = InflateTimes::default();
+            inflate_depth(
+                &positions, &faces, &face_c, &fixed, pairs, &NoClock, &mut times,
+            )
+            .unwrap()
+        };
+        // Without the pair: the pieces path, each grid on its own (front: z < 0).
+        let apart = solve(&[]);
+        let (za, zb) = (apart[a as usize], apart[b as usize]);
+        assert!(za < -1.0 && zb < 1.5 * za, "{za} {zb}");
+        // With it: the whole system, closed by the penalty re-solve and merged.
+        let closed = solve(&[(a, b)]);
+        let (ca, cb) = (closed[a as usize], closed[b as usize]);
+        assert_eq!(ca, cb, "the pair is merged");
+        assert!(zb < ca && ca < za, "{zb} < {ca} < {za}");
+        assert!(closed.iter().all(|z| z.is_finite()));
+        for (v, &held) in fixed.iter().enumerate() {
+            if held {
+                assert_eq!(closed[v], 0.0, "vertex {v} is held");
+            }
+        }
+    }
 }

@@ -7,7 +7,8 @@
 //! fill-reducing ordering of a block-diagonal matrix is an ordering per block, and the pieces'
 //! factors hold what the whole one would (to rounding). What it gains is independence: natively
 //! the pieces are shared between the cores (the symbolic analysis was the longest single-core
-//! stretch of a reconstruction); on one thread it costs what the whole system did.
+//! stretch of a reconstruction); on one thread the smaller orderings and factors cost less than
+//! the whole one did (quadruped: 6.8 → 5.9 ms for both, `docs/PERFORMANCE.md`).
 
 use super::{poisson_system, InflateTimes};
 use crate::clock::Clock;
@@ -15,9 +16,9 @@ use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
 use glam::DVec3;
 use std::sync::{Mutex, PoisonError};
 
-/// Unknowns (summed over the pieces) from which sharing the pieces between threads pays: the
-/// analysis takes about 1 µs an unknown, starting a thread tens of µs.
-const PIECES_WORTH_THREADS: f64 = 500.0;
+/// Unknowns (summed over the pieces) from which sharing the pieces between threads pays (as for
+/// the whole system's analysis: about 1 µs an unknown, against tens of µs a thread).
+const WORTH_THREADS: f64 = super::ANALYSE_ALONGSIDE_FROM as f64;
 
 /// One piece: its unknowns (indices into the whole system's, increasing) and faces.
 #[derive(Default)]
@@ -27,7 +28,8 @@ struct Piece {
     face_c: Vec<f64>,
 }
 
-/// A piece's system on its way through analysis, factorisation and solve.
+/// A piece's system on its way through analysis, factorisation and solve (`values` are taken
+/// by the factorisation).
 struct Job {
     factor: Result<SpdFactor, SolveError>,
     values: Vec<f64>,
@@ -48,19 +50,11 @@ pub(super) fn solve_by_piece(
 ) -> Result<Vec<f64>, SolveError> {
     let t0 = clock.now_ms();
     let (pieces, local) = split(faces, face_c, unknown, count);
-    let jobs: Vec<Mutex<Option<Job>>> = pieces.iter().map(|_| Mutex::new(None)).collect();
-    let take = |k: usize| {
-        jobs[k]
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .take()
-    };
-    let put = |k: usize, job: Job| {
-        *jobs[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(job);
-    };
     let order: Vec<usize> = (0..pieces.len()).collect();
     let cost = |&k: &usize| pieces[k].unknowns.len() as f64;
-    crate::parallel::ordered_map(&order, cost, PIECES_WORTH_THREADS, |&k| {
+    // Two maps, with a wait between them, so that the analysis and the factorisation are
+    // timed apart (`mm bench`'s phases); one map would gain that wait (tens of µs here).
+    let jobs = crate::parallel::ordered_map(&order, cost, WORTH_THREADS, |&k| {
         let piece = &pieces[k];
         let edges = piece
             .faces
@@ -73,35 +67,29 @@ pub(super) fn solve_by_piece(
         let pattern = SpdPattern::from_edges(piece.unknowns.len(), edges);
         let (values, rhs) =
             poisson_system(&pattern, positions, &piece.faces, &piece.face_c, &local);
-        let factor = SpdFactor::analyse(pattern);
-        put(
-            k,
-            Job {
-                factor,
-                values,
-                rhs,
-            },
-        );
+        Mutex::new(Job {
+            factor: SpdFactor::analyse(pattern),
+            values,
+            rhs,
+        })
     });
     let t1 = clock.now_ms();
     times.laplacian += t1 - t0;
-    crate::parallel::ordered_map(&order, cost, PIECES_WORTH_THREADS, |&k| {
-        if let Some(mut job) = take(k) {
-            job.factor = job
-                .factor
-                .and_then(|mut f| f.factor(&job.values).map(|()| f));
-            put(k, job);
+    crate::parallel::ordered_map(&order, cost, WORTH_THREADS, |&k| {
+        let mut job = jobs[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let values = std::mem::take(&mut job.values);
+        if let Ok(factor) = &mut job.factor {
+            if let Err(e) = factor.factor(&values) {
+                job.factor = Err(e);
+            }
         }
     });
     let t2 = clock.now_ms();
     times.factorisation += t2 - t1;
+    // In piece order, so the first failing piece's error is reported whatever the threads did.
     let mut h = vec![0.0; count];
-    for (k, piece) in pieces.iter().enumerate() {
-        let Some(mut job) = take(k) else {
-            return Err(SolveError::Build(
-                "a piece of the height field was lost".into(),
-            ));
-        };
+    for (piece, job) in pieces.iter().zip(jobs) {
+        let mut job = job.into_inner().unwrap_or_else(PoisonError::into_inner);
         job.factor?.solve_in_place(&mut job.rhs, 1)?;
         for (&u, &v) in piece.unknowns.iter().zip(&job.rhs) {
             h[u] = v;
@@ -178,7 +166,8 @@ mod tests {
     use crate::clock::NoClock;
 
     /// A 9 × 9 grid of 10 px squares, its border and its middle column held: two pieces of
-    /// 3 × 7 free vertices; the triangles in the border's corners have no free corner.
+    /// 3 × 7 free vertices; triangles between two held lines that meet (where the middle column
+    /// meets the border, and in two of the border's corners) have no free corner.
     fn grid() -> (Vec<DVec3>, Vec<[u32; 3]>, Vec<f64>, Vec<bool>) {
         let k = 9;
         let id = |x: usize, y: usize| (y * k + x) as u32;

@@ -36,6 +36,7 @@ use crate::sketch::merge::Run;
 use crate::sketch::Side;
 use glam::DVec2;
 use std::f64::consts::TAU;
+use std::sync::OnceLock;
 
 /// How far (px of drawn contour, at the default density; it scales with the interior edge) the
 /// child's contour is [`VertexRole::Joining`] on each side of a seam end: about the size of the
@@ -251,9 +252,11 @@ pub fn assemble(
     let own_points = |m: usize| loops[m].iter().map(|l| l.len()).sum::<usize>();
     let t0 = clock.now_ms();
     // Each side of each part (a part hosting no seam is triangulated once, for both), as
-    // (index into `modelled`, the runs the side hosts), in one map: a part's outline is
-    // triangulated by the first of its sides to start, and a second side started meanwhile
-    // waits for it. Two maps, outlines then sides, left a core idle between them.
+    // (index into `modelled`, the runs the side hosts, whether it is the part's first), in one
+    // map: a part's outline is triangulated by the first of its sides to start, and a second
+    // side started meanwhile waits for it. Two maps, outlines then sides, left a core idle
+    // between them. A first side's cost counts the outline too, so a part's second side tends
+    // to start after a smaller part's first, not beside its own first waiting for the outline.
     let hosted = |p: usize, side: Side| -> Vec<usize> {
         runs.iter()
             .enumerate()
@@ -261,26 +264,27 @@ pub fn assemble(
             .map(|(i, _)| i)
             .collect()
     };
-    let mut side_jobs: Vec<(usize, Vec<usize>)> = Vec::new();
+    let mut side_jobs: Vec<(usize, Vec<usize>, bool)> = Vec::new();
     for (m, &(p, _)) in modelled.iter().enumerate() {
         let (front_runs, back_runs) = (hosted(p, Side::Front), hosted(p, Side::Back));
         let both = front_runs.is_empty() && back_runs.is_empty();
-        side_jobs.push((m, front_runs));
+        side_jobs.push((m, front_runs, true));
         if !both {
-            side_jobs.push((m, back_runs));
+            side_jobs.push((m, back_runs, false));
         }
     }
-    let outline_cells: Vec<std::sync::OnceLock<_>> = std::iter::repeat_with(Default::default)
+    let outline_cells: Vec<OnceLock<_>> = std::iter::repeat_with(Default::default)
         .take(modelled.len())
         .collect();
     let side_meshes = crate::parallel::ordered_map(
         &side_jobs,
-        |(m, rs)| {
+        |&(m, ref rs, first)| {
             let seam_points: usize = rs.iter().map(|&r| runs[r].points(outlines).len()).sum();
-            (own_points(*m) + seam_points) as f64
+            let outline = if first { own_points(m) } else { 0 };
+            (own_points(m) + outline + seam_points) as f64
         },
         TRIANGULATION_WORTH_THREADS,
-        |&(m, ref rs)| {
+        |&(m, ref rs, _)| {
             let (p, o) = modelled[m];
             let outline = outline_cells[m]
                 .get_or_init(|| OutlineMesh::new(&loops[m], density, Some(&silhouettes[m])));
@@ -290,6 +294,8 @@ pub fn assemble(
             }
         },
     );
+    // Every part has a side job, so every cell is set (an unset one would read as a failed
+    // outline).
     let outline_meshes: Vec<_> = outline_cells
         .into_iter()
         .map(|c| {
@@ -298,12 +304,12 @@ pub fn assemble(
                 .and_then(|r| r)
         })
         .collect();
-    // Wall time of both maps, spade's share of the stitching.
+    // Wall time of the map, spade's share of the stitching.
     ids.a.triangulation_ms += clock.now_ms() - t0;
     let mut per_part: Vec<Vec<(SideResult, Vec<usize>)>> = std::iter::repeat_with(Vec::new)
         .take(modelled.len())
         .collect();
-    for ((m, rs), mesh) in side_jobs.into_iter().zip(side_meshes) {
+    for ((m, rs, _), mesh) in side_jobs.into_iter().zip(side_meshes) {
         per_part[m].push((mesh, rs));
     }
     // In part order, the first failure first, as when the parts were triangulated in turn.

@@ -2,7 +2,7 @@
 //!
 //! - [`xy::XySolver`]: ARAP with hard pins, planar rotations by default (full 3D as an option);
 //! - [`z::ZSolver`]: depth with the layering inequalities, given the latest xy;
-//! - [`ArapL`]: both in one thread, for the command line and tests;
+//! - [`ArapL`]: both stepped in turn on one thread, for the command line and tests;
 //! - [`overlapped::Overlapped`]: both overlapped on two cores, frame k's depth beside frame
 //!   k + 1's xy, as the page's two workers run them.
 //!
@@ -82,7 +82,8 @@ pub struct PhaseTimes {
 /// (quadruped, 6,410 vertices: 3.7 and 4.0 ms), starting a thread tens of µs.
 const SET_UP_ALONGSIDE_FROM: usize = 1000;
 
-/// The combined solver: xy then z, one thread.
+/// The combined solver: each step xy then z, on the calling thread (natively [`ArapL::new`]
+/// sets the two halves up on two cores).
 pub struct ArapL {
     pub rest: Arc<RestModel>,
     pub xy: xy::XySolver,

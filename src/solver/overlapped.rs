@@ -3,12 +3,15 @@
 //!
 //! Why it gives the sequential answer: with planar rotations the xy half never reads depth, so
 //! xy(k + 1) does not wait for z(k), and z(k) reads only xy(k) and frame k's depth pins. Each
-//! frame comes out as [`ArapL::step`] would make it (bit for bit), one call later; the frame
-//! rate is set by the slower half instead of by the sum. With full rotations xy reads the last
-//! depth, so the halves run in turn (each call completes its own frame).
+//! frame comes out as [`ArapL::step`] would make it, one call later, and bit for bit so when
+//! the budgets are iteration counts (with a time budget each half gets the whole of it here,
+//! half of it there, and so may iterate differently). The frame rate is set by the slower half
+//! instead of by the sum. With full rotations xy reads the last depth, so the halves run in
+//! turn (each call completes its own frame).
 //!
-//! Natively the depth half runs on a helper thread ([`crate::parallel::join`]); on wasm32 both
-//! halves run in turn on the calling thread (the page overlaps them across its workers).
+//! Natively the depth half runs on a helper thread ([`crate::parallel::join`]); on wasm32, on
+//! one core and inside [`crate::parallel::in_order`] both halves run in turn on the calling
+//! thread, so a call may take both halves' budgets (the page overlaps them across its workers).
 
 use super::{ArapL, Budget, StepReport};
 use crate::clock::Clock;
@@ -40,10 +43,14 @@ impl Overlapped {
 
     /// Starts the frame for `pins` (vertex, xy target in model-space px, depth target for xyz
     /// pins) and completes the one before it: its report, `None` when there was none (the
-    /// first call). After the call, [`Self::positions`] are the completed frame's.
+    /// first call). After the call, [`Self::positions`] are the completed frame's. The report's
+    /// `ms` is this call's wall time: one frame interval.
     ///
     /// Each half gets the whole `budget` (they run in the same wall-clock time), unlike
     /// [`ArapL::step`], which splits it.
+    ///
+    /// On an error the frame in flight is dropped: the next call starts afresh from the xy
+    /// solved so far, as a first call does (its report is `None`).
     pub fn frame(
         &mut self,
         pins: &[(u32, DVec2, Option<f64>)],
@@ -93,9 +100,11 @@ impl Overlapped {
         }))
     }
 
-    /// Completes the frame in flight (its depth) and hands the solver back, every half at the
-    /// last frame; the report of the frame completed here, if any.
+    /// Completes the frame in flight (its depth, with no time limit) and hands the solver back,
+    /// every half at the last frame; the report of the frame completed here, if any (`ms`: this
+    /// call's wall time).
     pub fn finish(mut self, clock: &dyn Clock) -> Result<(ArapL, Option<StepReport>), SolveError> {
+        let start = clock.now_ms();
         let Some(f) = self.in_flight.take() else {
             return Ok((self.solver, None));
         };
@@ -103,7 +112,11 @@ impl Overlapped {
         z.set_xy(&f.xy);
         z.set_pins(&f.z_pins)?;
         let rz = z.step(Budget::ms(f64::INFINITY), clock)?;
-        Ok((self.solver, Some(combined(f.report, rz))))
+        let report = StepReport {
+            ms: clock.now_ms() - start,
+            ..combined(f.report, rz)
+        };
+        Ok((self.solver, Some(report)))
     }
 
     /// The last completed frame's positions (model-space px): its xy with its depth.
@@ -117,7 +130,8 @@ impl Overlapped {
     }
 }
 
-/// One frame's report from its two halves, as [`ArapL::step`] makes it.
+/// One frame's report from its two halves, as [`ArapL::step`] makes it (`ms`: the halves'
+/// sum, which the callers replace by their wall time).
 fn combined(xy: StepReport, z: StepReport) -> StepReport {
     StepReport {
         iterations: xy.iterations,
