@@ -97,14 +97,7 @@ pub fn inflate_depth(
         lap(&mut times.solve);
         return Ok(z);
     }
-    let edges = faces
-        .iter()
-        .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
-        .chain(pairs.iter().copied())
-        .filter_map(|(a, b)| {
-            let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
-            (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
-        });
+    let edges = free_pairs(face_edges(faces).chain(pairs.iter().copied()), &unknown);
     let pattern = SpdPattern::from_edges(count, edges);
     // The symbolic analysis (fill-reducing ordering) needs only the pattern: natively it runs
     // on a second core while the Laplacian's values are assembled, and its time is counted in
@@ -162,6 +155,25 @@ pub fn inflate_depth(
     }
     lap(&mut times.seam_closing);
     Ok(z)
+}
+
+/// The vertex pairs of `pairs` whose two vertices are both unknowns, as unknown indices
+/// (`unknown` per vertex; `usize::MAX`: held): a system pattern's off-diagonal entries.
+fn free_pairs<'a>(
+    pairs: impl Iterator<Item = (u32, u32)> + 'a,
+    unknown: &'a [usize],
+) -> impl Iterator<Item = (usize, usize)> + 'a {
+    pairs.filter_map(|(a, b)| {
+        let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
+        (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
+    })
+}
+
+/// The edges of `faces`, each once per face (both orientations meet in the pattern).
+fn face_edges(faces: &[[u32; 3]]) -> impl Iterator<Item = (u32, u32)> + '_ {
+    faces
+        .iter()
+        .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
 }
 
 /// The Poisson system's lower-triangle values over `pattern` and its right-hand side, for the

@@ -10,9 +10,10 @@
 //! stretch of a reconstruction); on one thread the smaller orderings and factors cost less than
 //! the whole one did (quadruped: 6.8 → 5.9 ms for both, `docs/PERFORMANCE.md`).
 
-use super::{poisson_system, InflateTimes};
+use super::{face_edges, free_pairs, poisson_system, InflateTimes};
 use crate::clock::Clock;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor, SpdPattern};
+use crate::mesh::topology::find;
 use glam::DVec3;
 use std::sync::{Mutex, PoisonError};
 
@@ -56,14 +57,7 @@ pub(super) fn solve_by_piece(
     // timed apart (`mm bench`'s phases); one map would gain that wait (tens of µs here).
     let jobs = crate::parallel::ordered_map(&order, cost, WORTH_THREADS, |&k| {
         let piece = &pieces[k];
-        let edges = piece
-            .faces
-            .iter()
-            .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
-            .filter_map(|(a, b)| {
-                let (la, lb) = (local[a as usize], local[b as usize]);
-                (la != usize::MAX && lb != usize::MAX).then_some((la, lb))
-            });
+        let edges = free_pairs(face_edges(&piece.faces), &local);
         let pattern = SpdPattern::from_edges(piece.unknowns.len(), edges);
         let (values, rhs) =
             poisson_system(&pattern, positions, &piece.faces, &piece.face_c, &local);
@@ -109,30 +103,19 @@ fn split(
     count: usize,
 ) -> (Vec<Piece>, Vec<usize>) {
     // Union-find over the unknowns, joined along every edge between two of them.
-    let mut root: Vec<usize> = (0..count).collect();
-    fn find(root: &mut [usize], mut u: usize) -> usize {
-        while root[u] != u {
-            root[u] = root[root[u]];
-            u = root[u];
-        }
-        u
-    }
-    for f in faces {
-        for k in 0..3 {
-            let (a, b) = (unknown[f[k] as usize], unknown[f[(k + 1) % 3] as usize]);
-            if a != usize::MAX && b != usize::MAX {
-                let (ra, rb) = (find(&mut root, a), find(&mut root, b));
-                if ra != rb {
-                    root[ra.max(rb)] = ra.min(rb);
-                }
-            }
+    let mut root: Vec<u32> = (0..count as u32).collect();
+    for (a, b) in free_pairs(face_edges(faces), unknown) {
+        let (ra, rb) = (find(&mut root, a as u32), find(&mut root, b as u32));
+        if ra != rb {
+            root[rb as usize] = ra;
         }
     }
+    // Pieces numbered by their first unknown; `piece_of` is read at roots only.
     let mut piece_of = vec![usize::MAX; count];
     let mut pieces: Vec<Piece> = Vec::new();
     let mut within = vec![0usize; count];
     for u in 0..count {
-        let r = find(&mut root, u);
+        let r = find(&mut root, u as u32) as usize;
         if piece_of[r] == usize::MAX {
             piece_of[r] = pieces.len();
             pieces.push(Piece::default());
@@ -235,13 +218,7 @@ mod tests {
         )
         .unwrap();
         // The whole system in one factor.
-        let edges = faces
-            .iter()
-            .flat_map(|f| [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])])
-            .filter_map(|(a, b)| {
-                let (ua, ub) = (unknown[a as usize], unknown[b as usize]);
-                (ua != usize::MAX && ub != usize::MAX).then_some((ua, ub))
-            });
+        let edges = free_pairs(face_edges(&faces), &unknown);
         let pattern = SpdPattern::from_edges(count, edges);
         let (values, mut whole) = poisson_system(&pattern, &positions, &faces, &face_c, &unknown);
         let mut factor = SpdFactor::analyse(pattern).unwrap();

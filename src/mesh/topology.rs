@@ -112,7 +112,8 @@ pub fn signed_volume(positions: &[DVec3], faces: &[[u32; 3]]) -> f64 {
         / 6.0
 }
 
-fn find(parent: &mut [u32], mut x: u32) -> u32 {
+/// The root of `x` in a union-find forest (`parent[r] == r` at a root), halving the path.
+pub(crate) fn find(parent: &mut [u32], mut x: u32) -> u32 {
     while parent[x as usize] != x {
         parent[x as usize] = parent[parent[x as usize] as usize];
         x = parent[x as usize];

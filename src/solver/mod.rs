@@ -65,6 +65,35 @@ pub struct StepReport {
     pub ms: f64,
 }
 
+impl StepReport {
+    /// One frame's report from its xy and depth halves' reports, taking `ms` as its time.
+    pub fn of_frame(xy: StepReport, z: StepReport, ms: f64) -> StepReport {
+        StepReport {
+            iterations: xy.iterations,
+            max_violation: z.max_violation,
+            active_constraints: z.active_constraints,
+            numeric_factorizations: xy.numeric_factorizations + z.numeric_factorizations,
+            displacement: xy.displacement + z.displacement,
+            converged: z.converged,
+            ms,
+        }
+    }
+}
+
+/// Pins as the two halves take them: (vertex, xy target px) for every pin, and (vertex, depth
+/// target px) for the xyz pins.
+pub type HalfPins = (Vec<(u32, DVec2)>, Vec<(u32, f64)>);
+
+/// Pins (vertex, xy target, depth target for xyz pins; model-space px) split for the halves.
+pub fn split_pins(pins: &[(u32, DVec2, Option<f64>)]) -> HalfPins {
+    let xy = pins.iter().map(|&(v, t, _)| (v, t)).collect();
+    let z = pins
+        .iter()
+        .filter_map(|&(v, _, z)| z.map(|z| (v, z)))
+        .collect();
+    (xy, z)
+}
+
 /// Milliseconds spent per solver phase, accumulated until reset (for the benchmark).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct PhaseTimes {
@@ -110,11 +139,7 @@ impl ArapL {
 
     /// Pins: (vertex, target). xy targets always; z targets only for xyz pins (`Some`).
     pub fn set_pins(&mut self, pins: &[(u32, DVec2, Option<f64>)]) -> Result<(), SolveError> {
-        let xy: Vec<(u32, DVec2)> = pins.iter().map(|&(v, t, _)| (v, t)).collect();
-        let z: Vec<(u32, f64)> = pins
-            .iter()
-            .filter_map(|&(v, _, z)| z.map(|z| (v, z)))
-            .collect();
+        let (xy, z) = split_pins(pins);
         self.xy.set_pins(&xy)?;
         self.z.set_pins(&z)
     }
@@ -156,15 +181,7 @@ impl ArapL {
         if self.rest.params.full_rotations {
             self.xy.set_z(&self.z.z);
         }
-        Ok(StepReport {
-            iterations: rxy.iterations,
-            max_violation: rz.max_violation,
-            active_constraints: rz.active_constraints,
-            numeric_factorizations: rxy.numeric_factorizations + rz.numeric_factorizations,
-            displacement: rxy.displacement + rz.displacement,
-            converged: rz.converged,
-            ms: clock.now_ms() - start,
-        })
+        Ok(StepReport::of_frame(rxy, rz, clock.now_ms() - start))
     }
 
     /// ARAP energy of the current positions (px²): the xy half's (all three components with

@@ -13,7 +13,7 @@
 //! one core and inside [`crate::parallel::in_order`] both halves run in turn on the calling
 //! thread, so a call may take both halves' budgets (the page overlaps them across its workers).
 
-use super::{ArapL, Budget, StepReport};
+use super::{split_pins, ArapL, Budget, StepReport};
 use crate::clock::Clock;
 use crate::linalg::sparse_spd::SolveError;
 use crate::parallel;
@@ -62,11 +62,7 @@ impl Overlapped {
             self.solver.set_pins(pins)?;
             return self.solver.step(budget, clock).map(Some);
         }
-        let xy_pins: Vec<(u32, DVec2)> = pins.iter().map(|&(v, t, _)| (v, t)).collect();
-        let z_pins: Vec<(u32, f64)> = pins
-            .iter()
-            .filter_map(|&(v, _, z)| z.map(|z| (v, z)))
-            .collect();
+        let (xy_pins, z_pins) = split_pins(pins);
         self.solver.xy.set_pins(&xy_pins)?;
         let in_flight = self.in_flight.take();
         let ArapL { xy, z, .. } = &mut self.solver;
@@ -82,7 +78,8 @@ impl Overlapped {
                         z.set_xy(&f.xy);
                         z.set_pins(&f.z_pins)?;
                         let rz = z.step(depth_budget, clock)?;
-                        Ok::<_, SolveError>(combined(f.report, rz))
+                        // Its `ms`, the call's wall time, is set once both halves are done.
+                        Ok::<_, SolveError>(StepReport::of_frame(f.report, rz, 0.0))
                     })
                     .transpose()
             },
@@ -94,10 +91,8 @@ impl Overlapped {
             z_pins,
             report: xy_report?,
         });
-        Ok(completed.map(|r| StepReport {
-            ms: clock.now_ms() - start,
-            ..r
-        }))
+        let ms = clock.now_ms() - start;
+        Ok(completed.map(|r| StepReport { ms, ..r }))
     }
 
     /// Completes the frame in flight (its depth, with no time limit) and hands the solver back,
@@ -112,10 +107,7 @@ impl Overlapped {
         z.set_xy(&f.xy);
         z.set_pins(&f.z_pins)?;
         let rz = z.step(Budget::ms(f64::INFINITY), clock)?;
-        let report = StepReport {
-            ms: clock.now_ms() - start,
-            ..combined(f.report, rz)
-        };
+        let report = StepReport::of_frame(f.report, rz, clock.now_ms() - start);
         Ok((self.solver, Some(report)))
     }
 
@@ -127,19 +119,5 @@ impl Overlapped {
 
     pub fn solver(&self) -> &ArapL {
         &self.solver
-    }
-}
-
-/// One frame's report from its two halves, as [`ArapL::step`] makes it (`ms`: the halves'
-/// sum, which the callers replace by their wall time).
-fn combined(xy: StepReport, z: StepReport) -> StepReport {
-    StepReport {
-        iterations: xy.iterations,
-        max_violation: z.max_violation,
-        active_constraints: z.active_constraints,
-        numeric_factorizations: xy.numeric_factorizations + z.numeric_factorizations,
-        displacement: xy.displacement + z.displacement,
-        converged: z.converged,
-        ms: xy.ms + z.ms,
     }
 }

@@ -52,6 +52,11 @@ fn build(sketch_json: &str, density: f64) -> Result<Built, JsValue> {
     Ok((rec.model, warnings, mm_bridge::now_ms() - t0, jiggle))
 }
 
+/// The model as bytes for worker z (`ZWorker::fromPacket`), to be transferred.
+fn packet_bytes(m: &Model) -> js_sys::Uint8Array {
+    js_sys::Uint8Array::from(&monster_mash::mesh::packet::encode(m)[..])
+}
+
 fn report(r: &StepReport) -> JsValue {
     let o = js_sys::Object::new();
     set(&o, "iterations", r.iterations as u32);
@@ -160,7 +165,7 @@ impl XyBuild {
 
     /// The model as bytes for worker z (`ZWorker::fromPacket`), to be transferred.
     pub fn packet(&self) -> js_sys::Uint8Array {
-        js_sys::Uint8Array::from(&monster_mash::mesh::packet::encode(&self.built.0)[..])
+        packet_bytes(&self.built.0)
     }
 }
 
@@ -219,7 +224,7 @@ impl XyWorker {
 
     /// The model as bytes for worker z (`ZWorker::fromPacket`), to be transferred.
     pub fn packet(&self) -> js_sys::Uint8Array {
-        js_sys::Uint8Array::from(&monster_mash::mesh::packet::encode(&self.model)[..])
+        packet_bytes(&self.model)
     }
 
     /// The settled depths from worker z (px): pins bind on the model with them, from now on.
