@@ -334,7 +334,9 @@ fn the_bake_jiggles_the_tail_keeps_the_depth_order_and_closes_the_loop() {
         let xy: Vec<DVec2> = f.iter().map(|p| p.truncate()).collect();
         let z: Vec<f64> = f.iter().map(|p| p.z).collect();
         search.rows(&rest, &xy, &z, &LayerOrder::drawn(), &mut rows);
-        for r in &rows {
+        // Rim rows are the solve's alone (the depth shown may ease a ring past them, and the
+        // tail's springs turn it).
+        for r in rows.iter().filter(|r| !r.is_rim()) {
             worst = worst.max(r.violation(&z));
         }
     }

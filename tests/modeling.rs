@@ -819,7 +819,7 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
             "character {seed}: the QP's depth folds: {before}"
         );
         assert!(after < 150.0, "character {seed}: eased: {before} → {after}");
-        for row in solver.z.rows() {
+        for row in solver.z.rows().iter().filter(|r| !r.is_rim()) {
             let (a, b) = (row.violation(shown), row.violation(solved));
             assert!(
                 a <= b.max(0.0) + 1e-9,
@@ -835,6 +835,46 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
                 );
             }
         }
+    }
+}
+
+/// Issue 9, "no folded triangles anywhere": a contour vertex that a layering row pushes keeps
+/// its own ring on its side (rim rows, see `solver::layering`). Without them these three
+/// characters settled folded as shown (161.9°, 164.1°, 153.0°): a body's rim squeezed between
+/// a part behind and one in front was pushed past its own front ring. The rim rows hold in the
+/// solve, and at least one of them binds.
+#[test]
+fn a_pushed_rim_keeps_its_ring_on_its_side() {
+    use monster_mash::mesh::crease::dihedral_angles;
+    use monster_mash::solver::{ArapL, SolverParams};
+    for seed in [0, 571, 634] {
+        let c = monster_mash::fuzz::characters::character(seed);
+        let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
+        let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
+        let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+        assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
+        let m = solver.posed_model();
+        assert_clean(&m, &format!("character {seed}"));
+        let max = dihedral_angles(&m.positions, &m.faces)
+            .iter()
+            .map(|e| e.2)
+            .fold(0.0, f64::max);
+        assert!(max < 150.0, "character {seed}: folded at {max}°");
+        let solved = solver.z.solved();
+        let rims: Vec<f64> = solver
+            .z
+            .rows()
+            .iter()
+            .filter(|r| r.is_rim())
+            .map(|r| r.violation(solved))
+            .collect();
+        let binding = rims.iter().filter(|&&v| v > -1e-6).count();
+        println!(
+            "character {seed}: max {max:.1}°, {} rim rows, {binding} binding",
+            rims.len()
+        );
+        assert!(rims.iter().all(|&v| v < 1e-3), "character {seed}: {rims:?}");
+        assert!(binding > 0, "character {seed}: no rim row binds");
     }
 }
 
@@ -882,7 +922,7 @@ fn easing_stays_with_the_solve_while_dragging() {
                 "frame {f}: vertex {v} off by {off}"
             );
         }
-        for row in solver.z.rows() {
+        for row in solver.z.rows().iter().filter(|r| !r.is_rim()) {
             let (a, b) = (row.violation(shown), row.violation(solved));
             assert!(a <= b.max(0.0) + 1e-9, "frame {f}: a row broke: {b} → {a}");
         }

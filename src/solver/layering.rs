@@ -16,6 +16,17 @@
 //! against the far (front) surface of every part in front of it (it may lie inside those parts
 //! there, hidden by them; see [`RestModel::crotch_partner`]).
 //!
+//! Rim rows: a contour vertex held in front of the layer behind also keeps its own front
+//! ring (its part's interior neighbours on the front side) in front of it, `z_f − z_v ≤ 0`,
+//! and one held behind the layer in front keeps its back ring behind it. Why: the depth energy
+//! is a membrane's (planar rotations keep depth differences), under which a row pushing one
+//! contour vertex makes a spike, not a bulge; pushed past its own ring, the rim turns inside
+//! out and its two faces fold onto each other (150–170° on 1.6 % of settled generated
+//! characters). The rows are only the solve's: the fold easing of the depth shown may move a
+//! ring vertex past them ([`LayerRow::is_rim`]), since holding the ring there moves a fold
+//! one ring in, where only the easing can relieve it. With full rotations there are none: a
+//! part turned out of the image plane may rightly have its front ring behind its contour.
+//!
 //! "Behind" and "in front" are the drawn order unless a [`LayerOrder`] turns a pair round (a
 //! layer key); a turned pair's rows are loosened by its slack while the parts pass through
 //! each other.
@@ -24,6 +35,8 @@ use super::face_grid::FaceGrid;
 use super::layer_order::LayerOrder;
 use super::rest::RestModel;
 use crate::geometry::triangle_grid::{barycentric, cell_of_two_mean_edges};
+use crate::linalg::buckets::Buckets;
+use crate::mesh::VertexRole;
 use crate::sketch::Side;
 use glam::DVec2;
 
@@ -33,12 +46,26 @@ pub struct LayerRow {
     pub vertices: [u32; 4],
     pub coeffs: [f64; 4],
     pub bound: f64,
-    /// (contour vertex, 0 = against the layer behind, 1 = against the layer in front): stable
-    /// across frames, for warm starts.
+    /// (contour vertex, 0 = against the layer behind, 1 = against the layer in front; 2, 3:
+    /// a blending pair's old order) or, for rim rows, (the ring vertex's adjacency entry, 4 =
+    /// front ring, 5 = back ring): stable across frames, for warm starts.
     pub key: (u32, u8),
 }
 
+/// Key kinds of rim rows (see the module's doc).
+const RIM_FRONT: u8 = 4;
+const RIM_BACK: u8 = 5;
+
+/// A contour vertex gets its rim rows while its layer's row is violated, or slack by less than
+/// this at the current depth (px): a row slacker than that does not push this frame.
+const RIM_REACH_PX: f64 = 4.0;
+
 impl LayerRow {
+    /// A rim row (a contour vertex's own ring kept on its side of it), not a layer's.
+    pub fn is_rim(&self) -> bool {
+        self.key.1 >= RIM_FRONT
+    }
+
     /// How far the row is violated (px; ≤ 0 when satisfied).
     pub fn violation(&self, z: &[f64]) -> f64 {
         self.violation_by(|v| z[v])
@@ -61,6 +88,9 @@ pub struct LayerSearch {
     cell: f64,
     /// Per part: its depth extent at rest (px), for a turned pair's slack.
     depth_extent: Vec<f64>,
+    /// Parallel to `rest.contour`: each contour vertex's ring on its own part, as (adjacency
+    /// entry, neighbour, on the front side).
+    rims: Buckets<(u32, u32, bool)>,
 }
 
 impl LayerSearch {
@@ -75,6 +105,7 @@ impl LayerSearch {
             }
         }
         LayerSearch {
+            rims: rims(rest),
             grid: FaceGrid::default(),
             cell: cell_of_two_mean_edges(&m.faces, |v| rest.rest[v].truncate()),
             depth_extent: lo
@@ -120,8 +151,12 @@ impl LayerSearch {
         self.grid.update(xy, &m.faces, self.cell);
         let margin = rest.params.margin;
         let blending = order.pairs.iter().any(|o| o.slack > 0.0);
+        // With full rotations a part may turn its front ring behind its own contour.
+        let rims_on = !rest.params.full_rotations;
         let per_contour = rest.crotch_partner.iter().zip(&rest.near_crotch);
-        for (&(v, part), (&crotch, &near_crotch)) in rest.contour.iter().zip(per_contour) {
+        for (ci, (&(v, part), (&crotch, &near_crotch))) in
+            rest.contour.iter().zip(per_contour).enumerate()
+        {
             let p = xy[v as usize];
             if !p.is_finite() {
                 continue;
@@ -187,11 +222,38 @@ impl LayerSearch {
                     0.0
                 }
             };
-            if let Some((q, f, w, _)) = behind {
-                out.push(row(v, m.faces[f as usize], w, true, loosened(q) - gap, 0));
-            }
-            if let Some((q, f, w, _)) = front {
-                out.push(row(v, m.faces[f as usize], w, false, loosened(q) - gap, 1));
+            // Whether the row pushed is within reach of binding at the current depth (rim
+            // rows are only needed where a row pushes).
+            let mut push = |r: LayerRow| {
+                let near = r.violation(z) > -RIM_REACH_PX;
+                out.push(r);
+                near
+            };
+            let pushed_forward = behind.is_some_and(|(q, f, w, _)| {
+                push(row(v, m.faces[f as usize], w, true, loosened(q) - gap, 0))
+            });
+            let pushed_back = front.is_some_and(|(q, f, w, _)| {
+                push(row(v, m.faces[f as usize], w, false, loosened(q) - gap, 1))
+            });
+            let rims = if rims_on && (pushed_forward || pushed_back) {
+                self.rims.of(ci)
+            } else {
+                &[]
+            };
+            for &(k, j, front_side) in rims {
+                let (held, s, kind) = if front_side {
+                    (pushed_forward, 1.0, RIM_FRONT)
+                } else {
+                    (pushed_back, -1.0, RIM_BACK)
+                };
+                if held {
+                    out.push(LayerRow {
+                        vertices: [j, v, v, v],
+                        coeffs: [s, -s, 0.0, 0.0],
+                        bound: 0.0,
+                        key: (k, kind),
+                    });
+                }
             }
             if blending {
                 for o in &order.pairs {
@@ -299,6 +361,25 @@ impl LayerSearch {
         }
         best.map(|(f, w, _)| (f, w))
     }
+}
+
+/// Per contour vertex (parallel to `rest.contour`): its interior neighbours on its own part, as
+/// (adjacency entry, neighbour, on the front side: rest depth below 0).
+fn rims(rest: &RestModel) -> Buckets<(u32, u32, bool)> {
+    let m = &rest.model;
+    Buckets::build(rest.contour.len(), |sink| {
+        for (ci, &(v, part)) in rest.contour.iter().enumerate() {
+            let (a, b) = (rest.adj_ptr[v as usize], rest.adj_ptr[v as usize + 1]);
+            for k in a..b {
+                let j = rest.adj[k as usize];
+                let (jp, role) = (m.vertex_part[j as usize], m.vertex_role[j as usize]);
+                let z = rest.rest[j as usize].z;
+                if jp == part && role == VertexRole::Interior && z != 0.0 {
+                    sink(ci, (k, j, z < 0.0));
+                }
+            }
+        }
+    })
 }
 
 /// The row keeping contour vertex `v` in front of (`in_front`) or behind the point of face `t`

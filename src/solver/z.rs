@@ -137,7 +137,8 @@ impl Relief {
     }
 
     /// Sets `movable` for this frame's easing — free vertices less depth pins — and returns
-    /// the rows through each vertex (as the row's contour vertex or a triangle corner).
+    /// the layering rows through each vertex (as the row's contour vertex or a triangle
+    /// corner), rim rows left out.
     fn prepare(&mut self, rows: &[LayerRow], pins: &[(u32, f64)]) -> Buckets<u32> {
         self.movable.copy_from_slice(&self.free);
         for &(v, _) in pins {
@@ -145,8 +146,10 @@ impl Relief {
                 *m = false;
             }
         }
+        // Rim rows are the solve's alone (see `layering`): the easing may move a ring past
+        // its contour, or a fold held one ring in would stay.
         Buckets::build(self.free.len(), |sink| {
-            for (k, r) in rows.iter().enumerate() {
+            for (k, r) in rows.iter().enumerate().filter(|(_, r)| !r.is_rim()) {
                 for &v in &r.vertices {
                     sink(v as usize, k as u32);
                 }
