@@ -22,7 +22,6 @@
 use super::layering::LayerRow;
 use crate::clock::Clock;
 use crate::linalg::sparse_spd::{SolveError, SpdFactor};
-use std::collections::HashSet;
 
 /// Most cached vertices before the cache is rebuilt from the vertices in use (bounds memory:
 /// G is CACHE_LIMIT² f64, ~70 MB, plus one elimination-tree path per vertex).
@@ -162,7 +161,8 @@ pub struct DepthQp {
     path_values: Vec<Vec<f64>>,
     /// G[s][t] = (A⁻¹) between the vertices in slots s and t.
     g: Vec<Vec<f64>>,
-    prev_active: HashSet<(u32, u8)>,
+    /// The keys of the last solve's active rows, sorted (a warm start for the next).
+    prev_active: Vec<(u32, u8)>,
     /// Measured cost of caching one vertex (ms), to respect budgets.
     vertex_ms: f64,
     /// n zeros for the path solves.
@@ -353,7 +353,7 @@ impl DepthQp {
         let n = w0.len();
         let mut in_w: Vec<bool> = rows
             .iter()
-            .map(|r| self.prev_active.contains(&r.key))
+            .map(|r| self.prev_active.binary_search(&r.key).is_ok())
             .collect();
         // The active rows in the order of the Cholesky factor's rows, and their slots.
         let mut order: Vec<usize> = Vec::new();
@@ -534,6 +534,8 @@ impl DepthQp {
                 .filter(|&k| in_w[k] && lambda[k] > 0.0)
                 .map(|k| rows[k].key),
         );
+        self.prev_active.sort_unstable();
+        self.prev_active.dedup();
         report.active = self.prev_active.len();
         report.max_violation = rows.iter().map(|r| r.violation(&z)).fold(0.0f64, f64::max);
         report.converged = converged && report.deferred == 0;
