@@ -878,6 +878,37 @@ fn a_pushed_rim_keeps_its_ring_on_its_side() {
     }
 }
 
+/// A layering row is met by moving any of its vertices, each by the violation over its
+/// weight: where the others are held (here an attached part and the rows round it), a face
+/// corner weighing 1e-4 was moved instead, and this character settled with one vertex 570 px
+/// off its neighbours' mean depth. Corners under 1e-3 are left out of rows (the point moves
+/// onto the opposite edge), and the settle stays within 150 px (114 px now: what is left is
+/// the conflict itself, a part squeezed between one in front and its attachment).
+#[test]
+fn a_row_has_no_lever_on_a_corner_of_near_zero_weight() {
+    use monster_mash::solver::{ArapL, SolverParams};
+    let c = monster_mash::fuzz::characters::character(2_000_023);
+    let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
+    let rest: Vec<f64> = rec.model.positions.iter().map(|p| p.z).collect();
+    let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
+    solver.settle(60, 0.01, &NoClock).unwrap();
+    let moved: Vec<f64> = solver.z.z.iter().zip(&rest).map(|(z, r)| z - r).collect();
+    let mut worst = 0.0f64;
+    for (v, d) in moved.iter().enumerate() {
+        let around: Vec<f64> = solver.rest.neighbours(v).map(|(j, _)| moved[j]).collect();
+        let mean = around.iter().sum::<f64>() / around.len().max(1) as f64;
+        worst = worst.max((d - mean).abs());
+    }
+    println!("largest depth move off the neighbours' mean: {worst:.1} px");
+    assert!(worst < 150.0, "{worst}");
+    for row in solver.z.rows() {
+        assert!(
+            row.coeffs[1..].iter().all(|&c| c == 0.0 || c.abs() >= 1e-3),
+            "{row:?}"
+        );
+    }
+}
+
 /// The same while a pin drags a folding character round a circle: what is shown stays within
 /// two edge lengths of the solve at every vertex, every layering row holds as well as solved,
 /// and most folded frames are eased (this drag: 63 of 120 frames fold past 150° as solved, none

@@ -60,6 +60,12 @@ const RIM_BACK: u8 = 5;
 /// this at the current depth (px): a row slacker than that does not push this frame.
 const RIM_REACH_PX: f64 = 4.0;
 
+/// A face corner weighing less than this in a row is left out of it. Why: a row can be met by
+/// moving any of its vertices, each by the violation over its weight; where the others are
+/// held (attachment equalities, other rows), a corner of weight 1e-4 is moved 10,000 times the
+/// violation — 740 px on one settled generated character.
+const MIN_WEIGHT: f64 = 1e-3;
+
 impl LayerRow {
     /// A rim row (a contour vertex's own ring kept on its side of it), not a layer's.
     pub fn is_rim(&self) -> bool {
@@ -382,12 +388,25 @@ fn rims(rest: &RestModel) -> Buckets<(u32, u32, bool)> {
     })
 }
 
+/// Barycentric weights with those below [`MIN_WEIGHT`] set to 0 and the rest scaled back to
+/// a sum of 1 (the point moved onto the opposite edge, by under 1e-3 of the face).
+fn lever_free(w: [f64; 3]) -> [f64; 3] {
+    let kept = w.map(|x| if x < MIN_WEIGHT { 0.0 } else { x });
+    let sum: f64 = kept.iter().sum();
+    if sum > 0.0 {
+        kept.map(|x| x / sum)
+    } else {
+        w
+    }
+}
+
 /// The row keeping contour vertex `v` in front of (`in_front`) or behind the point of face `t`
 /// at weights `w`: `z_v − z_t(w) ≤ bound` in front, `z_t(w) − z_v ≤ bound` behind (model z
 /// points into the screen). `kind` goes into the row's key (0, 1: nearest layers behind and in
 /// front; 2, 3: a blending pair's old order).
 fn row(v: u32, t: [u32; 3], w: [f64; 3], in_front: bool, bound: f64, kind: u8) -> LayerRow {
     let s = if in_front { 1.0 } else { -1.0 };
+    let w = lever_free(w);
     LayerRow {
         vertices: [v, t[0], t[1], t[2]],
         coeffs: [s, -s * w[0], -s * w[1], -s * w[2]],
