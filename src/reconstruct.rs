@@ -631,7 +631,13 @@ fn build_model(
 }
 
 /// Anchors for closed parts lying on another part: each contour vertex of the part, located in
-/// the host surface facing it (rest pose, exact point-in-triangle).
+/// the host surface facing it (rest pose, exact point-in-triangle) — except where the vertex
+/// lies over a part drawn between the two in depth. Why: there the part must stay in front of
+/// (or behind) that middle part, which itself lies in front of (or behind) the host, so a
+/// contour tied to the host's surface cannot be where the layering holds it; the settle
+/// squeezed such parts flat and folded their rims (33 of 50 settled generated characters'
+/// worst folds), or spiked a vertex 100–200 px. Unanchored, that stretch of contour follows
+/// the layering over the middle part.
 fn attachments(model: &Model, outlines: &[Option<Outline>], plan: &MergePlan) -> Vec<Attachment> {
     let xy: Vec<DVec2> = model.positions_2d();
     let mut out = Vec::new();
@@ -650,9 +656,15 @@ fn attachments(model: &Model, outlines: &[Option<Outline>], plan: &MergePlan) ->
             .map(|&f| model.faces[f as usize])
             .collect();
         let grid = TriangleGrid::build(&xy, &tris, 16.0);
+        // Drawn order is index order (later in front).
+        let between = (lo.part.min(lo.host) + 1)..lo.part.max(lo.host);
+        let middle: Vec<&Outline> = between.filter_map(|q| outlines[q].as_ref()).collect();
         let mut anchors = Vec::new();
         for v in 0..model.positions.len() {
             if model.vertex_part[v] as usize != lo.part || !model.vertex_role[v].is_contour() {
+                continue;
+            }
+            if middle.iter().any(|o| o.contains(xy[v])) {
                 continue;
             }
             if let Some((t, w)) = grid.locate_all(xy[v], &xy, &tris, 1e-9).next() {

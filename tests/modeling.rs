@@ -804,7 +804,10 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
     };
     // 3 and 5 fold on a rim a layering row holds, which only the pass with drawn contours free
     // eases (settled, they peaked at 179.2° and 152.1° with interior and seam vertices alone).
-    for seed in [7, 12, 33, 41, 57, 3, 5] {
+    // (33 was one too, until a part drawn between a part lying on a host and that host was
+    // layered against the side that shows and the contour over it left untied: its solve no
+    // longer folds.)
+    for seed in [7, 12, 41, 57, 3, 5] {
         let c = monster_mash::fuzz::characters::character(seed);
         let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
         let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
@@ -882,8 +885,9 @@ fn a_pushed_rim_keeps_its_ring_on_its_side() {
 /// weight: where the others are held (here an attached part and the rows round it), a face
 /// corner weighing 1e-4 was moved instead, and this character settled with one vertex 570 px
 /// off its neighbours' mean depth. Corners under 1e-3 are left out of rows (the point moves
-/// onto the opposite edge), and the settle stays within 150 px (114 px now: what is left is
-/// the conflict itself, a part squeezed between one in front and its attachment).
+/// onto the opposite edge): that left 114 px, the conflict itself (a part squeezed between one
+/// in front and the host it is tied to), and with the contour over a part between them left
+/// untied (see the eye over the arm below) 7.3 px.
 #[test]
 fn a_row_has_no_lever_on_a_corner_of_near_zero_weight() {
     use monster_mash::solver::{ArapL, SolverParams};
@@ -900,13 +904,65 @@ fn a_row_has_no_lever_on_a_corner_of_near_zero_weight() {
         worst = worst.max((d - mean).abs());
     }
     println!("largest depth move off the neighbours' mean: {worst:.1} px");
-    assert!(worst < 150.0, "{worst}");
+    assert!(worst < 25.0, "{worst}");
     for row in solver.z.rows() {
         assert!(
             row.coeffs[1..].iter().all(|&c| c == 0.0 || c.abs() >= 1e-3),
             "{row:?}"
         );
     }
+}
+
+/// An eye lying on a body and half over an arm drawn between the two in depth: tied to the
+/// body's surface under the arm, its contour could not also be in front of the arm, and the
+/// settle squeezed it (max 139.8°, 76 edges over 60°, not converged after four frames). Its
+/// contour is anchored only where no part lies between it and its host, and a part between them
+/// is held against the eye's front (its back is sunk into the body): now it settles in two
+/// frames, under 100°.
+#[test]
+fn a_part_lying_on_a_host_over_a_part_between_them_follows_the_layering_there() {
+    use monster_mash::geometry::polygon::point_in_polygon;
+    use monster_mash::mesh::crease::crease_report;
+    use monster_mash::solver::{ArapL, SolverParams};
+    let arm = ellipse(DVec2::new(640.0, 300.0), DVec2::new(60.0, 30.0), 120);
+    let s = sketch(vec![
+        part(
+            "body",
+            ellipse(DVec2::new(500.0, 350.0), DVec2::new(150.0, 80.0), 200),
+        ),
+        part("arm", arm.clone()),
+        part(
+            "eye",
+            ellipse(DVec2::new(600.0, 330.0), DVec2::new(12.0, 12.0), 40),
+        ),
+    ]);
+    let rec = reconstruct(&s, &ReconstructParams::default(), &NoClock).unwrap();
+    let m = &rec.model;
+    assert_eq!(m.attachments.len(), 1);
+    let a = &m.attachments[0];
+    assert_eq!((a.part, a.host, a.host_side), (2, 0, Side::Front));
+    let contour: Vec<usize> = (0..m.vertex_count())
+        .filter(|&v| m.vertex_part[v] == 2 && m.vertex_role[v].is_contour())
+        .collect();
+    let over_arm = |v: usize| point_in_polygon(m.positions[v].truncate(), &arm);
+    let anchored: Vec<usize> = a.anchors.iter().map(|x| x.0 as usize).collect();
+    assert!(
+        anchored.iter().all(|&v| !over_arm(v)),
+        "an anchor over the arm"
+    );
+    let free = contour.iter().filter(|&&v| over_arm(v)).count();
+    assert!(
+        free > 5 && anchored.len() + free == contour.len(),
+        "{free} {anchored:?}"
+    );
+    let mut solver = ArapL::new(rec.model.clone(), SolverParams::default()).unwrap();
+    let (frames, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+    assert!(last.converged && last.max_violation < 1e-3, "{last:?}");
+    let posed = solver.posed_model();
+    assert_clean(&posed, "eye over the arm");
+    let r = crease_report(&posed);
+    println!("settled in {frames} frames: {:?}", r.all);
+    assert!(r.all.max_deg < 100.0 && r.all.over_60 <= 5, "{:?}", r.all);
 }
 
 /// The same while a pin drags a folding character round a circle: what is shown stays within

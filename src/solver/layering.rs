@@ -11,7 +11,8 @@
 //! Model z points into the screen, so "in front" is the smaller z. Triangles touching v or its
 //! one-ring are skipped (where a limb grows out of its host they are the same surface), the
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
-//! layering against that host. A host's contour vertex within reach of a crotch is held
+//! layering against that host; a part drawn between the two in depth is held against the
+//! attached part's side that shows (its far side is sunk into the host). A host's contour vertex within reach of a crotch is held
 //! against the child's far surface instead of its near one, and any contour vertex there
 //! against the far (front) surface of every part in front of it (it may lie inside those parts
 //! there, hidden by them; see [`RestModel::crotch_partner`]).
@@ -94,6 +95,9 @@ pub struct LayerSearch {
     cell: f64,
     /// Per part: its depth extent at rest (px), for a turned pair's slack.
     depth_extent: Vec<f64>,
+    /// Per part lying on a host (attachment equalities): its side sunk into the host (the
+    /// back of a part on its host's front).
+    sunk: Vec<Option<Side>>,
     /// Parallel to `rest.contour`: each contour vertex's ring on its own part, as (adjacency
     /// entry, neighbour, on the front side).
     rims: Buckets<(u32, u32, bool)>,
@@ -110,7 +114,17 @@ impl LayerSearch {
                 *h = h.max(p.z);
             }
         }
+        let mut sunk = vec![None; m.parts.len()];
+        for a in &m.attachments {
+            if let Some(s) = sunk.get_mut(a.part) {
+                *s = Some(match a.host_side {
+                    Side::Front => Side::Back,
+                    Side::Back => Side::Front,
+                });
+            }
+        }
         LayerSearch {
+            sunk,
             rims: rims(rest),
             grid: FaceGrid::default(),
             cell: cell_of_two_mean_edges(&m.faces, |v| rest.rest[v].truncate()),
@@ -181,7 +195,10 @@ impl LayerSearch {
                 // child's (for its host), and any part's in front (see
                 // `RestModel::crotch_partner`).
                 let facing = if q_behind { Side::Front } else { Side::Back };
-                let beyond = crotch == Some(q) || (near_crotch && !q_behind);
+                // A part lying on a host has its far side sunk into the host: a part drawn
+                // between the two is held against the side that shows.
+                let sunk = self.sunk.get(q as usize).copied().flatten() == Some(facing);
+                let beyond = crotch == Some(q) || (near_crotch && !q_behind) || sunk;
                 let useful = if beyond {
                     side != facing
                 } else {
