@@ -12,10 +12,10 @@
 //! one-ring are skipped (where a limb grows out of its host they are the same surface), the
 //! margin fades to 0 toward seam ends, and a part attached to a host by equalities gets no
 //! layering against that host; a part drawn between the two in depth is held against the
-//! attached part's side that shows (its far side is sunk into the host). A host's contour vertex within reach of a crotch is held
-//! against the child's far surface instead of its near one, and any contour vertex there
-//! against the far (front) surface of every part in front of it (it may lie inside those parts
-//! there, hidden by them; see [`RestModel::crotch_partner`]).
+//! attached part's side that shows (its far side is sunk into the host). A host's contour
+//! vertex within reach of a crotch is held against the child's far surface instead of its near
+//! one, and any contour vertex there against the far (front) surface of every part in front of
+//! it (it may lie inside those parts there, hidden by them; see [`RestModel::crotch_partner`]).
 //!
 //! Rim rows: a contour vertex held in front of the layer behind also keeps its own front
 //! ring (its part's interior neighbours on the front side) in front of it, `z_f − z_v ≤ 0`,
@@ -64,7 +64,7 @@ const RIM_REACH_PX: f64 = 4.0;
 /// A face corner weighing less than this in a row is left out of it. Why: a row can be met by
 /// moving any of its vertices, each by the violation over its weight; where the others are
 /// held (attachment equalities, other rows), a corner of weight 1e-4 is moved 10,000 times the
-/// violation — 740 px on one settled generated character.
+/// violation: one settled generated character had a vertex 570 px off its neighbours' mean.
 const MIN_WEIGHT: f64 = 1e-3;
 
 impl LayerRow {
