@@ -779,6 +779,30 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
     }
 }
 
+/// Generated character `seed` reconstructed at 12 px and settled as `mm inflate` settles it
+/// (at most 60 depth frames, until the mean move is under 0.01 px), with the last frame's report.
+fn settled_character(
+    seed: u64,
+) -> (
+    monster_mash::solver::ArapL,
+    monster_mash::solver::StepReport,
+) {
+    use monster_mash::solver::{ArapL, SolverParams};
+    let c = monster_mash::fuzz::characters::character(seed);
+    let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
+    let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
+    let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+    (solver, last)
+}
+
+/// The largest dihedral angle of `faces` over `positions` (degrees; 180° = folded flat).
+fn max_dihedral(positions: &[glam::DVec3], faces: &[[u32; 3]]) -> f64 {
+    monster_mash::mesh::crease::dihedral_angles(positions, faces)
+        .iter()
+        .map(|e| e.2)
+        .fold(0.0, f64::max)
+}
+
 /// Issue 9, "no folded triangles anywhere", in what is shown: a drawn contour that the
 /// layering holds in front of (or behind) another part can move further than its rim is thick,
 /// and the rim's front and back faces fold onto each other (45 of 200 settled generated
@@ -788,8 +812,6 @@ fn a_host_strip_under_a_child_does_not_fold_when_settled() {
 /// attachment's vertices keep the QP's depth.
 #[test]
 fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
-    use monster_mash::mesh::crease::dihedral_angles;
-    use monster_mash::solver::{ArapL, SolverParams};
     let max_angle = |m: &monster_mash::mesh::Model, z: &[f64]| {
         let p: Vec<glam::DVec3> = m
             .positions
@@ -797,10 +819,7 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
             .zip(z)
             .map(|(p, &z)| p.truncate().extend(z))
             .collect();
-        dihedral_angles(&p, &m.faces)
-            .iter()
-            .map(|e| e.2)
-            .fold(0.0, f64::max)
+        max_dihedral(&p, &m.faces)
     };
     // 3 and 5 fold on a rim a layering row holds, which only the pass with drawn contours free
     // eases (settled, they peaked at 179.2° and 152.1° with interior and seam vertices alone).
@@ -808,10 +827,7 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
     // layered against the side that shows and the contour over it left untied: its solve no
     // longer folds.)
     for seed in [7, 12, 41, 57, 3, 5] {
-        let c = monster_mash::fuzz::characters::character(seed);
-        let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
-        let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
-        let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+        let (solver, last) = settled_character(seed);
         let m = solver.posed_model();
         assert_clean(&m, &format!("character {seed}"));
         let (shown, solved) = (&solver.z.z, solver.z.solved());
@@ -848,20 +864,12 @@ fn folds_the_layering_makes_are_eased_in_the_depth_shown() {
 /// solve, and at least one of them binds.
 #[test]
 fn a_pushed_rim_keeps_its_ring_on_its_side() {
-    use monster_mash::mesh::crease::dihedral_angles;
-    use monster_mash::solver::{ArapL, SolverParams};
     for seed in [0, 571, 634] {
-        let c = monster_mash::fuzz::characters::character(seed);
-        let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
-        let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
-        let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+        let (solver, last) = settled_character(seed);
         assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
         let m = solver.posed_model();
         assert_clean(&m, &format!("character {seed}"));
-        let max = dihedral_angles(&m.positions, &m.faces)
-            .iter()
-            .map(|e| e.2)
-            .fold(0.0, f64::max);
+        let max = max_dihedral(&m.positions, &m.faces);
         assert!(max < 150.0, "character {seed}: folded at {max}°");
         let solved = solver.z.solved();
         let rims: Vec<f64> = solver
@@ -890,13 +898,9 @@ fn a_pushed_rim_keeps_its_ring_on_its_side() {
 /// untied (see the eye over the arm below) 7.3 px.
 #[test]
 fn a_row_has_no_lever_on_a_corner_of_near_zero_weight() {
-    use monster_mash::solver::{ArapL, SolverParams};
-    let c = monster_mash::fuzz::characters::character(2_000_023);
-    let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
-    let rest: Vec<f64> = rec.model.positions.iter().map(|p| p.z).collect();
-    let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
-    solver.settle(60, 0.01, &NoClock).unwrap();
-    let moved: Vec<f64> = solver.z.z.iter().zip(&rest).map(|(z, r)| z - r).collect();
+    let (solver, _) = settled_character(2_000_023);
+    let rest = &solver.rest.model.positions;
+    let moved: Vec<f64> = solver.z.z.iter().zip(rest).map(|(z, r)| z - r.z).collect();
     let mut worst = 0.0f64;
     for (v, d) in moved.iter().enumerate() {
         let around: Vec<f64> = solver.rest.neighbours(v).map(|(j, _)| moved[j]).collect();
@@ -1036,12 +1040,8 @@ fn easing_stays_with_the_solve_while_dragging() {
 /// (`RestModel::crotch_partner`), they peak at 111.5–146.6°, and every row still holds.
 #[test]
 fn contours_by_a_crotch_under_a_part_in_front_do_not_fold_when_settled() {
-    use monster_mash::solver::{ArapL, SolverParams};
     for seed in [53, 73, 111, 130, 9, 14, 69, 113] {
-        let c = monster_mash::fuzz::characters::character(seed);
-        let rec = reconstruct(&c.sketch, &ReconstructParams::with_density(12.0), &NoClock).unwrap();
-        let mut solver = ArapL::new(rec.model, SolverParams::default()).unwrap();
-        let (_, last) = solver.settle(60, 0.01, &NoClock).unwrap();
+        let (solver, last) = settled_character(seed);
         assert!(last.max_violation < 1e-3, "character {seed}: {last:?}");
         let m = solver.posed_model();
         assert_clean(&m, &format!("character {seed}"));

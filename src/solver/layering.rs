@@ -246,9 +246,9 @@ impl LayerSearch {
                 }
             };
             // Whether the row pushed is within reach of binding at the current depth (rim
-            // rows are only needed where a row pushes).
+            // rows, none with full rotations, are only needed where a row pushes).
             let mut push = |r: LayerRow| {
-                let near = r.violation(z) > -RIM_REACH_PX;
+                let near = rims_on && r.violation(z) > -RIM_REACH_PX;
                 out.push(r);
                 near
             };
@@ -258,7 +258,7 @@ impl LayerSearch {
             let pushed_back = front.is_some_and(|(q, f, w, _)| {
                 push(row(v, m.faces[f as usize], w, false, loosened(q) - gap, 1))
             });
-            let rims = if rims_on && (pushed_forward || pushed_back) {
+            let rims = if pushed_forward || pushed_back {
                 self.rims.of(ci)
             } else {
                 &[]
@@ -406,15 +406,12 @@ fn rims(rest: &RestModel) -> Buckets<(u32, u32, bool)> {
 }
 
 /// Barycentric weights with those below [`MIN_WEIGHT`] set to 0 and the rest scaled back to
-/// a sum of 1 (the point moved onto the opposite edge, by under 1e-3 of the face).
+/// a sum of 1 (the point moved onto the opposite edge, by under 1e-3 of the face; weights
+/// summing to 1 keep at least one over 1/3).
 fn lever_free(w: [f64; 3]) -> [f64; 3] {
     let kept = w.map(|x| if x < MIN_WEIGHT { 0.0 } else { x });
     let sum: f64 = kept.iter().sum();
-    if sum > 0.0 {
-        kept.map(|x| x / sum)
-    } else {
-        w
-    }
+    kept.map(|x| x / sum)
 }
 
 /// The row keeping contour vertex `v` in front of (`in_front`) or behind the point of face `t`
